@@ -1,0 +1,1 @@
+"""foldenv: multi-step planning for a PR2 folding a chair."""

@@ -1,0 +1,179 @@
+"""A typical folding chair as a URDF built from its dimensions.
+
+The base link is the back frame with the front legs; it stays fixed with the front
+feet on the ground. Two revolute joints fold the chair:
+
+- `seat_hinge` (back_frame -> seat): the seat's front edge swings up until the seat
+  lies in front of the back frame;
+- `rear_leg_hinge` (back_frame -> rear_legs): the rear legs swing back and up until
+  they lie behind the back frame. (An X-fold would drive the rear feet through the
+  floor while the back frame stays put, so these legs fold the other way.)
+
+Positive joint values fold. The frame is x forward (the seat's front), y to the chair's
+left, z up, origin on the ground below the middle of the back frame's feet.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+from pathlib import Path
+
+SEAT_JOINT = "seat_hinge"
+REAR_LEG_JOINT = "rear_leg_hinge"
+
+
+@dataclass(frozen=True)
+class ChairDims:
+    """Chair dimensions in metres. The default is a typical steel folding chair."""
+
+    seat_height: float = 0.45
+    seat_depth: float = 0.40
+    seat_width: float = 0.40
+    seat_thickness: float = 0.03
+    back_height: float = 0.80
+    frame_width: float = 0.44  # outer distance between the back frame's tubes
+    back_tilt: float = 0.26  # back frame's lean from vertical, rad
+    tube: float = 0.025  # square tube side
+    rear_hinge_height: float = 0.42
+    rear_leg_spread: float = 0.40  # how far behind the front feet the rear feet stand
+    rear_width: float = 0.52  # outside the back frame, so the legs fold beside it
+
+    @classmethod
+    def from_dict(cls, data: dict | None, where: str = "chair") -> "ChairDims":
+        data = dict(data or {})
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise ValueError(f"{where}: unknown chair dimension(s) {unknown}; known: {sorted(known)}")
+        try:
+            dims = cls(**{k: float(v) for k, v in data.items()})
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{where}: chair dimensions must be numbers ({exc})") from None
+        for f in fields(dims):
+            if not getattr(dims, f.name) > 0:
+                raise ValueError(f"{where}: chair dimension {f.name} must be > 0")
+        return dims
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    # Derived geometry -------------------------------------------------------------
+    def frame_x(self, z: float) -> float:
+        """x of the back frame's tube axis at height z (it leans back as it rises)."""
+        return -math.tan(self.back_tilt) * z
+
+    @property
+    def seat_hinge_xyz(self) -> tuple[float, float, float]:
+        return (self.frame_x(self.seat_height) + self.tube, 0.0, self.seat_height)
+
+    @property
+    def rear_hinge_xyz(self) -> tuple[float, float, float]:
+        return (self.frame_x(self.rear_hinge_height) - 1.6 * self.tube, 0.0, self.rear_hinge_height)
+
+    @property
+    def rear_leg_angle(self) -> float:
+        """Unfolded rear legs' angle from the downward vertical, toward the back."""
+        hx, _, hz = self.rear_hinge_xyz
+        return math.atan2(hx + self.rear_leg_spread, hz - 0.5 * self.tube)
+
+    @property
+    def rear_leg_length(self) -> float:
+        hx, _, hz = self.rear_hinge_xyz
+        return math.hypot(hx + self.rear_leg_spread, hz - 0.5 * self.tube)
+
+    def folded(self) -> dict[str, float]:
+        """Joint values of the folded chair: seat and rear legs parallel to the back frame."""
+        return {
+            SEAT_JOINT: math.pi / 2 + self.back_tilt - 0.12,
+            REAR_LEG_JOINT: math.pi - self.back_tilt - self.rear_leg_angle,
+        }
+
+    def limits(self) -> dict[str, tuple[float, float]]:
+        f = self.folded()
+        return {SEAT_JOINT: (0.0, f[SEAT_JOINT]), REAR_LEG_JOINT: (0.0, f[REAR_LEG_JOINT])}
+
+
+def named_configurations(dims: ChairDims) -> dict[str, dict[str, float]]:
+    return {"unfolded": {SEAT_JOINT: 0.0, REAR_LEG_JOINT: 0.0}, "folded": dims.folded()}
+
+
+def _box(name: str, size, xyz, rpy=(0.0, 0.0, 0.0), rgba="0.55 0.57 0.6 1") -> str:
+    s = " ".join(f"{v:.5f}" for v in size)
+    o = f'xyz="{" ".join(f"{v:.5f}" for v in xyz)}" rpy="{" ".join(f"{v:.5f}" for v in rpy)}"'
+    geo = f"<origin {o}/><geometry><box size=\"{s}\"/></geometry>"
+    return (
+        f'    <visual name="{name}">{geo}<material name="m_{name}"><color rgba="{rgba}"/></material></visual>\n'
+        f'    <collision name="{name}">{geo}</collision>\n'
+    )
+
+
+def _link(name: str, body: str, mass: float) -> str:
+    inertia = 'ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"'
+    return (
+        f'  <link name="{name}">\n    <inertial><mass value="{mass}"/><inertia {inertia}/></inertial>\n'
+        f"{body}  </link>\n"
+    )
+
+
+def chair_urdf(dims: ChairDims = ChairDims()) -> str:
+    """The chair's URDF text: boxes for tubes and panels, so collision checks are cheap."""
+    d, t = dims, dims.tube
+    steel, wood = "0.55 0.57 0.6 1", "0.62 0.42 0.25 1"
+    tube_len = d.back_height / math.cos(d.back_tilt)
+    mid = (d.frame_x(d.back_height / 2), d.back_height / 2)
+    yo = d.frame_width / 2 - t / 2
+    back = ""
+    for side, y in (("left", yo), ("right", -yo)):
+        back += _box(f"{side}_tube", (t, t, tube_len), (mid[0], y, mid[1]), (0, -d.back_tilt, 0), steel)
+    top, pad = d.back_height - 0.02, 0.18
+    back += _box("backrest", (0.02, d.frame_width - 2 * t, pad),
+                 (d.frame_x(top - pad / 2), 0, top - pad / 2), (0, -d.back_tilt, 0), wood)
+    back += _box("cross_bar", (t, d.frame_width - 2 * t, t), (d.frame_x(0.15), 0, 0.15), rgba=steel)
+
+    sx, sy = d.seat_depth, d.seat_width
+    seat = _box("panel", (sx, sy, d.seat_thickness), (sx / 2 + 0.01, 0, -d.seat_thickness / 2), rgba=wood)
+
+    # The rear legs' frame is turned so the legs run along its -z: grasp points along
+    # the legs then stay on them across chair variants.
+    L = d.rear_leg_length
+    ry = d.rear_width / 2 - t / 2
+    legs = ""
+    for side, y in (("left", ry), ("right", -ry)):
+        legs += _box(f"{side}_leg", (t, t, L), (0, y, -L / 2), rgba=steel)
+    for name, z in (("foot_bar", L - 0.05), ("mid_bar", 0.15)):
+        legs += _box(name, (t, d.rear_width - 2 * t, t), (0, 0, -z), rgba=steel)
+
+    lim = d.limits()
+
+    def joint(name, child, xyz, axis, pitch=0.0):
+        lo, hi = lim[name]
+        return (
+            f'  <joint name="{name}" type="revolute">\n    <parent link="back_frame"/><child link="{child}"/>\n'
+            f'    <origin xyz="{xyz[0]:.5f} {xyz[1]:.5f} {xyz[2]:.5f}" rpy="0 {pitch:.5f} 0"/><axis xyz="{axis}"/>\n'
+            f'    <limit lower="{lo:.5f}" upper="{hi:.5f}" effort="10" velocity="1"/>\n  </joint>\n'
+        )
+
+    return (
+        '<?xml version="1.0"?>\n<robot name="folding_chair">\n'
+        + _link("back_frame", back, 3.0)
+        + _link("seat", seat, 1.5)
+        + _link("rear_legs", legs, 1.0)
+        + joint(SEAT_JOINT, "seat", d.seat_hinge_xyz, "0 -1 0")
+        + joint(REAR_LEG_JOINT, "rear_legs", d.rear_hinge_xyz, "0 1 0", d.rear_leg_angle)
+        + "</robot>\n"
+    )
+
+
+def write_chair_urdf(dims: ChairDims, folder: Path) -> Path:
+    """Write the URDF for `dims` into `folder` (named by its dimensions) and return its path."""
+    folder.mkdir(parents=True, exist_ok=True)
+    text = chair_urdf(dims)
+    import hashlib
+
+    path = folder / f"chair_{hashlib.sha1(text.encode()).hexdigest()[:10]}.urdf"
+    if not path.exists():
+        tmp = path.with_suffix(".tmp")
+        tmp.write_text(text)
+        tmp.replace(path)
+    return path

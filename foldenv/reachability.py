@@ -1,0 +1,317 @@
+"""Is a transition between two world states reachable, and by what robot path?
+
+One call, `Reachability.reachable(a, b)`, answers for the three kinds of transition:
+
+- grasp: a free gripper moves (OMPL, to a pre-grasp pose), approaches and closes;
+- release: a gripper opens and retreats to its pre-grasp pose;
+- fold: both grippers hold the two links of one object joint, which moves (closed chain).
+
+Only one stance change happens at a time, and the object moves only in a fold. Every
+answer is a `Transition` or a `Failure` whose reason says which check failed. The work
+done is counted in `world.work`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from foldenv.robot import ARMS, ArmKinematics
+from foldenv.stance import Configuration, Stance, WorldState
+from foldenv.world import World
+from planners.arm_motion import ArmMotionPlanner, ArmMotionSettings, densify
+from planners.closed_chain import ClosedChainSettings, interpolate_closed_chain
+from planners.ik import IKSettings, solve_ik
+from planners.search import Failure
+
+# Arms raised out to the sides, elbows bent: clear of the floor at every torso height
+# and of the chair in front (arms hanging down would touch the floor with the torso low).
+HOME = {
+    "right": (-1.6, -0.2, -1.5, -1.7, 0.0, -0.8, 0.0),
+    "left": (1.6, -0.2, 1.5, -1.7, 0.0, -0.8, 0.0),
+}
+
+
+@dataclass(frozen=True)
+class ReachSettings:
+    approach: float = 0.08  # m the gripper backs off along its approach axis before grasping
+    approach_step: float = 0.01  # rad between collision checks along approach/retreat
+    grasp_tol: float = 2e-3  # m: pybullet's tool pose must match the IK target this closely
+    ik: IKSettings = IKSettings()
+    arm: ArmMotionSettings = ArmMotionSettings()
+    chain: ClosedChainSettings = ClosedChainSettings()
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One piece of robot motion: `kind` is move, grasp, release or fold."""
+
+    kind: str
+    arm: str | None
+    robot: list[tuple[float, ...]]  # 14-vectors: right arm then left arm
+    object: list[tuple[float, ...]]
+    grasped_before: dict[str, str] = field(default_factory=dict)  # arm -> grasp id
+    grasped_after: dict[str, str] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Transition:
+    kind: str  # grasp | release | fold
+    start: WorldState
+    end: WorldState
+    segments: list[Segment]
+
+
+def _stable_seed(*parts) -> int:
+    return int.from_bytes(hashlib.sha1(repr(parts).encode()).digest()[:4], "little")
+
+
+def _joined(arm: str, q_arm, other) -> tuple[float, ...]:
+    q_arm = tuple(float(v) for v in q_arm)
+    other = tuple(float(v) for v in other)
+    return q_arm + other if arm == "right" else other + q_arm
+
+
+def _slot(arm: str) -> slice:
+    """Where an arm's 7 joints sit in a 14-vector of robot joints."""
+    return slice(0, 7) if arm == "right" else slice(7, 14)
+
+
+def _other(arm: str) -> str:
+    return "left" if arm == "right" else "right"
+
+
+class Reachability:
+    """The continuous side of the planner for one world."""
+
+    def __init__(self, world: World, seed: int = 0, settings: ReachSettings = ReachSettings()):
+        self.world = world
+        self.obj = world.obj
+        self.grasps = world.scene.grasps
+        self.settings = settings
+        self.seed = int(seed)
+        self.work = world.work
+        import pinocchio as pin
+
+        from foldenv.assets import pr2_urdf
+
+        full = pin.buildModelFromUrdf(str(pr2_urdf()))
+        self.arms = {arm: ArmKinematics(arm, world.scene.robot, full) for arm in ARMS}
+        self._grasp_pose = {g: gp.pose() for g, gp in self.grasps.items()}
+        self._approach = np.eye(4)
+        self._approach[0, 3] = -settings.approach
+
+    # Building blocks ---------------------------------------------------------------
+    def grasp_target(self, grasp: str, object_q) -> np.ndarray:
+        g = self.grasps[grasp]
+        return self.obj.link_pose(object_q, g.link) @ self._grasp_pose[grasp]
+
+    def ik(self, arm: str, target: np.ndarray, seed, rng: np.random.Generator) -> np.ndarray | None:
+        """IK on pinocchio, then checked in pybullet: the tool frame really is at the target."""
+        self.work["ik_solves"] += 1
+        q = solve_ik(self.arms[arm], target, seed, rng, self.settings.ik)
+        if q is None:
+            self.work["ik_failures"] += 1
+            return None
+        with self.world.saved():
+            self.world.set_arm(arm, q)
+            err = np.linalg.norm(self.world.tool_pose(arm)[:3, 3] - target[:3, 3])
+        if err > self.settings.grasp_tol:
+            self.work["ik_failures"] += 1
+            return None
+        return q
+
+    def grasp_ik(self, arm: str, grasp: str, object_q, seed, rng) -> "np.ndarray | Failure":
+        q = self.ik(arm, self.grasp_target(grasp, object_q), seed, rng)
+        if q is None:
+            return Failure(f"IK failed: {arm} gripper, grasp {grasp}", "ik")
+        return q
+
+    def place(self, state: WorldState) -> None:
+        """Put the world in `state` (robot, object, held grasps)."""
+        self.world.set_object(state.object_q)
+        self.world.set_robot(state.robot_q)
+        self.world.set_grasped({arm: self.grasps[g].link for arm, g in state.stance.held().items()})
+
+    def state_collision(self, state: WorldState) -> str | None:
+        self.place(state)
+        return self.world.collision()
+
+    def check_grasps(self, state: WorldState, tol: float | None = None) -> str | None:
+        """Each held grasp's tool pose matches its grasp point (read from pybullet)."""
+        tol = self.settings.grasp_tol if tol is None else tol
+        self.place(state)
+        for arm, g in state.stance.held().items():
+            err = np.linalg.norm(self.world.tool_pose(arm)[:3, 3] - self.grasp_target(g, state.object_q)[:3, 3])
+            if err > tol:
+                return f"{arm} gripper is {err * 1000:.1f} mm from grasp {g}"
+        return None
+
+    def sample_state(self, config: Configuration, robot_seed, rng: np.random.Generator) -> "WorldState | Failure":
+        """A valid world state in `config`: IK for each held grasp, free arms at robot_seed's values."""
+        robot = np.array(robot_seed if robot_seed is not None else HOME["right"] + HOME["left"], float)
+        for arm, g in config.stance.held().items():
+            q = self.grasp_ik(arm, g, config.object_q, robot[_slot(arm)], rng)
+            if isinstance(q, Failure):
+                return q
+            robot[_slot(arm)] = q
+        state = WorldState(config, tuple(float(v) for v in robot))
+        with self.world.saved():
+            reason = self.state_collision(state)
+        return Failure(f"collision: {reason}", "collision") if reason else state
+
+    # The query ---------------------------------------------------------------------
+    def reachable(self, a: WorldState, b: WorldState) -> "Transition | Failure":
+        """The robot path from world state a to world state b, or why there is none.
+
+        b.robot_q may be None: the planner then chooses the robot's joints at b.
+        """
+        self.work["reachability_queries"] += 1
+        rng = np.random.default_rng([self.seed, _stable_seed(a.key(), b.key())])
+        with self.world.saved():
+            out = self._reachable(a, b, rng)
+        self.work["reachable_ok" if isinstance(out, Transition) else f"unreachable_{out.kind}"] += 1
+        return out
+
+    def _reachable(self, a: WorldState, b: WorldState, rng) -> "Transition | Failure":
+        if a.robot_q is None:
+            return Failure("the start state must give the robot's joints", "illegal")
+        changed = a.stance.changed_arms(b.stance)
+        moving = self.obj.moving_joint(a.object_q, b.object_q, tol=a.config.resolution / 2)
+        if len(changed) > 1:
+            return Failure(f"illegal: both grippers change at once ({a.stance} -> {b.stance})", "illegal")
+        if changed and moving:
+            return Failure("illegal: the object moves during a regrasp", "illegal")
+        if changed:
+            arm = changed[0]
+            if a.stance.grasp(arm) is None:
+                return self._grasp(a, b, arm, rng)
+            if b.stance.grasp(arm) is None:
+                return self._release(a, b, arm, rng)
+            return Failure(f"illegal: {arm} gripper switches grasps without releasing", "illegal")
+        if moving:
+            return self._fold(a, b, moving, rng)
+        return Failure("illegal: no change between the two states", "illegal")
+
+    def _arm_planner(self, arm: str, other_q, object_q, grasped: dict[str, str]) -> ArmMotionPlanner:
+        world = self.world
+        world.set_object(object_q)
+        world.set_arm(_other(arm), other_q)
+        world.set_grasped(grasped)
+
+        def valid(q) -> bool:
+            world.set_arm(arm, q)
+            return world.collision() is None
+
+        k = self.arms[arm]
+        return ArmMotionPlanner(k.lower, k.upper, valid, self.settings.arm)
+
+    def _straight(self, arm, q0, q1, other_q, object_q, grasped_links) -> str | None:
+        """Check a short joint-space line (approach or retreat); None when it is clear."""
+        self.world.set_object(object_q)
+        self.world.set_arm(_other(arm), other_q)
+        self.world.set_grasped(grasped_links)
+        for q in densify([np.asarray(q0), np.asarray(q1)], self.settings.approach_step):
+            self.world.set_arm(arm, q)
+            reason = self.world.collision()
+            if reason:
+                return reason
+        return None
+
+    def _grasp(self, a: WorldState, b: WorldState, arm: str, rng) -> "Transition | Failure":
+        g = b.stance.grasp(arm)
+        obj_q = a.object_q
+        other_q = np.array(a.arm_q(_other(arm)))
+        start_q = np.array(a.arm_q(arm))
+        target = self.grasp_target(g, obj_q)
+        if b.robot_q is not None:
+            q_grasp = np.array(b.arm_q(arm))
+        else:
+            q_grasp = self.grasp_ik(arm, g, obj_q, start_q, rng)
+            if isinstance(q_grasp, Failure):
+                return q_grasp
+        q_pre = self.ik(arm, target @ self._approach, q_grasp, rng)
+        if q_pre is None:
+            return Failure(f"IK failed: {arm} gripper, pre-grasp of {g}", "ik")
+        held_before = {x: self.grasps[y].link for x, y in a.stance.held().items()}
+        held_after = dict(held_before, **{arm: self.grasps[g].link})
+        reason = self._straight(arm, q_pre, q_grasp, other_q, obj_q, held_after)
+        if reason:
+            return Failure(f"collision approaching {g} with the {arm} gripper: {reason}", "collision")
+        planner = self._arm_planner(arm, other_q, obj_q, held_before)
+        self.work["motion_plans"] += 1
+        path, why = planner.plan(start_q, q_pre, rng.integers(1, 2**31 - 1))
+        if path is None:
+            self.work["motion_plan_failures"] += 1
+            return Failure(f"no arm path for the {arm} gripper to {g}: {why}", "motion")
+        end = WorldState(b.config, _joined(arm, q_grasp, other_q))
+        before, after = a.stance.held(), b.stance.held()
+        move = Segment("move", arm, [_joined(arm, q, other_q) for q in path], [obj_q], before, before)
+        grasp = Segment("grasp", arm, [_joined(arm, q_pre, other_q), end.robot_q], [obj_q], before, after)
+        return Transition("grasp", a, end, [move, grasp])
+
+    def _release(self, a: WorldState, b: WorldState, arm: str, rng) -> "Transition | Failure":
+        g = a.stance.grasp(arm)
+        obj_q = a.object_q
+        other_q = np.array(a.arm_q(_other(arm)))
+        q_grasp = np.array(a.arm_q(arm))
+        q_pre = self.ik(arm, self.grasp_target(g, obj_q) @ self._approach, q_grasp, rng)
+        if q_pre is None:
+            return Failure(f"IK failed: {arm} gripper, retreat from {g}", "ik")
+        held_after = {x: self.grasps[y].link for x, y in b.stance.held().items()}
+        reason = self._straight(arm, q_grasp, q_pre, other_q, obj_q, dict(held_after, **{arm: self.grasps[g].link}))
+        if reason:
+            return Failure(f"collision retreating from {g} with the {arm} gripper: {reason}", "collision")
+        before, after = a.stance.held(), b.stance.held()
+        segments = [Segment("release", arm, [a.robot_q, _joined(arm, q_pre, other_q)], [obj_q], before, after)]
+        end_q = q_pre
+        if b.robot_q is not None and np.abs(np.array(b.arm_q(arm)) - q_pre).max() > 1e-6:
+            planner = self._arm_planner(arm, other_q, obj_q, held_after)
+            self.work["motion_plans"] += 1
+            path, why = planner.plan(q_pre, np.array(b.arm_q(arm)), rng.integers(1, 2**31 - 1))
+            if path is None:
+                self.work["motion_plan_failures"] += 1
+                return Failure(f"no arm path for the {arm} gripper after releasing {g}: {why}", "motion")
+            segments.append(Segment("move", arm, [_joined(arm, q, other_q) for q in path], [obj_q], after, after))
+            end_q = path[-1]
+        end = WorldState(b.config, _joined(arm, end_q, other_q))
+        return Transition("release", a, end, segments)
+
+    def _fold(self, a: WorldState, b: WorldState, moving: list[int], rng) -> "Transition | Failure":
+        self.work["fold_checks"] += 1
+        if len(moving) != 1:
+            names = [self.obj.joint_names[i] for i in moving]
+            return Failure(f"illegal: a fold moves one object joint at a time, not {names}", "illegal")
+        joint = self.obj.joints[moving[0]]
+        held = a.stance.held()
+        links = {self.grasps[g].link for g in held.values()}
+        if len(held) != 2 or links != {joint.parent, joint.child}:
+            return Failure(
+                f"illegal: {joint.name} moves only while held on {joint.parent} and {joint.child} "
+                f"(held: {sorted(links) or 'nothing'})", "illegal")
+
+        def solve(q, seed):
+            robot = np.array(seed)
+            for arm, g in held.items():
+                r = self.grasp_ik(arm, g, q, robot[_slot(arm)], rng)
+                if isinstance(r, Failure):
+                    return r
+                robot[_slot(arm)] = r
+            return robot
+
+        def check(q, robot):
+            return self.state_collision(WorldState(Configuration(a.stance, tuple(q)), tuple(robot)))
+
+        out = interpolate_closed_chain(np.array(a.object_q), np.array(b.object_q), np.array(a.robot_q),
+                                       solve, check, self.settings.chain)
+        if isinstance(out, Failure):
+            return out
+        objects, robots = out
+        end = WorldState(b.config, tuple(float(v) for v in robots[-1]))
+        if b.robot_q is not None and np.abs(np.array(b.robot_q) - robots[-1]).max() > self.settings.chain.max_joint_step:
+            return Failure("fold ends on a different arm solution than the target state", "fold")
+        seg = Segment("fold", None, [tuple(map(float, r)) for r in robots], [tuple(map(float, o)) for o in objects],
+                      held, held)
+        return Transition("fold", a, end, [seg])

@@ -1,0 +1,217 @@
+"""The world: the PR2, the chair and the floor in a pybullet client this object owns.
+
+pybullet is used for what it does well: collision checking and rendering. Kinematics
+for IK come from pinocchio (foldenv.robot); a test checks the two agree.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import xml.etree.ElementTree as ET
+from collections import Counter
+from pathlib import Path
+import tempfile
+
+import numpy as np
+import pybullet as p
+
+from foldenv.assets import pr2_srdf, pr2_urdf, suppress_stdout
+from foldenv.config import Scene
+from foldenv.robot import ARMS, PREFIX, arm_joint_names
+
+GRIPPER_OPEN = 0.5  # finger joint angle, rad
+GRIPPER_CLOSED = 0.12  # around a 25 mm tube
+PENETRATION_TOL = 1e-3  # m: contacts shallower than this are touching, not colliding
+
+
+class World:
+    """Owns one pybullet client holding the robot, the object and the floor.
+
+    `work` counts the expensive calls made through this world (collision checks here;
+    IK solves and motion plans are added by the planners that run on it).
+    """
+
+    def __init__(self, scene: Scene, gui: bool = False):
+        self.scene = scene
+        self.obj = scene.articulated
+        self.work: Counter = Counter()
+        self.client = p.connect(p.GUI if gui else p.DIRECT)
+        if self.client < 0:
+            raise RuntimeError("pybullet could not open a GUI: is there a display? (use render_mode='rgb_array')")
+        c = self.client
+        plane_col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[3, 3, 0.05], physicsClientId=c)
+        plane_vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[3, 3, 0.05], rgbaColor=[0.85, 0.85, 0.8, 1], physicsClientId=c)
+        self.floor = p.createMultiBody(0, plane_col, plane_vis, [0, 0, -0.05], physicsClientId=c)
+        with suppress_stdout():
+            self.robot = p.loadURDF(
+                str(pr2_urdf()), scene.robot_base_position(), scene.robot_base_orientation(),
+                useFixedBase=True, flags=p.URDF_USE_SELF_COLLISION, physicsClientId=c,
+            )
+            with tempfile.TemporaryDirectory() as tmp:
+                path = Path(tmp) / "object.urdf"
+                path.write_text(self.obj_urdf_text())
+                # Parent-child pairs too: a folding link must not pass through its parent.
+                flags = p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_INCLUDE_PARENT
+                self.chair = p.loadURDF(str(path), [0, 0, 0], useFixedBase=True, flags=flags, physicsClientId=c)
+        self.robot_links = self._links(self.robot)
+        self.chair_links = self._links(self.chair)
+        self.robot_link_name = {i: n for n, i in self.robot_links.items()}
+        self.chair_link_name = {i: n for n, i in self.chair_links.items()}
+        joints = {p.getJointInfo(self.robot, j, physicsClientId=c)[1].decode(): j
+                  for j in range(p.getNumJoints(self.robot, physicsClientId=c))}
+        self.arm_joints = {arm: [joints[n] for n in arm_joint_names(arm)] for arm in ARMS}
+        self.finger_joints = {
+            arm: [joints[n] for n in joints if n.startswith(f"{PREFIX[arm]}_gripper_") and "finger" in n or
+                  n.startswith(f"{PREFIX[arm]}_gripper_") and "parallel_root" in n]
+            for arm in ARMS
+        }
+        cj = {p.getJointInfo(self.chair, j, physicsClientId=c)[1].decode(): j
+              for j in range(p.getNumJoints(self.chair, physicsClientId=c))}
+        self.chair_joints = [cj[n] for n in self.obj.joint_names]
+        self.gripper_links = {
+            arm: frozenset(i for n, i in self.robot_links.items() if n.startswith(f"{PREFIX[arm]}_gripper"))
+            for arm in ARMS
+        }
+        arm_prefixes = tuple(f"{PREFIX[a]}_" for a in ARMS)
+        self.arm_links = frozenset(i for n, i in self.robot_links.items() if n.startswith(arm_prefixes))
+        self._apply_srdf()
+        # The base and torso rest on the floor by design; only the arms are checked against it.
+        for n, i in self.robot_links.items():
+            if i not in self.arm_links:
+                p.setCollisionFilterPair(self.robot, self.floor, i, -1, 0, physicsClientId=c)
+        # The object's base link stands on the floor.
+        p.setCollisionFilterPair(self.chair, self.floor, -1, -1, 0, physicsClientId=c)
+        self._set(self.robot, [j for a in ARMS for j in self.finger_joints[a]],
+                  [GRIPPER_OPEN] * sum(len(self.finger_joints[a]) for a in ARMS))
+        for j, name in ((joints["torso_lift_joint"], "torso"),):
+            p.resetJointState(self.robot, j, scene.robot.torso, physicsClientId=c)
+        self.grasped: dict[str, str] = {}  # arm -> chair link allowed to touch that gripper
+
+    def obj_urdf_text(self) -> str:
+        return self.scene.object.urdf_text()
+
+    def _links(self, body: int) -> dict[str, int]:
+        c = self.client
+        out = {p.getBodyInfo(body, physicsClientId=c)[0].decode(): -1}
+        for j in range(p.getNumJoints(body, physicsClientId=c)):
+            out[p.getJointInfo(body, j, physicsClientId=c)[12].decode()] = j
+        return out
+
+    def _apply_srdf(self) -> None:
+        root = ET.parse(pr2_srdf()).getroot()
+        for d in root.iter("disable_collisions"):
+            a, b = self.robot_links.get(d.get("link1")), self.robot_links.get(d.get("link2"))
+            if a is not None and b is not None:
+                p.setCollisionFilterPair(self.robot, self.robot, a, b, 0, physicsClientId=self.client)
+
+    def close(self) -> None:
+        if self.client is not None and p.isConnected(self.client):
+            p.disconnect(self.client)
+        self.client = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    # State -------------------------------------------------------------------------
+    def _set(self, body: int, joints: list[int], values) -> None:
+        p.resetJointStatesMultiDof(body, joints, [[float(v)] for v in values], physicsClientId=self.client)
+
+    def set_arm(self, arm: str, q) -> None:
+        self._set(self.robot, self.arm_joints[arm], q)
+
+    def set_robot(self, robot_q) -> None:
+        self._set(self.robot, self.arm_joints["right"] + self.arm_joints["left"], robot_q)
+
+    def set_object(self, object_q) -> None:
+        self._set(self.chair, self.chair_joints, object_q)
+
+    def set_gripper(self, arm: str, closed: bool) -> None:
+        js = self.finger_joints[arm]
+        self._set(self.robot, js, [GRIPPER_CLOSED if closed else GRIPPER_OPEN] * len(js))
+
+    def set_grasped(self, grasped: dict[str, str]) -> None:
+        """Which chair link each gripper holds: that contact is allowed, and the gripper is closed."""
+        for arm in ARMS:
+            self.set_gripper(arm, arm in grasped)
+        self.grasped = dict(grasped)
+
+    def get_robot(self) -> tuple[float, ...]:
+        js = self.arm_joints["right"] + self.arm_joints["left"]
+        return tuple(s[0] for s in p.getJointStates(self.robot, js, physicsClientId=self.client))
+
+    def get_object(self) -> tuple[float, ...]:
+        return tuple(s[0] for s in p.getJointStates(self.chair, self.chair_joints, physicsClientId=self.client))
+
+    @contextlib.contextmanager
+    def saved(self):
+        """Try something and leave the world as it was found."""
+        robot, obj, grasped = self.get_robot(), self.get_object(), dict(self.grasped)
+        try:
+            yield self
+        finally:
+            self.set_robot(robot)
+            self.set_object(obj)
+            self.set_grasped(grasped)
+
+    # Checks ------------------------------------------------------------------------
+    def collision(self) -> str | None:
+        """The first collision in the current state, named, or None when it is free. Counted."""
+        self.work["collision_checks"] += 1
+        c = self.client
+        p.performCollisionDetection(physicsClientId=c)
+        allowed = {(g, self.chair_links[link]) for arm, link in self.grasped.items() for g in self.gripper_links[arm]}
+        for pt in p.getContactPoints(bodyA=self.robot, physicsClientId=c):
+            if pt[8] > -PENETRATION_TOL:
+                continue
+            other, la, lb = pt[2], pt[3], pt[4]
+            if other == self.chair:
+                if (la, lb) in allowed:
+                    continue
+                return f"robot {self.robot_link_name[la]} hits chair {self.chair_link_name[lb]}"
+            if other == self.robot:
+                return f"robot self-collision {self.robot_link_name[la]} / {self.robot_link_name[lb]}"
+            return f"robot {self.robot_link_name[la]} hits the floor"
+        for pt in p.getContactPoints(bodyA=self.chair, physicsClientId=c):
+            if pt[8] > -PENETRATION_TOL or pt[2] == self.robot:
+                continue
+            if pt[2] == self.floor:
+                return f"chair {self.chair_link_name[pt[3]]} hits the floor"
+            return f"chair self-collision {self.chair_link_name[pt[3]]} / {self.chair_link_name[pt[4]]}"
+        return None
+
+    def tool_pose(self, arm: str) -> np.ndarray:
+        """World pose of the gripper tool frame, read from pybullet."""
+        i = self.robot_links[f"{PREFIX[arm]}_gripper_tool_frame"]
+        s = p.getLinkState(self.robot, i, computeForwardKinematics=True, physicsClientId=self.client)
+        T = np.eye(4)
+        T[:3, :3] = np.array(p.getMatrixFromQuaternion(s[5])).reshape(3, 3)
+        T[:3, 3] = s[4]
+        return T
+
+    def chair_link_pose(self, link: str) -> np.ndarray:
+        i = self.chair_links[link]
+        c = self.client
+        if i == -1:
+            pos, orn = p.getBasePositionAndOrientation(self.chair, physicsClientId=c)
+        else:
+            s = p.getLinkState(self.chair, i, computeForwardKinematics=True, physicsClientId=c)
+            pos, orn = s[4], s[5]
+        T = np.eye(4)
+        T[:3, :3] = np.array(p.getMatrixFromQuaternion(orn)).reshape(3, 3)
+        T[:3, 3] = pos
+        return T
+
+    # Rendering ---------------------------------------------------------------------
+    def render(self, width: int = 480, height: int = 360, yaw: float = 35.0, pitch: float = -25.0,
+               distance: float = 2.4, target=(0.0, -0.3, 0.5)) -> np.ndarray:
+        """An RGB image (height, width, 3) from pybullet's software renderer (works headless)."""
+        c = self.client
+        view = p.computeViewMatrixFromYawPitchRoll(target, distance, yaw, pitch, 0, 2, physicsClientId=c)
+        proj = p.computeProjectionMatrixFOV(50, width / height, 0.05, 10, physicsClientId=c)
+        img = p.getCameraImage(width, height, view, proj, renderer=p.ER_TINY_RENDERER,
+                               lightDirection=[1, -1, 2], shadow=0, physicsClientId=c)
+        return np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3]

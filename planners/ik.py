@@ -1,0 +1,63 @@
+"""Inverse kinematics: damped least squares on pinocchio, within joint limits, with restarts."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from foldenv.robot import CONTINUOUS, ArmKinematics
+
+
+@dataclass(frozen=True)
+class IKSettings:
+    max_iters: int = 60
+    pos_tol: float = 1e-4  # m
+    rot_tol: float = 1e-3  # rad
+    damping: float = 1e-2
+    max_step: float = 0.3  # rad per iteration, keeps DLS from overshooting limits
+    restarts: int = 8
+
+
+def _wrap(theta: np.ndarray) -> np.ndarray:
+    for k in CONTINUOUS:
+        theta[k] = (theta[k] + np.pi) % (2 * np.pi) - np.pi
+    return theta
+
+
+def solve_ik(
+    arm: ArmKinematics,
+    target: np.ndarray,
+    seed: np.ndarray | None,
+    rng: np.random.Generator,
+    settings: IKSettings = IKSettings(),
+) -> np.ndarray | None:
+    """Joint angles putting the tool frame at `target` (4x4, world), or None.
+
+    Tries the seed first, then `settings.restarts` random starts drawn from `rng`.
+    """
+    goal = pin.SE3(arm.base_inv @ target)
+    starts = [] if seed is None else [np.asarray(seed, dtype=float)]
+    starts += [arm.sample(rng) for _ in range(settings.restarts + (seed is None))]
+    for start in starts:
+        theta = _descend(arm, goal, _wrap(np.clip(start, arm.lower, arm.upper)), settings)
+        if theta is not None:
+            return theta
+    return None
+
+
+def _descend(arm: ArmKinematics, goal: pin.SE3, theta: np.ndarray, s: IKSettings) -> np.ndarray | None:
+    lam2 = s.damping**2
+    eye = np.eye(6)
+    for _ in range(s.max_iters):
+        err = pin.log6(arm.fk_local(theta).actInv(goal)).vector  # in the tool frame
+        if np.linalg.norm(err[:3]) < s.pos_tol and np.linalg.norm(err[3:]) < s.rot_tol:
+            return theta
+        J = arm.jacobian_local()
+        step = J.T @ np.linalg.solve(J @ J.T + lam2 * eye, err)
+        n = np.abs(step).max()
+        if n > s.max_step:
+            step *= s.max_step / n
+        theta = _wrap(np.clip(theta + step, arm.lower, arm.upper))
+    return None

@@ -1,0 +1,246 @@
+"""Multi-step planning as a lazy search over stances.
+
+This is Algorithm 1 of Hauser, Bretl & Latombe's multi-step planning: keep a
+queue of world states, pop one, propose transitions to adjacent states, keep a
+transition when the (expensive) continuous ``reachable`` check succeeds, and
+trace back once a goal state is reached.
+
+The search is *lazy*: the frontier holds candidate transitions (edges not yet
+checked) rather than verified states, so the order in which the frontier pops
+edges decides which reachability checks are ever made. BFS is a FIFO frontier;
+a learned planner plugs in a ``PriorityFrontier`` to skip checks BFS would do.
+
+Nothing here knows about a simulator: a problem is anything that satisfies
+``SearchProblem``.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import time
+from collections import Counter, deque
+from dataclasses import dataclass, field
+from typing import Any, Callable, Generic, Hashable, Iterable, Protocol, TypeVar
+
+S = TypeVar("S")
+A = TypeVar("A")
+P = TypeVar("P")
+
+# Distinct failure reasons kept verbatim; the rest are lumped together so a
+# long search with sampled grasps cannot grow the stats without bound.
+MAX_FAILURE_REASONS = 64
+OTHER_REASONS = "<other reasons>"
+
+
+@dataclass(frozen=True)
+class Failure:
+    """A rejected transition: ``reason`` for humans, ``kind`` for counting."""
+
+    reason: str
+    kind: str = "other"
+
+
+@dataclass(frozen=True)
+class Success(Generic[P]):
+    """A feasible transition, carrying whatever path the problem computed.
+
+    ``state`` is the state actually reached when the check fills in what the
+    candidate left open (a world state's robot joints, say); None keeps the candidate.
+    """
+
+    path: P = None  # type: ignore[assignment]
+    state: Any = None
+
+
+class SearchProblem(Protocol[S, A]):
+    def start(self) -> S: ...
+    def is_goal(self, state: S) -> bool: ...
+    def key(self, state: S) -> Hashable: ...
+    def candidates(self, state: S) -> Iterable[tuple[A, S]]: ...
+    def reachable(self, state: S, action: A, nxt: S) -> Success | Failure: ...
+
+
+@dataclass(frozen=True)
+class Edge:
+    """A candidate transition parent --action--> nxt, not yet checked.
+
+    ``depth`` is the number of transitions from the start to ``nxt``.
+    """
+
+    parent: Any
+    action: Any
+    nxt: Any
+    depth: int
+
+
+class Frontier(Protocol):
+    def push(self, edge: Edge, depth: int) -> None: ...
+    def pop(self) -> Edge: ...
+    def __len__(self) -> int: ...
+
+
+class FifoFrontier:
+    """Breadth-first order: edges are pushed in nondecreasing depth."""
+
+    def __init__(self) -> None:
+        self._queue: deque[Edge] = deque()
+
+    def push(self, edge: Edge, depth: int) -> None:
+        self._queue.append(edge)
+
+    def pop(self) -> Edge:
+        return self._queue.popleft()
+
+    def __len__(self) -> int:
+        return len(self._queue)
+
+
+class PriorityFrontier:
+    """Lowest ``score(parent, action, nxt, depth)`` first; ties by insertion."""
+
+    def __init__(self, score: Callable[[Any, Any, Any, int], float]) -> None:
+        self._score = score
+        self._heap: list[tuple[float, int, Edge]] = []
+        self._counter = itertools.count()  # tie-break keeps pops deterministic
+
+    def push(self, edge: Edge, depth: int) -> None:
+        s = self._score(edge.parent, edge.action, edge.nxt, depth)
+        heapq.heappush(self._heap, (s, next(self._counter), edge))
+
+    def pop(self) -> Edge:
+        return heapq.heappop(self._heap)[2]
+
+    def __len__(self) -> int:
+        return len(self._heap)
+
+
+@dataclass
+class SearchStats:
+    expansions: int = 0
+    reachability_checks: int = 0
+    checks_by_outcome: dict[str, int] = field(default_factory=dict)
+    failure_reasons: Counter = field(default_factory=Counter)
+    duplicates_skipped: int = 0  # candidates and popped edges to reached keys
+    nodes_reached: int = 0
+    wall_s: float = 0.0
+
+    def record(self, outcome: Success | Failure) -> None:
+        self.reachability_checks += 1
+        label = "ok" if isinstance(outcome, Success) else outcome.kind
+        self.checks_by_outcome[label] = self.checks_by_outcome.get(label, 0) + 1
+        if isinstance(outcome, Failure):
+            reason = outcome.reason
+            if reason not in self.failure_reasons and len(self.failure_reasons) >= MAX_FAILURE_REASONS:
+                reason = OTHER_REASONS
+            self.failure_reasons[reason] += 1
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "expansions": self.expansions,
+            "reachability_checks": self.reachability_checks,
+            "checks_by_outcome": dict(self.checks_by_outcome),
+            "failure_reasons": dict(self.failure_reasons.most_common()),
+            "duplicates_skipped": self.duplicates_skipped,
+            "nodes_reached": self.nodes_reached,
+            "wall_s": self.wall_s,
+        }
+
+
+@dataclass(frozen=True)
+class PlanStep:
+    state_before: Any
+    action: Any
+    state_after: Any
+    path: Any
+
+
+@dataclass
+class SearchResult:
+    status: str  # "solved" | "exhausted" | "budget"
+    reason: str
+    plan: list[PlanStep]
+    stats: SearchStats
+
+    @property
+    def solved(self) -> bool:
+        return self.status == "solved"
+
+
+def search(
+    problem: SearchProblem,
+    frontier: Frontier | None = None,
+    *,
+    max_expansions: int | None = None,
+    time_limit: float | None = None,
+    on_progress: Callable[[SearchStats], None] | None = None,
+) -> SearchResult:
+    """Run Algorithm 1 lazily; see the module docstring.
+
+    Deterministic given a deterministic problem and frontier: every loop
+    iterates in insertion order and nothing is sampled here.
+    """
+    t0 = time.monotonic()
+    frontier = FifoFrontier() if frontier is None else frontier
+    stats = SearchStats()
+    # Reached set and back-pointers: key -> (parent key, PlanStep); None for the start.
+    parents: dict[Hashable, tuple[Hashable, PlanStep] | None] = {}
+
+    def finish(status: str, reason: str, plan: list[PlanStep] | None = None) -> SearchResult:
+        stats.nodes_reached = len(parents)
+        stats.wall_s = time.monotonic() - t0
+        return SearchResult(status, reason, plan or [], stats)
+
+    def trace_back(key: Hashable) -> list[PlanStep]:
+        plan: list[PlanStep] = []
+        while parents[key] is not None:
+            key, step = parents[key]
+            plan.append(step)
+        return plan[::-1]
+
+    def expand(state: Any, depth: int) -> None:
+        stats.expansions += 1
+        for action, nxt in problem.candidates(state):
+            if problem.key(nxt) in parents:
+                stats.duplicates_skipped += 1
+            else:
+                frontier.push(Edge(state, action, nxt, depth + 1), depth + 1)
+
+    start = problem.start()
+    parents[problem.key(start)] = None
+    if problem.is_goal(start):
+        return finish("solved", "start is a goal")
+    if max_expansions is not None and max_expansions <= 0:
+        return finish("budget", f"expansion budget exhausted (max_expansions={max_expansions})")
+    expand(start, 0)
+
+    while len(frontier):
+        if time_limit is not None and time.monotonic() - t0 >= time_limit:
+            return finish("budget", f"time budget exhausted (time_limit={time_limit}s)")
+        edge = frontier.pop()
+        nxt_key = problem.key(edge.nxt)
+        if nxt_key in parents:  # reached by another edge since this was pushed
+            stats.duplicates_skipped += 1
+            continue
+        outcome = problem.reachable(edge.parent, edge.action, edge.nxt)
+        stats.record(outcome)
+        reached = edge.nxt
+        if isinstance(outcome, Success):
+            if outcome.state is not None:
+                reached = outcome.state
+            step = PlanStep(edge.parent, edge.action, reached, outcome.path)
+            parents[nxt_key] = (problem.key(edge.parent), step)
+        if on_progress is not None:
+            stats.nodes_reached = len(parents)
+            stats.wall_s = time.monotonic() - t0
+            on_progress(stats)
+        if isinstance(outcome, Failure):
+            continue
+        if problem.is_goal(reached):
+            plan = trace_back(nxt_key)
+            return finish("solved", f"goal reached in {len(plan)} steps", plan)
+        if max_expansions is not None and stats.expansions >= max_expansions:
+            return finish("budget", f"expansion budget exhausted (max_expansions={max_expansions})")
+        expand(reached, edge.depth)
+
+    return finish("exhausted", "frontier exhausted: no goal state is reachable")

@@ -1,0 +1,1 @@
+"""Training learned search heuristics with Stable-Baselines3."""
