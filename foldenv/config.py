@@ -29,8 +29,8 @@ class PlannerBudget:
     time_limit: float = 120.0  # s
     max_expansions: int = 5000
     seed: int = 0
-    fold_step: float = 0.25  # rad between sampled object values along a fold
-    samples_per_intersection: int = 2
+    fold_step: float = 0.5  # rad between object values a fold may stop at
+    samples_per_intersection: int = 1
     arm_time_limit: float = 1.0  # s per OMPL query
 
 

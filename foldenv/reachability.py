@@ -14,7 +14,7 @@ done is counted in `world.work`.
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -108,10 +108,11 @@ class Reachability:
         g = self.grasps[grasp]
         return self.obj.link_pose(object_q, g.link) @ self._grasp_pose[grasp]
 
-    def ik(self, arm: str, target: np.ndarray, seed, rng: np.random.Generator) -> np.ndarray | None:
+    def ik(self, arm: str, target: np.ndarray, seed, rng: np.random.Generator,
+           settings: IKSettings | None = None) -> np.ndarray | None:
         """IK on pinocchio, then checked in pybullet: the tool frame really is at the target."""
         self.work["ik_solves"] += 1
-        q = solve_ik(self.arms[arm], target, seed, rng, self.settings.ik)
+        q = solve_ik(self.arms[arm], target, seed, rng, settings or self.settings.ik)
         if q is None:
             self.work["ik_failures"] += 1
             return None
@@ -123,8 +124,8 @@ class Reachability:
             return None
         return q
 
-    def grasp_ik(self, arm: str, grasp: str, object_q, seed, rng) -> "np.ndarray | Failure":
-        q = self.ik(arm, self.grasp_target(grasp, object_q), seed, rng)
+    def grasp_ik(self, arm: str, grasp: str, object_q, seed, rng, settings=None) -> "np.ndarray | Failure":
+        q = self.ik(arm, self.grasp_target(grasp, object_q), seed, rng, settings)
         if q is None:
             return Failure(f"IK failed: {arm} gripper, grasp {grasp}", "ik")
         return q
@@ -163,19 +164,21 @@ class Reachability:
         return Failure(f"collision: {reason}", "collision") if reason else state
 
     # The query ---------------------------------------------------------------------
-    def reachable(self, a: WorldState, b: WorldState) -> "Transition | Failure":
+    def reachable(self, a: WorldState, b: WorldState, stops=None) -> "Transition | Failure":
         """The robot path from world state a to world state b, or why there is none.
 
         b.robot_q may be None: the planner then chooses the robot's joints at b.
+        `stops` (object values between a and b) let a fold that cannot reach b end at
+        the furthest stop it passed instead of failing.
         """
         self.work["reachability_queries"] += 1
         rng = np.random.default_rng([self.seed, _stable_seed(a.key(), b.key())])
         with self.world.saved():
-            out = self._reachable(a, b, rng)
+            out = self._reachable(a, b, rng, stops)
         self.work["reachable_ok" if isinstance(out, Transition) else f"unreachable_{out.kind}"] += 1
         return out
 
-    def _reachable(self, a: WorldState, b: WorldState, rng) -> "Transition | Failure":
+    def _reachable(self, a: WorldState, b: WorldState, rng, stops=None) -> "Transition | Failure":
         if a.robot_q is None:
             return Failure("the start state must give the robot's joints", "illegal")
         changed = a.stance.changed_arms(b.stance)
@@ -192,7 +195,7 @@ class Reachability:
                 return self._release(a, b, arm, rng)
             return Failure(f"illegal: {arm} gripper switches grasps without releasing", "illegal")
         if moving:
-            return self._fold(a, b, moving, rng)
+            return self._fold(a, b, moving, rng, stops)
         return Failure("illegal: no change between the two states", "illegal")
 
     def _arm_planner(self, arm: str, other_q, object_q, grasped: dict[str, str]) -> ArmMotionPlanner:
@@ -279,7 +282,7 @@ class Reachability:
         end = WorldState(b.config, _joined(arm, end_q, other_q))
         return Transition("release", a, end, segments)
 
-    def _fold(self, a: WorldState, b: WorldState, moving: list[int], rng) -> "Transition | Failure":
+    def _fold(self, a: WorldState, b: WorldState, moving: list[int], rng, stops=None) -> "Transition | Failure":
         self.work["fold_checks"] += 1
         if len(moving) != 1:
             names = [self.obj.joint_names[i] for i in moving]
@@ -292,10 +295,14 @@ class Reachability:
                 f"illegal: {joint.name} moves only while held on {joint.parent} and {joint.child} "
                 f"(held: {sorted(links) or 'nothing'})", "illegal")
 
+        # Seeded by the previous waypoint and never restarted: a random restart would land
+        # on another IK branch, which the chain rejects as a jump anyway.
+        follow = replace(self.settings.ik, restarts=0, max_iters=30)
+
         def solve(q, seed):
             robot = np.array(seed)
             for arm, g in held.items():
-                r = self.grasp_ik(arm, g, q, robot[_slot(arm)], rng)
+                r = self.grasp_ik(arm, g, q, robot[_slot(arm)], rng, follow)
                 if isinstance(r, Failure):
                     return r
                 robot[_slot(arm)] = r
@@ -304,11 +311,17 @@ class Reachability:
         def check(q, robot):
             return self.state_collision(WorldState(Configuration(a.stance, tuple(q)), tuple(robot)))
 
-        out = interpolate_closed_chain(np.array(a.object_q), np.array(b.object_q), np.array(a.robot_q),
-                                       solve, check, self.settings.chain)
-        if isinstance(out, Failure):
-            return out
-        objects, robots = out
+        stops = [np.array(a.object_q)] + [np.array(x) for x in (stops or [])] + [np.array(b.object_q)]
+        path = interpolate_closed_chain(stops, np.array(a.robot_q), solve, check, self.settings.chain)
+        if path.failure is not None:
+            if path.reached == 0:
+                return path.failure
+            # Stopped short: the transition ends at the last stop passed, as a shorter fold.
+            cut = path.stop_index[path.reached] + 1
+            objects, robots = path.objects[:cut], path.robots[:cut]
+            b = WorldState(Configuration(a.stance, tuple(float(v) for v in objects[-1])), None)
+        else:
+            objects, robots = path.objects, path.robots
         end = WorldState(b.config, tuple(float(v) for v in robots[-1]))
         if b.robot_q is not None and np.abs(np.array(b.robot_q) - robots[-1]).max() > self.settings.chain.max_joint_step:
             return Failure("fold ends on a different arm solution than the target state", "fold")

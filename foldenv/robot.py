@@ -91,6 +91,13 @@ class ArmKinematics:
             else:
                 self.lower[k], self.upper[k] = lo[qi], hi[qi]
         self._q = pin.neutral(self.model)
+        # A ball around the shoulder holding every tool position: targets outside it are
+        # rejected before any IK iteration (most failed IK calls are out of reach).
+        shoulder = self.model.getFrameId(f"{PREFIX[arm]}_shoulder_pan_link")
+        pin.framesForwardKinematics(self.model, self.data, self.to_pin(np.zeros(7)))
+        self.shoulder = (self.base @ self.data.oMf[shoulder].homogeneous)[:3, 3].copy()
+        rng = np.random.default_rng(0)
+        self.reach = 1.02 * max(np.linalg.norm(self.fk(self.sample(rng))[:3, 3] - self.shoulder) for _ in range(500))
 
     def to_pin(self, theta: np.ndarray) -> np.ndarray:
         q = self._q

@@ -136,7 +136,8 @@ class World:
     def set_grasped(self, grasped: dict[str, str]) -> None:
         """Which chair link each gripper holds: that contact is allowed, and the gripper is closed."""
         for arm in ARMS:
-            self.set_gripper(arm, arm in grasped)
+            if (arm in grasped) != (arm in self.grasped):  # fingers move only when that changes
+                self.set_gripper(arm, arm in grasped)
         self.grasped = dict(grasped)
 
     def get_robot(self) -> tuple[float, ...]:

@@ -23,7 +23,9 @@ class ArmMotionSettings:
     # Longest joint-space step (rad, Euclidean over the 7 joints) between validity checks
     # along an edge. Dense enough that a recheck at 1/10 of it finds no collision.
     check_step: float = 0.02
-    simplify: bool = True
+    # Off in search: feasibility is what a reachability check needs, and shortcutting
+    # costs several times the plan itself.
+    simplify: bool = False
     simplify_time: float = 0.2  # s
 
 

@@ -25,35 +25,60 @@ class ClosedChainSettings:
     max_joint_step: float = 0.2  # rad, largest change of any arm joint between waypoints
 
 
+@dataclass
+class ChainPath:
+    """Waypoints the chain followed; `failure` says why it stopped short, if it did.
+
+    `reached` counts the stops (see `interpolate_closed_chain`) fully passed.
+    """
+
+    objects: list[np.ndarray]
+    robots: list[np.ndarray]
+    reached: int
+    failure: Failure | None = None
+    stop_index: list[int] | None = None  # waypoint index of each stop passed
+
+
 def interpolate_closed_chain(
-    q_from: np.ndarray,
-    q_to: np.ndarray,
+    stops: list[np.ndarray],
     robot_from: np.ndarray,
     solve: Callable[[np.ndarray, np.ndarray], "np.ndarray | Failure"],
     check: Callable[[np.ndarray, np.ndarray], str | None],
     settings: ClosedChainSettings = ClosedChainSettings(),
-) -> "tuple[list[np.ndarray], list[np.ndarray]] | Failure":
-    """Object and robot waypoints from (q_from, robot_from) to q_to, or a Failure.
+) -> ChainPath:
+    """Follow the object through `stops` (stops[0] is where it is now) with the robot attached.
 
     solve(object_q, robot_seed) -> robot_q or Failure; check(object_q, robot_q) -> reason or None.
+    On failure the path so far is kept, so a caller can stop at the last stop passed.
     """
-    q_from, q_to = np.asarray(q_from, float), np.asarray(q_to, float)
-    n = max(1, int(np.ceil(np.abs(q_to - q_from).max() / settings.object_step)))
-    objects, robots = [q_from], [np.asarray(robot_from, float)]
-    for k in range(1, n + 1):
-        q = q_from + (q_to - q_from) * (k / n)
-        r = solve(q, robots[-1])
-        if isinstance(r, Failure):
-            return Failure(f"fold stops at {_fmt(q)}: {r.reason}", r.kind)
-        jump = float(np.abs(r - robots[-1]).max())
-        if jump > settings.max_joint_step:
-            return Failure(f"fold stops at {_fmt(q)}: arm joints jump {jump:.2f} rad (IK branch switch)", "fold")
-        reason = check(q, r)
-        if reason is not None:
-            return Failure(f"fold stops at {_fmt(q)}: {reason}", "collision")
-        objects.append(q)
-        robots.append(r)
-    return objects, robots
+    robots = [np.asarray(robot_from, float)]
+    objects = [np.asarray(stops[0], float)]
+    passed = [0]
+    for a, b in zip(stops, stops[1:]):
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        n = max(1, int(np.ceil(np.abs(b - a).max() / settings.object_step)))
+        for k in range(1, n + 1):
+            q = a + (b - a) * (k / n)
+            failure = _waypoint(q, robots[-1], solve, check, settings)
+            if isinstance(failure, Failure):
+                return ChainPath(objects, robots, len(passed) - 1, failure, passed)
+            objects.append(q)
+            robots.append(failure)
+        passed.append(len(objects) - 1)
+    return ChainPath(objects, robots, len(passed) - 1, None, passed)
+
+
+def _waypoint(q, seed, solve, check, settings) -> "np.ndarray | Failure":
+    r = solve(q, seed)
+    if isinstance(r, Failure):
+        return Failure(f"fold stops at {_fmt(q)}: {r.reason}", r.kind)
+    jump = float(np.abs(r - seed).max())
+    if jump > settings.max_joint_step:
+        return Failure(f"fold stops at {_fmt(q)}: arm joints jump {jump:.2f} rad (IK branch switch)", "fold")
+    reason = check(q, r)
+    if reason is not None:
+        return Failure(f"fold stops at {_fmt(q)}: {reason}", "collision")
+    return r
 
 
 def _fmt(q: np.ndarray) -> str:

@@ -12,7 +12,7 @@ from foldenv.robot import CONTINUOUS, ArmKinematics
 
 @dataclass(frozen=True)
 class IKSettings:
-    max_iters: int = 60
+    max_iters: int = 40  # from a random start, 40 iterations succeed as often as 60 here
     pos_tol: float = 1e-4  # m
     rot_tol: float = 1e-3  # rad
     damping: float = 1e-2
@@ -37,6 +37,8 @@ def solve_ik(
 
     Tries the seed first, then `settings.restarts` random starts drawn from `rng`.
     """
+    if np.linalg.norm(target[:3, 3] - arm.shoulder) > arm.reach:
+        return None
     goal = pin.SE3(arm.base_inv @ target)
     starts = [] if seed is None else [np.asarray(seed, dtype=float)]
     starts += [arm.sample(rng) for _ in range(settings.restarts + (seed is None))]

@@ -228,13 +228,18 @@ def search(
         if isinstance(outcome, Success):
             if outcome.state is not None:
                 reached = outcome.state
-            step = PlanStep(edge.parent, edge.action, reached, outcome.path)
-            parents[nxt_key] = (problem.key(edge.parent), step)
+                nxt_key = problem.key(reached)
+            if nxt_key in parents:  # the check stopped short, at a state already reached
+                stats.duplicates_skipped += 1
+                outcome = None
+            else:
+                step = PlanStep(edge.parent, edge.action, reached, outcome.path)
+                parents[nxt_key] = (problem.key(edge.parent), step)
         if on_progress is not None:
             stats.nodes_reached = len(parents)
             stats.wall_s = time.monotonic() - t0
             on_progress(stats)
-        if isinstance(outcome, Failure):
+        if not isinstance(outcome, Success):
             continue
         if problem.is_goal(reached):
             plan = trace_back(nxt_key)

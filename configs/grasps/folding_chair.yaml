@@ -7,26 +7,19 @@
 # the legs run along -z. The robot stands on the chair's right (-y) side.
 object: folding_chair
 grasps:
-  # Back frame: the right tube (near the robot), the left tube, the backrest's top edge.
+  # Back frame: the right tube (near the robot) and the backrest's top edge.
   - {id: back_right_tube_55, link: back_frame, xyz: [-0.1463, -0.2075, 0.5500], rpy: [-0.26, 0.0, 1.5708], note: "right tube at 0.55 m, from the robot's side"}
   - {id: back_right_tube_70, link: back_frame, xyz: [-0.1862, -0.2075, 0.7000], rpy: [-0.26, 0.0, 1.5708], note: "right tube at 0.70 m, from the robot's side"}
-  - {id: back_left_tube_70, link: back_frame, xyz: [-0.1862, 0.2075, 0.7000], rpy: [0.26, 0.0, -1.5708], note: "left (far) tube at 0.70 m, reached around the chair"}
   - {id: backrest_top_right, link: back_frame, xyz: [-0.2075, -0.1200, 0.7800], rpy: [-1.5708, 1.3108, 0.0], note: "backrest top edge, from above"}
   - {id: backrest_top_center, link: back_frame, xyz: [-0.2075, 0.0000, 0.7800], rpy: [-1.5708, 1.3108, 0.0], note: "backrest top edge, from above"}
-  - {id: backrest_top_left, link: back_frame, xyz: [-0.2075, 0.1200, 0.7800], rpy: [-1.5708, 1.3108, 0.0], note: "backrest top edge, from above"}
   # Seat: its right edge (fingers above and below the panel) and its front edge.
   - {id: seat_right_edge_12, link: seat, xyz: [0.1300, -0.1900, -0.0150], rpy: [1.5708, 0.0, 1.5708], note: "seat's right edge near the hinge"}
   - {id: seat_right_edge_26, link: seat, xyz: [0.2700, -0.1900, -0.0150], rpy: [1.5708, 0.0, 1.5708], note: "seat's right edge, middle"}
   - {id: seat_right_edge_38, link: seat, xyz: [0.3900, -0.1900, -0.0150], rpy: [1.5708, 0.0, 1.5708], note: "seat's right edge near the front"}
   - {id: seat_front_right, link: seat, xyz: [0.4000, -0.1200, -0.0150], rpy: [1.5708, 0.0, 3.1416], note: "seat's front edge, right"}
-  - {id: seat_front_center, link: seat, xyz: [0.4000, 0.0000, -0.0150], rpy: [1.5708, 0.0, 3.1416], note: "seat's front edge, middle"}
-  - {id: seat_front_left, link: seat, xyz: [0.4000, 0.1200, -0.0150], rpy: [1.5708, 0.0, 3.1416], note: "seat's front edge, left"}
-  # Rear legs (outside the back frame): the right leg from the robot's side, the mid bar from behind.
+  # Rear legs (outside the back frame): the right leg from the robot's side, and from behind.
   - {id: rear_right_leg_06, link: rear_legs, xyz: [0.0, -0.2475, -0.06], rpy: [3.1416, 0.0, 1.5708], note: "right rear leg, 6 cm below the hinge"}
   - {id: rear_right_leg_16, link: rear_legs, xyz: [0.0, -0.2475, -0.16], rpy: [3.1416, 0.0, 1.5708], note: "right rear leg, 16 cm below the hinge"}
-  - {id: rear_right_leg_26, link: rear_legs, xyz: [0.0, -0.2475, -0.26], rpy: [3.1416, 0.0, 1.5708], note: "right rear leg, 26 cm below the hinge"}
   - {id: rear_leg_diag_06, link: rear_legs, xyz: [0.0, -0.2475, -0.06], rpy: [3.1416, 0.0, 0.7854], note: "right rear leg from behind and the robot's side, 6 cm below the hinge"}
   - {id: rear_leg_diag_16, link: rear_legs, xyz: [0.0, -0.2475, -0.16], rpy: [3.1416, 0.0, 0.7854], note: "right rear leg from behind and the robot's side, 16 cm below the hinge"}
   - {id: rear_leg_diag_26, link: rear_legs, xyz: [0.0, -0.2475, -0.26], rpy: [3.1416, 0.0, 0.7854], note: "right rear leg from behind and the robot's side, 26 cm below the hinge"}
-  - {id: rear_mid_bar_right, link: rear_legs, xyz: [0.0, -0.1200, -0.15], rpy: [-1.5708, 0.0, 0.0], note: "mid bar, from behind, right"}
-  - {id: rear_mid_bar_left, link: rear_legs, xyz: [0.0, 0.1200, -0.15], rpy: [-1.5708, 0.0, 0.0], note: "mid bar, from behind, left"}

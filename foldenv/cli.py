@@ -1,0 +1,134 @@
+"""The `foldenv` console script: plan, validate, observe (and play, train, eval as they land)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+from foldenv.grasps import ConfigError
+
+EXIT_FAIL = 2
+
+
+def _plan_args(p: argparse.ArgumentParser) -> None:
+    from foldenv.config import DEFAULT_TASK
+
+    p.add_argument("--task", default=str(DEFAULT_TASK), help="task file (default: %(default)s)")
+    p.add_argument("--planner", default="bfs", choices=["bfs"], help="frontier order (default: bfs)")
+    p.add_argument("--seed", type=int, default=None, help="seed (default: the task file's)")
+    p.add_argument("--time-limit", type=float, default=None, help="search time budget in s (default: the task file's)")
+    p.add_argument("--out", default="runs/plan", help="output folder (default: %(default)s)")
+    p.add_argument("--no-render", action="store_true", help="skip plan.gif")
+    p.add_argument("--observe", action="store_true",
+                   help="estimate the start state from simulated noisy markers instead of the task file")
+
+
+def cmd_plan(args) -> int:
+    from tqdm import tqdm
+
+    from foldenv.config import load_task
+    from foldenv.plan_io import write_plan
+    from foldenv.planning import plan_task
+
+    task = load_task(args.task)
+    if args.seed is not None:
+        task = task.with_seed(args.seed)
+    if args.observe:
+        from foldenv.perception import estimate_start
+
+        start, report = estimate_start(task, seed=task.budget.seed)
+        print("estimated start from simulated markers:")
+        for j in report.joints:
+            print(f"  {j.joint}: true {j.true:+.4f} rad, estimated {j.estimate:+.4f} rad")
+        task = replace(task, start=start)
+    limit = args.time_limit if args.time_limit is not None else task.budget.time_limit
+    bar = tqdm(total=None, desc=f"{args.planner} search", unit="check", dynamic_ncols=True)
+
+    def progress(stats):
+        bar.update(stats.reachability_checks - bar.n)
+        bar.set_postfix(nodes=stats.nodes_reached, t=f"{stats.wall_s:.0f}/{limit:.0f}s", refresh=False)
+
+    result = plan_task(task, args.planner, on_progress=progress, time_limit=limit)
+    bar.close()
+    stats = result.stats()
+    summary = (f"{result.search.status}: {result.search.reason}\n"
+               f"  steps {stats['steps']} | reachability checks {stats['reachability_checks']} "
+               f"{stats['checks_by_outcome']} | IK solves {stats['ik_solves']} | collision checks "
+               f"{stats['collision_checks']} | motion plans {stats['motion_plans']} | {stats['wall_s']:.1f} s")
+    print(summary)
+    if not result.solved:
+        return EXIT_FAIL
+    out = Path(args.out)
+    doc = write_plan(result, out / "plan.json")
+    for s in doc["steps"]:
+        print(f"  {s['index']:2d}. {s['kind']:7s} {s['label']}")
+    print(f"wrote {out / 'plan.json'}")
+    if not args.no_render:
+        from foldenv.animation import plan_frames, write_gif
+        from foldenv.world import World
+
+        with World(task.scene) as world:
+            write_gif(plan_frames(world, doc), out / "plan.gif")
+        print(f"wrote {out / 'plan.gif'}")
+    return 0
+
+
+def _validate_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("plan", nargs="?", default="runs/plan/plan.json", help="plan file (default: %(default)s)")
+
+
+def cmd_validate(args) -> int:
+    from foldenv.plan_io import read_plan
+    from foldenv.validate import validate_plan
+
+    doc = read_plan(args.plan)
+    violations = validate_plan(doc)
+    if violations:
+        print(f"INVALID: {violations[0]}")
+        return EXIT_FAIL
+    print(f"valid: {len(doc['steps'])} steps replayed densely; collisions, grasps, joint limits, object motion all pass")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="foldenv", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("plan", help="plan a task (default: fold the default chair)")
+    _plan_args(p)
+    p.set_defaults(func=cmd_plan)
+    p = sub.add_parser("validate", help="replay a plan and check it independently of the planner")
+    _validate_args(p)
+    p.set_defaults(func=cmd_validate)
+    from foldenv import observe_cli
+
+    p = sub.add_parser("observe", help="estimate the chair's joint angles from simulated noisy markers")
+    observe_cli.add_arguments(p)
+    p.set_defaults(func=observe_cli.run)
+    try:
+        from foldenv import play
+    except ImportError:
+        play = None
+    if play is not None:
+        p = sub.add_parser("play", help="step the stance-graph environment by hand")
+        play.add_arguments(p)
+        p.set_defaults(func=play.run)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except (ConfigError, ValueError, FileNotFoundError) as exc:
+        print(f"foldenv {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_FAIL
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

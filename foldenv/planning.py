@@ -1,0 +1,77 @@
+"""Plan a task: the stance-graph search with a chosen frontier order, and the plan it finds."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+from foldenv.config import Task
+from foldenv.reachability import Reachability
+from foldenv.stance_graph import StanceGraph
+from foldenv.world import World
+from planners.search import FifoFrontier, Frontier, SearchResult, SearchStats, search
+
+PLANNERS = ("bfs",)
+
+
+@dataclass
+class PlanResult:
+    task: Task
+    planner: str
+    search: SearchResult
+    work: dict = field(default_factory=dict)  # IK solves, collision checks, motion plans, ...
+    wall_s: float = 0.0
+
+    @property
+    def solved(self) -> bool:
+        return self.search.solved
+
+    @property
+    def plan(self):
+        return self.search.plan
+
+    def stats(self) -> dict:
+        s = self.search.stats.as_dict()
+        return {
+            "planner": self.planner,
+            "status": self.search.status,
+            "reason": self.search.reason,
+            "wall_s": round(self.wall_s, 3),
+            "steps": len(self.search.plan),
+            "expansions": s["expansions"],
+            "nodes_reached": s["nodes_reached"],
+            "reachability_checks": s["reachability_checks"],
+            "checks_by_outcome": s["checks_by_outcome"],
+            "ik_solves": int(self.work.get("ik_solves", 0)),
+            "collision_checks": int(self.work.get("collision_checks", 0)),
+            "motion_plans": int(self.work.get("motion_plans", 0)),
+            "fold_checks": int(self.work.get("fold_checks", 0)),
+            "work": {k: int(v) for k, v in sorted(self.work.items())},
+            "top_failure_reasons": dict(list(s["failure_reasons"].items())[:10]),
+        }
+
+
+def make_frontier(planner: str, graph: StanceGraph, model: str | None = None) -> Frontier:
+    if planner == "bfs":
+        return FifoFrontier()
+    raise ValueError(f"unknown planner {planner!r}; choose one of {PLANNERS}")
+
+
+def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
+              on_progress: Callable[[SearchStats], None] | None = None,
+              time_limit: float | None = None, world: World | None = None) -> PlanResult:
+    """Search the task's stance graph; the world is built here unless one is given."""
+    t0 = time.monotonic()
+    own = world is None
+    world = world or World(task.scene)
+    try:
+        graph = StanceGraph(task, Reachability(world, seed=task.budget.seed))
+        frontier = make_frontier(planner, graph, model)
+        result = search(graph, frontier, max_expansions=task.budget.max_expansions,
+                        time_limit=time_limit if time_limit is not None else task.budget.time_limit,
+                        on_progress=on_progress)
+        return PlanResult(task, planner, result, dict(world.work), time.monotonic() - t0)
+    finally:
+        if own:
+            world.close()

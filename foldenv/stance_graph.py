@@ -1,0 +1,246 @@
+"""The stance graph of one task: its transitions (regrasps and fold motions) as actions.
+
+The planner searches it (it is a `planners.search.SearchProblem`) and the Gymnasium
+environment steps it: both go through `StanceGraph.step`, so there is one copy of the
+transition logic.
+
+- Regrasps change one gripper at a time: release, or grasp a point the other gripper is
+  not holding. World states valid in both stances of a regrasp are sampled (IK for the
+  new grasp, the rest of the robot unchanged) and kept in an `IntersectionIndex`.
+- Fold motions move one object joint while both grippers hold its two links. Object
+  values live on a lattice of `fold_step` from the start that also holds the goal and the
+  limits; a fold goes toward a target and stops at the last lattice value it can reach.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+from typing import Iterator
+
+import numpy as np
+
+from foldenv.config import Task
+from foldenv.reachability import HOME, Reachability, Transition
+from foldenv.robot import ARMS
+from foldenv.stance import Configuration, Stance, WorldState
+from planners.search import Failure, Success
+
+
+@dataclass(frozen=True)
+class Action:
+    """A transition of the stance graph. Fold actions carry a target value of their joint."""
+
+    kind: str  # grasp | release | fold
+    arm: str | None = None
+    grasp: str | None = None
+    joint: str | None = None
+    target: float | None = None
+
+    def label(self) -> str:
+        if self.kind == "grasp":
+            return f"{self.arm} gripper: grasp {self.grasp}"
+        if self.kind == "release":
+            return f"{self.arm} gripper: release"
+        return f"fold {self.joint} to {self.target:.3f}"
+
+
+def _seed(*parts) -> int:
+    return int.from_bytes(hashlib.sha1(repr(parts).encode()).digest()[:8], "little")
+
+
+class IntersectionIndex:
+    """Sampled grasp solutions that world states in two adjacent stances share.
+
+    A regrasp from stance S to stance T (one gripper takes grasp g) passes through a
+    world state valid in both: the object at its configuration, the arm at an IK
+    solution for g, the rest of the robot as it is. The arm's joints depend only on
+    (arm, g, object configuration), so they are indexed by that: every pair of stances
+    whose intersection holds that grasp reuses them. At most `limit` samples are drawn
+    per key, so revisiting an intersection does not sample again.
+    """
+
+    def __init__(self, limit: int):
+        self.limit = max(1, int(limit))
+        self._samples: dict[tuple, list[tuple[float, ...]]] = {}
+        self._tries: dict[tuple, int] = {}
+        self.last_failure: dict[tuple, Failure] = {}
+
+    def samples(self, key: tuple) -> list[tuple[float, ...]]:
+        return self._samples.get(key, [])
+
+    def tries(self, key: tuple) -> int:
+        return self._tries.get(key, 0)
+
+    def full(self, key: tuple) -> bool:
+        return self._tries.get(key, 0) >= self.limit
+
+    def add(self, key: tuple, arm_q: "tuple[float, ...] | Failure") -> None:
+        """Record one sampling attempt: the arm's joints, or why it produced none."""
+        self._tries[key] = self._tries.get(key, 0) + 1
+        if isinstance(arm_q, Failure):
+            self.last_failure[key] = arm_q
+        else:
+            self._samples.setdefault(key, []).append(tuple(arm_q))
+
+    def __len__(self) -> int:
+        return sum(len(v) for v in self._samples.values())
+
+
+class StanceGraph:
+    """The stance graph of a task, with reachability checks by `Reachability`."""
+
+    def __init__(self, task: Task, reach: Reachability):
+        self.task = task
+        self.reach = reach
+        self.obj = reach.obj
+        self.grasp_ids = list(reach.grasps)
+        self.step_size = float(task.budget.fold_step)
+        self.index = IntersectionIndex(task.budget.samples_per_intersection)
+        self.goal = np.array(task.goal)
+        self.resolution = Configuration(Stance(), task.start).resolution
+
+    # SearchProblem -------------------------------------------------------------------
+    def start(self) -> WorldState:
+        return WorldState(Configuration(Stance(), tuple(self.task.start)), HOME["right"] + HOME["left"])
+
+    def is_goal(self, state: WorldState) -> bool:
+        return bool(np.all(np.abs(np.array(state.object_q) - self.goal) <= self.resolution / 2))
+
+    def key(self, state: WorldState):
+        return state.config.key()
+
+    def candidates(self, state: WorldState) -> Iterator[tuple[Action, WorldState]]:
+        for action in self.actions(state):
+            target = self.target(state, action)
+            if target is not None:
+                yield action, target
+
+    def reachable(self, state: WorldState, action: Action, target: WorldState) -> "Success | Failure":
+        out = self.transition(state, action, target)
+        return out if isinstance(out, Failure) else Success(out, out.end)
+
+    # Actions -------------------------------------------------------------------------
+    def actions(self, state: WorldState) -> list[Action]:
+        """The transitions that the stance allows (reachability not yet checked)."""
+        out = []
+        stance = state.stance
+        for arm in ARMS:
+            held = stance.grasp(arm)
+            if held is not None:
+                out.append(Action("release", arm))
+            else:
+                other = stance.grasp("left" if arm == "right" else "right")
+                out += [Action("grasp", arm, g) for g in self.grasp_ids if g != other]
+        for j, joint in enumerate(self.obj.joints):
+            if self.holds_both_links(stance, j):
+                v = state.object_q[j]
+                for target in self.fold_targets(j, v):
+                    out.append(Action("fold", joint=joint.name, target=target))
+        return out
+
+    def holds_both_links(self, stance: Stance, j: int) -> bool:
+        joint = self.obj.joints[j]
+        links = {self.reach.grasps[g].link for g in stance.held().values()}
+        return len(stance.held()) == 2 and links == {joint.parent, joint.child}
+
+    def lattice(self, j: int) -> np.ndarray:
+        """The values joint j may take: start + k*step, plus its goal value and limits."""
+        joint = self.obj.joints[j]
+        s = self.task.start[j]
+        ks = np.arange(np.floor((joint.lower - s) / self.step_size), np.ceil((joint.upper - s) / self.step_size) + 1)
+        vals = np.concatenate([s + ks * self.step_size, [joint.lower, joint.upper, self.goal[j]]])
+        vals = np.clip(vals, joint.lower, joint.upper)
+        return np.unique(np.round(vals / self.resolution) * self.resolution)
+
+    def fold_targets(self, j: int, v: float) -> list[float]:
+        """Where a fold of joint j from v heads: toward the goal value, else to a limit."""
+        joint = self.obj.joints[j]
+        g = self.goal[j]
+        eps = self.resolution / 2
+        up = g if g > v + eps else joint.upper
+        down = g if g < v - eps else joint.lower
+        return [float(t) for t in (up, down) if abs(t - v) > eps]
+
+    def step_value(self, j: int, v: float, direction: int) -> float | None:
+        """The neighbouring lattice value of joint j from v (direction +1 or -1), or None at a limit."""
+        lat = self.lattice(j)
+        eps = self.resolution / 2
+        nxt = lat[lat > v + eps] if direction > 0 else lat[lat < v - eps][::-1]
+        return float(nxt[0]) if len(nxt) else None
+
+    def target(self, state: WorldState, action: Action) -> WorldState | None:
+        """The configuration an action heads for (robot joints left open), or None if it is illegal."""
+        stance, q = state.stance, state.object_q
+        if action.kind == "release":
+            if stance.grasp(action.arm) is None:
+                return None
+            return WorldState(Configuration(stance.with_grasp(action.arm, None), q))
+        if action.kind == "grasp":
+            other = stance.grasp("left" if action.arm == "right" else "right")
+            if stance.grasp(action.arm) is not None or action.grasp == other or action.grasp not in self.reach.grasps:
+                return None
+            return WorldState(Configuration(stance.with_grasp(action.arm, action.grasp), q))
+        if action.kind == "fold":
+            j = self.obj.joint_names.index(action.joint)
+            new_q = list(q)
+            new_q[j] = action.target
+            return WorldState(Configuration(stance, tuple(new_q)))
+        return None
+
+    # Transitions ---------------------------------------------------------------------
+    def transition(self, state: WorldState, action: Action, target: WorldState) -> "Transition | Failure":
+        if action.kind == "grasp":
+            return self._grasp(state, action, target)
+        if action.kind == "fold":
+            return self._fold(state, action, target)
+        return self.reach.reachable(state, target)
+
+    def _grasp(self, state: WorldState, action: Action, target: WorldState) -> "Transition | Failure":
+        """Try the intersection's sampled grasp solutions, sampling more up to the index's limit."""
+        arm = action.arm
+        slot = slice(0, 7) if arm == "right" else slice(7, 14)
+        key = (arm, action.grasp, target.config.key()[1])
+        last: Failure | None = None
+        tried = 0
+        while True:
+            samples = self.index.samples(key)
+            if tried < len(samples):
+                robot = list(state.robot_q)
+                robot[slot] = samples[tried]
+                tried += 1
+                out = self.reach.reachable(state, WorldState(target.config, tuple(robot)))
+                if not isinstance(out, Failure):
+                    return out
+                last = out
+                continue
+            if self.index.full(key):
+                break
+            n = self.index.tries(key)
+            rng = np.random.default_rng([self.reach.seed, _seed(key, n) % (2**63)])
+            # The first sample starts IK from the arm's current joints; later ones from random ones.
+            seed_q = np.array(state.arm_q(arm)) if n == 0 else self.reach.arms[arm].sample(rng)
+            self.index.add(key, self.reach.grasp_ik(arm, action.grasp, target.object_q, seed_q, rng))
+        return last or self.index.last_failure.get(key) or Failure(f"no grasp sampled for {action.label()}", "ik")
+
+    def _fold(self, state: WorldState, action: Action, target: WorldState) -> "Transition | Failure":
+        """Fold toward the target; a chain that cannot get there stops at the last lattice value it passed."""
+        j = self.obj.joint_names.index(action.joint)
+        v = state.object_q[j]
+        direction = 1 if action.target > v else -1
+        stops = []
+        x = self.step_value(j, v, direction)
+        while x is not None and (x - action.target) * direction < -self.resolution / 2:
+            q = list(state.object_q)
+            q[j] = x
+            stops.append(q)
+            x = self.step_value(j, x, direction)
+        return self.reach.reachable(state, target, stops=stops)
+
+    # For the environment -------------------------------------------------------------
+    def step(self, state: WorldState, action: Action) -> "Transition | Failure":
+        """One environment step: the action's transition from state, or why not."""
+        target = self.target(state, action)
+        if target is None:
+            return Failure(f"not allowed in stance {state.stance}: {action.label()}", "illegal")
+        return self.transition(state, action, target)

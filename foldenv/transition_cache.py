@@ -1,0 +1,213 @@
+"""Stance-graph transitions already computed, in memory and optionally in a file.
+
+A transition is keyed by (reach identity, the world state's key, the action):
+
+- the reach identity (`reach_identity`) hashes everything a reachability answer depends
+  on: the object's URDF text, the grasp list's text, the robot's placement, the seed and
+  sampling budget, the reachability settings and the source of the code that answers
+  (foldenv/{reachability,stance_graph,world,robot}.py, planners/*.py). Editing any of
+  them starts a fresh key space instead of replaying stale answers;
+- `WorldState.key()` is quantized at `foldenv.stance.RESOLUTION`, as the planner dedups;
+- the action is a `foldenv.stance_graph.Action` (fold actions carry their target value).
+
+Only what a step needs is kept: the transition's kind and end state, or the Failure's
+reason and kind. Robot paths are not stored (the planner's plan carries those).
+
+The file is JSON lines, append-only, one record a line: `<crc32 hex> <json>\\n`. A line
+whose checksum does not match (a write cut short by a crash, a half-written last line)
+is skipped on load, so a file that died mid-write still loads everything before it.
+When two processes share a file each sees the other's records at its next start; a
+key recorded twice keeps its first answer.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import zlib
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from typing import Hashable
+
+from foldenv.assets import PACKAGE_ROOT, REPO_ROOT
+from foldenv.config import Task
+from foldenv.stance import Configuration, Stance, WorldState
+from foldenv.stance_graph import Action
+from planners.search import Failure
+
+FORMAT = "foldenv-transitions-1"
+# What the answers depend on besides the task: edits to these files change the identity.
+CODE_FILES = ("reachability.py", "stance_graph.py", "world.py", "robot.py", "stance.py")
+
+
+@dataclass(frozen=True)
+class CachedTransition:
+    """A reachable transition as the environment needs it: its kind and the state it ends in."""
+
+    kind: str
+    end: WorldState
+
+
+@lru_cache(maxsize=1)
+def code_fingerprint() -> str:
+    h = hashlib.sha1(FORMAT.encode())
+    paths = [PACKAGE_ROOT / f for f in CODE_FILES] + sorted((REPO_ROOT / "planners").glob("*.py"))
+    for path in paths:
+        h.update(path.name.encode())
+        h.update(path.read_bytes() if path.is_file() else b"<missing>")
+    return h.hexdigest()
+
+
+def reach_identity(task: Task) -> str:
+    """A short hash of what a reachability answer in `task`'s scene depends on (not start/goal)."""
+    from foldenv.reachability import ReachSettings  # cheap: no pybullet client is made
+
+    scene, b = task.scene, task.budget
+    parts = [
+        code_fingerprint(),
+        scene.object.urdf_text(),
+        Path(scene.object.grasps_file).read_text(),
+        repr(scene.robot),
+        repr((b.seed, b.samples_per_intersection, b.arm_time_limit)),
+        repr(ReachSettings()),
+    ]
+    return hashlib.sha1("\x00".join(parts).encode()).hexdigest()[:16]
+
+
+# Serialization -----------------------------------------------------------------------
+def _state_to_json(state: WorldState) -> list:
+    return [state.stance.right, state.stance.left, list(state.object_q),
+            None if state.robot_q is None else list(state.robot_q)]
+
+
+def _state_from_json(data: list) -> WorldState:
+    right, left, obj, robot = data
+    return WorldState(Configuration(Stance(right, left), tuple(float(v) for v in obj)),
+                      None if robot is None else tuple(float(v) for v in robot))
+
+
+def _key_to_json(key: tuple) -> list:
+    identity, ((stance, obj), robot), a = key
+    return [identity, stance.right, stance.left, list(obj), None if robot is None else list(robot),
+            [a.kind, a.arm, a.grasp, a.joint, a.target]]
+
+
+def _key_from_json(data: list) -> tuple:
+    identity, right, left, obj, robot, (kind, arm, grasp, joint, target) = data
+    state_key = ((Stance(right, left), tuple(obj)), None if robot is None else tuple(robot))
+    return identity, state_key, Action(kind, arm, grasp, joint, target)
+
+
+def _outcome_to_json(out) -> dict:
+    if isinstance(out, Failure):
+        return {"failure": out.reason, "kind": out.kind}
+    return {"kind": out.kind, "end": _state_to_json(out.end)}
+
+
+def _outcome_from_json(data: dict):
+    if "failure" in data:
+        return Failure(data["failure"], data["kind"])
+    return CachedTransition(data["kind"], _state_from_json(data["end"]))
+
+
+def _record(key: tuple, out) -> bytes:
+    payload = json.dumps({"k": _key_to_json(key), "v": _outcome_to_json(out)}, separators=(",", ":"))
+    data = payload.encode()
+    return b"%08x %s\n" % (zlib.crc32(data), data)
+
+
+class TransitionCache:
+    """Transitions by (reach identity, state key, action); `path` adds a file that outlives the process.
+
+    `hits` and `misses` count lookups; `skipped` counts damaged lines ignored on load.
+    """
+
+    def __init__(self, path: str | Path | None = None):
+        self.path = None if path is None else Path(path)
+        self._mem: dict[Hashable, object] = {}
+        self.hits = 0
+        self.misses = 0
+        self.skipped = 0
+        self._file = None
+        self._needs_newline = False
+        if self.path is not None:
+            self._load()
+
+    @staticmethod
+    def key(identity: str, state: WorldState, action: Action) -> tuple:
+        return identity, state.key(), action
+
+    def __len__(self) -> int:
+        return len(self._mem)
+
+    def __contains__(self, key) -> bool:
+        return key in self._mem
+
+    def get(self, key):
+        """The cached outcome (`CachedTransition` or `Failure`), or None."""
+        out = self._mem.get(key)
+        if out is None:
+            self.misses += 1
+        else:
+            self.hits += 1
+        return out
+
+    def put(self, key, outcome) -> "CachedTransition | Failure":
+        """Record an outcome (a reachability `Transition` is stored as a `CachedTransition`)."""
+        if not isinstance(outcome, Failure) and not isinstance(outcome, CachedTransition):
+            outcome = CachedTransition(outcome.kind, outcome.end)
+        if key in self._mem:
+            return self._mem[key]  # first answer wins, as on load
+        self._mem[key] = outcome
+        if self.path is not None:
+            self._append(_record(key, outcome))
+        return outcome
+
+    # File ----------------------------------------------------------------------------
+    def _load(self) -> None:
+        if not self.path.is_file():
+            return
+        data = self.path.read_bytes()
+        self._needs_newline = bool(data) and not data.endswith(b"\n")
+        for line in data.split(b"\n"):
+            if not line:
+                continue
+            try:
+                crc, payload = line.split(b" ", 1)
+                if int(crc, 16) != zlib.crc32(payload):
+                    raise ValueError("checksum")
+                rec = json.loads(payload)
+                key, out = _key_from_json(rec["k"]), _outcome_from_json(rec["v"])
+            except (ValueError, KeyError, TypeError):
+                self.skipped += 1
+                continue
+            self._mem.setdefault(key, out)
+
+    def _append(self, record: bytes) -> None:
+        if self._file is None:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._file = open(self.path, "ab")
+        if self._needs_newline:  # end a half-written line so it stays one damaged record
+            record = b"\n" + record
+            self._needs_newline = False
+        # One write per record and a flush: a crash loses at most the record being written.
+        self._file.write(record)
+        self._file.flush()
+
+    def close(self) -> None:
+        if self._file is not None:
+            self._file.close()
+            self._file = None
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:  # interpreter shutdown
+            pass
+
+
+def default_cache_path() -> Path:
+    """Where `foldenv play` and the benchmarks keep transitions unless told otherwise."""
+    return Path(os.environ.get("FOLDENV_CACHE", REPO_ROOT / "runs" / "cache" / "transitions.jsonl"))
