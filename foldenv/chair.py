@@ -5,8 +5,8 @@ feet on the ground. Two revolute joints fold the chair:
 
 - `seat_hinge` (back_frame -> seat): the seat's front edge swings up until the seat
   lies in front of the back frame;
-- `rear_leg_hinge` (back_frame -> rear_legs): the rear legs swing back and up until
-  they lie behind the back frame. (An X-fold would drive the rear feet through the
+- `rear_leg_hinge` (back_frame -> rear_legs): the rear legs swing back and up toward
+  the back frame (to `rear_fold`, at most parallel to it). (An X-fold would drive the rear feet through the
   floor while the back frame stays put, so these legs fold the other way.)
 
 Positive joint values fold. The frame is x forward (the seat's front), y to the chair's
@@ -37,6 +37,10 @@ class ChairDims:
     tube: float = 0.025  # square tube side
     rear_hinge_height: float = 0.42
     rear_leg_spread: float = 0.40  # how far behind the front feet the rear feet stand
+    # How far the rear legs swing back and up, rad (their stop). 2.0 leaves them about 20
+    # degrees short of parallel with the back frame: the PR2 at its default placement
+    # cannot follow them further.
+    rear_fold: float = 2.0
     rear_width: float = 0.52  # outside the back frame, so the legs fold beside it
 
     @classmethod
@@ -86,7 +90,7 @@ class ChairDims:
         """Joint values of the folded chair: seat and rear legs parallel to the back frame."""
         return {
             SEAT_JOINT: math.pi / 2 + self.back_tilt - 0.12,
-            REAR_LEG_JOINT: math.pi - self.back_tilt - self.rear_leg_angle,
+            REAR_LEG_JOINT: min(self.rear_fold, math.pi - self.back_tilt - self.rear_leg_angle),
         }
 
     def limits(self) -> dict[str, tuple[float, float]]:

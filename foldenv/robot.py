@@ -22,8 +22,9 @@ ARM_JOINTS = (
     "forearm_roll", "wrist_flex", "wrist_roll",
 )
 CONTINUOUS = (4, 6)  # forearm and wrist roll: no limits, wrap around
-# A held grasp stays put as the sampled angle set is the same modulo 2*pi; search within one turn.
-CONTINUOUS_RANGE = (-math.pi, math.pi)
+# Continuous joints get two turns of range, so a fold's closed chain can follow a roll past
+# +-pi without a 2*pi jump; random samples (IK restarts) stay within one turn.
+CONTINUOUS_RANGE = (-2 * math.pi, 2 * math.pi)
 
 
 def arm_joint_names(arm: str) -> list[str]:
@@ -127,4 +128,6 @@ class ArmKinematics:
         return bool(np.all(theta >= self.lower - tol) and np.all(theta <= self.upper + tol))
 
     def sample(self, rng: np.random.Generator) -> np.ndarray:
-        return rng.uniform(self.lower, self.upper)
+        lo, hi = self.lower.copy(), self.upper.copy()
+        lo[list(CONTINUOUS)], hi[list(CONTINUOUS)] = -math.pi, math.pi
+        return rng.uniform(lo, hi)

@@ -34,7 +34,6 @@ from typing import Hashable
 from foldenv.assets import PACKAGE_ROOT, REPO_ROOT
 from foldenv.config import Task
 from foldenv.stance import Configuration, Stance, WorldState
-from foldenv.stance_graph import Action
 from planners.search import Failure
 
 FORMAT = "foldenv-transitions-1"
@@ -95,6 +94,8 @@ def _key_to_json(key: tuple) -> list:
 
 
 def _key_from_json(data: list) -> tuple:
+    from foldenv.stance_graph import Action  # here: importing it loads pybullet
+
     identity, right, left, obj, robot, (kind, arm, grasp, joint, target) = data
     state_key = ((Stance(right, left), tuple(obj)), None if robot is None else tuple(robot))
     return identity, state_key, Action(kind, arm, grasp, joint, target)

@@ -20,9 +20,11 @@ class IKSettings:
     restarts: int = 8
 
 
-def _wrap(theta: np.ndarray) -> np.ndarray:
+def _wrap(theta: np.ndarray, near: np.ndarray | None = None) -> np.ndarray:
+    """Continuous joints: the equivalent angle nearest `near` (or nearest 0)."""
     for k in CONTINUOUS:
-        theta[k] = (theta[k] + np.pi) % (2 * np.pi) - np.pi
+        c = 0.0 if near is None else near[k]
+        theta[k] = c + (theta[k] - c + np.pi) % (2 * np.pi) - np.pi
     return theta
 
 
@@ -43,9 +45,11 @@ def solve_ik(
     starts = [] if seed is None else [np.asarray(seed, dtype=float)]
     starts += [arm.sample(rng) for _ in range(settings.restarts + (seed is None))]
     for start in starts:
-        theta = _descend(arm, goal, _wrap(np.clip(start, arm.lower, arm.upper)), settings)
+        theta = _descend(arm, goal, np.clip(start, arm.lower, arm.upper), settings)
         if theta is not None:
-            return theta
+            # Nearest the seed, so a chain of seeded solves moves continuously.
+            theta = _wrap(theta, None if seed is None else np.asarray(seed, float))
+            return np.clip(theta, arm.lower, arm.upper)
     return None
 
 
@@ -61,5 +65,5 @@ def _descend(arm: ArmKinematics, goal: pin.SE3, theta: np.ndarray, s: IKSettings
         n = np.abs(step).max()
         if n > s.max_step:
             step *= s.max_step / n
-        theta = _wrap(np.clip(theta + step, arm.lower, arm.upper))
+        theta = np.clip(theta + step, arm.lower, arm.upper)
     return None

@@ -23,3 +23,5 @@ grasps:
   - {id: rear_leg_diag_06, link: rear_legs, xyz: [0.0, -0.2475, -0.06], rpy: [3.1416, 0.0, 0.7854], note: "right rear leg from behind and the robot's side, 6 cm below the hinge"}
   - {id: rear_leg_diag_16, link: rear_legs, xyz: [0.0, -0.2475, -0.16], rpy: [3.1416, 0.0, 0.7854], note: "right rear leg from behind and the robot's side, 16 cm below the hinge"}
   - {id: rear_leg_diag_26, link: rear_legs, xyz: [0.0, -0.2475, -0.26], rpy: [3.1416, 0.0, 0.7854], note: "right rear leg from behind and the robot's side, 26 cm below the hinge"}
+  - {id: rear_right_leg_36, link: rear_legs, xyz: [0.0, -0.2475, -0.36], rpy: [3.1416, 0.0, 1.5708], note: "right rear leg near the foot, from the robot's side: high once the legs swing up"}
+  - {id: rear_leg_diag_36, link: rear_legs, xyz: [0.0, -0.2475, -0.36], rpy: [3.1416, 0.0, 0.7854], note: "right rear leg near the foot, from behind and the robot's side"}

@@ -1,0 +1,731 @@
+"""The stance graph of a chair-folding task as a Gymnasium environment.
+
+Every step goes through `StanceGraph.step`, the planner's one copy of the transition
+logic, so the environment and the planner agree on what is reachable.
+"""
+
+from __future__ import annotations
+
+import operator
+import os
+import xml.etree.ElementTree as ET
+from collections import Counter
+from dataclasses import dataclass, field, replace
+from functools import lru_cache
+from pathlib import Path
+from typing import Any, Sequence
+
+import gymnasium as gym
+import numpy as np
+import yaml
+from gymnasium import spaces
+
+from foldenv.assets import CONFIG_DIR, pr2_urdf
+from foldenv.chair import ChairDims
+from foldenv.config import Task, load_task, load_tasks
+from foldenv.grasps import ConfigError
+from foldenv.robot import ARMS, CONTINUOUS, CONTINUOUS_RANGE, RobotPose, arm_joint_names
+from foldenv.stance import Stance, WorldState
+from foldenv.transition_cache import CachedTransition, TransitionCache, reach_identity
+
+from foldenv.reachability import Reachability
+from foldenv.stance_graph import Action, StanceGraph
+from foldenv.world import World
+from planners.search import Failure
+
+DEFAULT_MAX_EPISODE_STEPS = 60
+MASK_KINDS = ("reachable", "legal")
+
+
+# Tasks -------------------------------------------------------------------------------
+def resolve_tasks(spec: "str | Path | Task | Sequence[str | Path | Task]") -> list[Task]:
+    """Tasks from a task file, a task-suite file (a YAML list), a config name, or a list of those.
+
+    A config name is a file of configs/tasks/ without its suffix: "fold_chair".
+    """
+    if isinstance(spec, (str, Path, Task)):
+        spec = [spec]
+    out: list[Task] = []
+    for item in spec:
+        if isinstance(item, Task):
+            out.append(item)
+            continue
+        path = Path(item)
+        if not path.is_file():
+            named = CONFIG_DIR / "tasks" / f"{item}.yaml"
+            if not named.is_file():
+                known = sorted(p.stem for p in (CONFIG_DIR / "tasks").glob("*.yaml"))
+                raise ConfigError(f"task {item!r}: no such file, nor a config name (known: {known})")
+            path = named
+        try:
+            data = yaml.safe_load(path.read_text())
+        except yaml.YAMLError as exc:
+            raise ConfigError(f"{path}: not valid YAML ({exc})") from None
+        suite = isinstance(data, list) or (isinstance(data, dict) and "tasks" in data)
+        out += load_tasks(path) if suite else [load_task(path)]
+    if not out:
+        raise ConfigError("no tasks given")
+    return out
+
+
+def _named_as(task: Task, values: tuple[float, ...]) -> str | None:
+    """Which named configuration of the task's object `values` is, if any."""
+    for name, q in task.scene.articulated.named.items():
+        if np.allclose(q, values, atol=1e-6):
+            return name
+    return None
+
+
+class TaskDistribution:
+    """Tasks to draw episodes from: a list of base tasks and optional variations of each.
+
+    - `start_steps` / `goal_steps`: each object joint's start (goal) value moves by a
+      whole number of fold steps drawn uniformly from [-n, n] among those inside its
+      limits, so starts stay on the task's lattice; a draw with start == goal is redrawn;
+    - `base_jitter` (dx, dy, dyaw): the robot's base moves by one of {-d, 0, +d} per
+      component (a finite set of scenes, so cached transitions are reused across episodes);
+    - `chair_variants`: a list of ChairDims overrides ({"seat_depth": 0.38}); one is drawn
+      per episode. A start or goal given by name ("unfolded", "folded") follows the
+      variant's own configuration of that name.
+
+    All tasks must share the object's joint names and grasp ids (the action space).
+    Every draw comes from the `np_random` passed to `sample`.
+    """
+
+    def __init__(self, tasks: "str | Path | Task | Sequence[str | Path | Task]" = "fold_chair",
+                 start_steps: int = 0, goal_steps: int = 0,
+                 base_jitter: Sequence[float] | None = None,
+                 chair_variants: Sequence[dict] | None = None):
+        self.tasks = resolve_tasks(tasks)
+        self.start_steps = int(start_steps)
+        self.goal_steps = int(goal_steps)
+        if self.start_steps < 0 or self.goal_steps < 0:
+            raise ConfigError("start_steps and goal_steps must be >= 0")
+        self.base_jitter = None if base_jitter is None else tuple(float(v) for v in base_jitter)
+        if self.base_jitter is not None and len(self.base_jitter) != 3:
+            raise ConfigError(f"base_jitter must be (dx, dy, dyaw), got {base_jitter!r}")
+        self.chair_variants = [dict(v) for v in chair_variants] if chair_variants else []
+        first = self.tasks[0]
+        self.joint_names = list(first.scene.articulated.joint_names)
+        self.grasp_ids = list(first.scene.grasps)
+        for t in self.tasks:
+            if list(t.scene.articulated.joint_names) != self.joint_names:
+                raise ConfigError(f"{t.source}: object joints {t.scene.articulated.joint_names} differ from "
+                                  f"{first.source}'s {self.joint_names}: one environment needs one action space")
+            if list(t.scene.grasps) != self.grasp_ids:
+                raise ConfigError(f"{t.source}: its grasp list differs from {first.source}'s")
+            if self.chair_variants and t.scene.object.urdf_file is not None:
+                raise ConfigError(f"{t.source}: chair_variants need a chair built from dims, not object.urdf")
+        for i, v in enumerate(self.chair_variants):
+            try:
+                ChairDims.from_dict({**first.scene.object.dims.to_dict(), **v}, f"chair_variants[{i}]")
+            except ValueError as exc:
+                raise ConfigError(str(exc)) from None
+        self._memo: dict[tuple, Task] = {}
+        if not self.start_steps and not self.goal_steps:
+            for t in self.tasks:
+                if np.allclose(t.start, t.goal):
+                    raise ConfigError(f"{t.source}: start equals goal: an episode would begin at its end")
+
+    def _scene_variant(self, i: int, variant: int | None, jitter: tuple[int, int, int]) -> Task:
+        """Base task i with a chair variant and a base offset; memoized so scenes are reused."""
+        key = (i, variant, jitter)
+        if key in self._memo:
+            return self._memo[key]
+        task = self.tasks[i]
+        scene = task.scene
+        if variant is not None:
+            dims = replace(scene.object.dims, **{k: float(v) for k, v in self.chair_variants[variant].items()})
+            scene = replace(scene, object=replace(scene.object, dims=dims))
+        if any(jitter):
+            dx, dy, dyaw = (k * d for k, d in zip(jitter, self.base_jitter))
+            r = scene.robot
+            scene = replace(scene, robot=RobotPose(r.x + dx, r.y + dy, r.yaw + dyaw, r.torso))
+        if scene is not task.scene:
+            start, goal = task.start, task.goal
+            if variant is not None:
+                obj = scene.articulated
+                lo, hi = obj.lower, obj.upper
+                sn, gn = _named_as(task, start), _named_as(task, goal)
+                start = obj.named[sn] if sn in obj.named else tuple(np.clip(start, lo, hi))
+                goal = obj.named[gn] if gn in obj.named else tuple(np.clip(goal, lo, hi))
+            task = replace(task, scene=scene, start=tuple(start), goal=tuple(goal),
+                           name=f"{task.name}[chair={variant},base={jitter}]")
+        self._memo[key] = task
+        return task
+
+    @staticmethod
+    def _shift(values, n: int, step: float, lower, upper, rng: np.random.Generator) -> tuple[float, ...]:
+        out = []
+        for v, lo, hi in zip(values, lower, upper):
+            ks = [k for k in range(-n, n + 1) if lo - 1e-9 <= v + k * step <= hi + 1e-9]
+            k = ks[int(rng.integers(len(ks)))] if len(ks) > 1 else 0
+            out.append(float(min(max(v + k * step, lo), hi)))
+        return tuple(out)
+
+    def sample(self, np_random: np.random.Generator) -> Task:
+        i = int(np_random.integers(len(self.tasks))) if len(self.tasks) > 1 else 0
+        variant = int(np_random.integers(len(self.chair_variants))) if self.chair_variants else None
+        jitter = tuple(int(k) for k in np_random.integers(-1, 2, size=3)) if self.base_jitter else (0, 0, 0)
+        task = self._scene_variant(i, variant, jitter)
+        if not self.start_steps and not self.goal_steps:
+            return task
+        obj, step = task.scene.articulated, task.budget.fold_step
+        for _ in range(100):
+            start = self._shift(task.start, self.start_steps, step, obj.lower, obj.upper, np_random)
+            goal = self._shift(task.goal, self.goal_steps, step, obj.lower, obj.upper, np_random)
+            if not np.allclose(start, goal, atol=1e-3):
+                return replace(task, start=start, goal=goal)
+        raise ConfigError(f"{task.source}: could not draw a start different from the goal")
+
+
+# Observation helpers -----------------------------------------------------------------
+@lru_cache(maxsize=1)
+def arm_limits() -> tuple[np.ndarray, np.ndarray]:
+    """Joint limits of the 14 arm joints (right then left), read from the PR2's URDF.
+
+    Parsed here rather than taken from `Reachability` so observations need no pinocchio
+    model and no pybullet client. Continuous joints use the planner's range.
+    """
+    root = ET.parse(pr2_urdf()).getroot()
+    limits = {j.get("name"): j.find("limit") for j in root.iter("joint")}
+    lo, hi = [], []
+    for arm in ARMS:
+        for k, name in enumerate(arm_joint_names(arm)):
+            lim = limits.get(name)
+            if k in CONTINUOUS or lim is None or lim.get("lower") is None:
+                lo.append(CONTINUOUS_RANGE[0])
+                hi.append(CONTINUOUS_RANGE[1])
+            else:
+                lo.append(float(lim.get("lower")))
+                hi.append(float(lim.get("upper")))
+    return np.array(lo), np.array(hi)
+
+
+class _LazyReachability:
+    """Stands in for `Reachability` until a check needs pybullet.
+
+    The stance graph's cheap queries (actions, lattice, targets, which links a grasp
+    holds) read only `obj`, `grasps` and `seed`; anything else builds the world (once per
+    scene) and the real `Reachability`, to which every later call goes. A step answered
+    from the transition cache therefore never opens a pybullet client.
+    """
+
+    def __init__(self, env: "FoldChairEnv", task: Task):
+        self.obj = task.scene.articulated
+        self.grasps = task.scene.grasps
+        self.seed = int(task.budget.seed)
+        self._env = env
+        self._task = task
+
+    def real(self) -> Reachability:
+        return self._env._reachability(self._task)
+
+    def __getattr__(self, name: str):
+        if name.startswith("_"):
+            raise AttributeError(name)
+        return getattr(self.real(), name)
+
+
+@dataclass
+class _TaskContext:
+    """What one task needs per step, built once: its graph, normalizers and mask cache."""
+
+    task: Task
+    identity: str
+    graph: StanceGraph
+    lower: np.ndarray
+    span: np.ndarray
+    goal_obs: np.ndarray
+    masks: dict = field(default_factory=dict)  # state key -> reachable-action mask
+    stance_obs: dict = field(default_factory=dict)  # stance -> its part of the observation
+
+
+# The environment ---------------------------------------------------------------------
+class FoldChairEnv(gym.Env):
+    """
+    ## Description
+
+    A PR2 stands beside a folding chair and must fold it, one stance change or one fold
+    step at a time. The environment is the planner's stance graph (`foldenv.stance_graph`):
+    a stance says which grasp point each gripper holds; a fold moves one object joint
+    while the two grippers hold its two links. Whether an action is reachable (IK, motion
+    planning, a collision-free closed-chain fold) is decided by the same
+    `StanceGraph.step` the planner searches with; answers are kept in a transition cache,
+    so a revisited transition costs a dictionary lookup.
+
+    ## Action Space
+
+    `Discrete(2 * (1 + G) + 2 * J)`, G the grasp points (the task's grasp list in file
+    order, or the `grasps` argument), J the object joints (the object's joint order).
+    With the default chair G = 20, J = 2: `Discrete(46)`.
+
+    | index                 | action                                                  |
+    |-----------------------|---------------------------------------------------------|
+    | 0                     | right gripper: release                                  |
+    | 1 + k                 | right gripper: grasp point k                            |
+    | (1 + G)               | left gripper: release                                   |
+    | (1 + G) + 1 + k       | left gripper: grasp point k                             |
+    | 2 (1 + G) + 2 j       | joint j one lattice step up (+`fold_step`, or to a limit or the goal) |
+    | 2 (1 + G) + 2 j + 1   | joint j one lattice step down                           |
+
+    `env.unwrapped.action_names` lists them by name. An action the current state does not
+    allow (releasing a free gripper, folding while not holding both links of the joint, a
+    step past a limit) or cannot reach (IK fails, no collision-free path) leaves the state
+    unchanged, costs `unreachable_penalty` more and says why in `info["failure"]`; it
+    never raises. An index outside the space is a programming error: it raises ValueError.
+
+    `env.unwrapped.action_masks()` (read by sb3-contrib's MaskablePPO) gives the actions
+    reachable from the current state, checked with `StanceGraph.step`, computed on first
+    call and cached per state; the checked transitions go into the transition cache, so
+    stepping a masked action afterwards is free. A full mask costs one reachability check
+    per allowed action (a grasp with an OMPL plan takes 10-200 ms: about 1.5 s for the
+    start state's 40 grasps). `mask="legal"` gives the cheap mask of actions the stance
+    allows, unchecked. `mask_in_info=True` also puts the mask into every `info` (each new
+    state then pays for its mask in `step`, even when nobody reads it).
+
+    ## Observation Space
+
+    `Box(0, 1, (4 J + 2 (G + 1) + 15,), float32)`; 65 values for the default chair:
+
+    | slice                          | meaning                                                     |
+    |--------------------------------|-------------------------------------------------------------|
+    | [0, J)                         | object joint values, (q - lower) / (upper - lower)          |
+    | [J, 2J)                        | goal values, normalized the same way                        |
+    | [2J, 3J)                       | 1 where the joint is at its goal value                      |
+    | [3J, 4J)                       | 1 where both grippers hold the joint's two links (it can fold) |
+    | [4J, 4J + G + 1)               | right gripper's grasp, one-hot over the G grasps, then free |
+    | [4J + G + 1, 4J + 2 (G + 1))   | left gripper's grasp, the same                              |
+    | next 14                        | arm joints (right 7 then left 7), normalized by the URDF limits (continuous joints by [-pi, pi]) |
+    | last                           | steps taken / `horizon`, capped at 1                        |
+
+    ## Rewards
+
+    `-step_cost` (1) per step, `-unreachable_penalty` (1) more when the action was not
+    allowed or not reachable, and `+goal_bonus` (50) on the step that reaches the goal.
+
+    ## Starting State
+
+    Both grippers free, the arms at the planner's HOME pose, the object at the start
+    values of a task drawn from the task distribution with `self.np_random` (the default
+    distribution is the single default task: the chair unfolded).
+    `reset(options={"task": Task or path})` fixes the task for that episode.
+
+    ## Episode End
+
+    - Termination: every object joint is at its goal value (`StanceGraph.is_goal`).
+    - Truncation: the time limit, `max_episode_steps` in the registered spec (60).
+
+    ## Arguments
+
+    - `tasks` ("fold_chair"): a task file, a task-suite file, a config name from
+      configs/tasks, or a list of those; with `start_steps`, `goal_steps`, `base_jitter`
+      and `chair_variants` these form the `TaskDistribution` (see its docstring), or pass
+      `distribution=` a TaskDistribution directly.
+    - `grasps` (None: all): grasp ids the action space offers, a subset of the task's list.
+    - `mask` ("reachable"), `mask_in_info` (False): see Action Space.
+    - `cache` (None): a `TransitionCache` to share between environments, or False to check
+      every step afresh; `cache_file` (None): a JSON-lines file the cache loads and appends to.
+    - `step_cost`, `unreachable_penalty`, `goal_bonus`: see Rewards.
+    - `horizon` (None: the registered `max_episode_steps`, 60): the step count the
+      observation's last entry is divided by. `gym.make(..., max_episode_steps=N)` does not
+      tell the environment about N: pass `horizon=N` with it.
+    - `render_mode`: None, "rgb_array" (pybullet's TinyRenderer, headless, 480x360) or
+      "human" (pybullet's GUI; needs a display: without DISPLAY it raises RuntimeError).
+
+    Outcomes are a function of the environment's history of checks as well as of the
+    seed: the stance graph samples each grasp solution once per intersection and the cache
+    keeps the first answer for a transition. The same seed and the same calls (including
+    `action_masks`) give the same rollout.
+
+    `info` holds `action` (its name), `failure` and `failure_kind` (None when it went
+    through), `transition` (grasp, release, fold or None), `stance`, `object_q`,
+    `is_success`, and `work`: the reachability checks made since the last step, the cache
+    hits, and the world's work counters' increase (IK solves, collision checks, ...).
+
+    ## Version History
+
+    - v0: initial version.
+
+    ## Example
+
+    ```python
+    import gymnasium as gym
+    import foldenv  # registers foldenv/FoldChair-v0
+
+    env = gym.make("foldenv/FoldChair-v0", render_mode="rgb_array")
+    obs, info = env.reset(seed=0)
+    mask = env.unwrapped.action_masks()
+    obs, reward, terminated, truncated, info = env.step(int(mask.nonzero()[0][0]))
+    ```
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 4}
+
+    def __init__(self, tasks: "str | Sequence[str]" = "fold_chair", *,
+                 start_steps: int = 0, goal_steps: int = 0,
+                 base_jitter: Sequence[float] | None = None,
+                 chair_variants: Sequence[dict] | None = None,
+                 distribution: TaskDistribution | None = None,
+                 grasps: Sequence[str] | None = None,
+                 mask: str = "reachable", mask_in_info: bool = False,
+                 cache: "TransitionCache | bool | None" = None, cache_file: str | None = None,
+                 step_cost: float = 1.0, unreachable_penalty: float = 1.0, goal_bonus: float = 50.0,
+                 horizon: int | None = None, render_mode: str | None = None):
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode={render_mode!r}; choose one of {self.metadata['render_modes']} or None")
+        if render_mode == "human" and not os.environ.get("DISPLAY"):
+            raise RuntimeError("render_mode='human' opens pybullet's GUI, which needs a display, but DISPLAY is "
+                               "not set; use render_mode='rgb_array' (headless) instead")
+        if mask not in MASK_KINDS:
+            raise ValueError(f"mask={mask!r}; choose one of {MASK_KINDS}")
+        self.render_mode = render_mode
+        self.distribution = distribution or TaskDistribution(tasks, start_steps, goal_steps, base_jitter,
+                                                             chair_variants)
+        self.mask_kind = mask
+        self.mask_in_info = bool(mask_in_info)
+        self.step_cost = float(step_cost)
+        self.unreachable_penalty = float(unreachable_penalty)
+        self.goal_bonus = float(goal_bonus)
+        if horizon is not None and int(horizon) < 1:
+            raise ValueError(f"horizon={horizon!r} must be a positive number of steps")
+        self.horizon = None if horizon is None else int(horizon)
+        if cache is False:
+            self.cache = None
+        elif isinstance(cache, TransitionCache):
+            self.cache = cache
+        else:
+            self.cache = TransitionCache(cache_file)
+        self._own_cache = self.cache is not None and not isinstance(cache, TransitionCache)
+
+        all_grasps = self.distribution.grasp_ids
+        if grasps is None:
+            self.grasp_ids = list(all_grasps)
+        else:
+            unknown = sorted(set(grasps) - set(all_grasps))
+            if unknown:
+                raise ConfigError(f"grasps: unknown grasp id(s) {unknown}; the task's are {all_grasps}")
+            self.grasp_ids = [g for g in all_grasps if g in set(grasps)]  # file order
+        self.joint_names = list(self.distribution.joint_names)
+        G, J = len(self.grasp_ids), len(self.joint_names)
+        self._grasp_slot = {g: k for k, g in enumerate(self.grasp_ids)}
+
+        # (kind, arm or joint index, grasp id or direction) per action index.
+        self._table: list[tuple] = []
+        for arm in ARMS:
+            self._table.append(("release", arm, None))
+            self._table += [("grasp", arm, g) for g in self.grasp_ids]
+        for j in range(J):
+            self._table += [("fold", j, +1), ("fold", j, -1)]
+        self._index_of = {entry: i for i, entry in enumerate(self._table)}
+        self.action_names = [self._name(i) for i in range(len(self._table))]
+        self.action_space = spaces.Discrete(len(self._table))
+        self._n_obs = 4 * J + 2 * (G + 1) + 15
+        self.observation_space = spaces.Box(0.0, 1.0, (self._n_obs,), np.float32)
+        self._arm_lo, self._arm_hi = arm_limits()
+        self._arm_span = self._arm_hi - self._arm_lo
+
+        self._contexts: dict[Task, _TaskContext] = {}
+        self._identities: dict[Task, str] = {}
+        self._indexes: dict[str, Any] = {}  # reach identity -> IntersectionIndex shared by its graphs
+        self._world: World | None = None
+        self._reaches: dict[int, Reachability] = {}  # seed -> Reachability on self._world
+        self._ctx: _TaskContext | None = None
+        self._state: WorldState | None = None
+        self._steps = 0
+        self._pending: Counter = Counter()
+        self._world_work: Counter = Counter()
+
+    # Names ---------------------------------------------------------------------------
+    def _name(self, i: int) -> str:
+        kind, a, b = self._table[i]
+        if kind == "release":
+            return f"{a} gripper: release"
+        if kind == "grasp":
+            return f"{a} gripper: grasp {b}"
+        return f"fold {self.joint_names[a]} {'up' if b > 0 else 'down'} one step"
+
+    def describe_action(self, i: int) -> str:
+        """The action's name, with where a fold step would go from the current state."""
+        kind, a, b = self._table[self._index(i)]
+        if kind != "fold" or self._state is None:
+            return self.action_names[i]
+        v = self._state.object_q[a]
+        t = self._ctx.graph.step_value(a, v, b)
+        where = "at its limit" if t is None else f"{v:.3f} -> {t:.3f}"
+        return f"{self.action_names[i]} ({where})"
+
+    @property
+    def task(self) -> Task | None:
+        return None if self._ctx is None else self._ctx.task
+
+    @property
+    def state(self) -> WorldState | None:
+        """The current world state (stance, object and robot joint values)."""
+        return self._state
+
+    @property
+    def steps(self) -> int:
+        """Steps taken in this episode."""
+        return self._steps
+
+    @property
+    def graph(self) -> StanceGraph | None:
+        return None if self._ctx is None else self._ctx.graph
+
+    # World and graph -----------------------------------------------------------------
+    def _identity(self, task: Task) -> str:
+        if task not in self._identities:
+            self._identities[task] = reach_identity(task)
+        return self._identities[task]
+
+    def _reachability(self, task: Task) -> Reachability:
+        """The real Reachability for the task's scene; builds the World when the scene changes."""
+        if self._world is None or self._world.scene != task.scene:
+            self._close_world()
+            self._world = World(task.scene, gui=self.render_mode == "human")
+        seed = int(task.budget.seed)
+        if seed not in self._reaches:
+            self._reaches[seed] = Reachability(self._world, seed=seed)
+        return self._reaches[seed]
+
+    def _close_world(self) -> None:
+        if self._world is not None:
+            self._world.close()
+        self._world, self._reaches = None, {}
+
+    def _context(self, task: Task) -> _TaskContext:
+        ctx = self._contexts.get(task)
+        if ctx is not None:
+            return ctx
+        missing = [g for g in self.grasp_ids if g not in task.scene.grasps]
+        if list(task.scene.articulated.joint_names) != self.joint_names or missing:
+            raise ConfigError(f"task {task.name} ({task.source}) does not fit this environment's action space: "
+                              f"joints {task.scene.articulated.joint_names} vs {self.joint_names}, "
+                              f"missing grasps {missing}")
+        identity = self._identity(task)
+        graph = StanceGraph(task, _LazyReachability(self, task))
+        graph.index = self._indexes.setdefault(identity, graph.index)
+        obj = task.scene.articulated
+        lower, upper = obj.lower, obj.upper
+        span = np.where(upper - lower > 0, upper - lower, 1.0)
+        goal = np.array(task.goal)
+        if len(self._contexts) >= 256:  # a wide distribution: drop the oldest
+            self._contexts.pop(next(iter(self._contexts)))
+        ctx = _TaskContext(task, identity, graph, lower, span, np.clip((goal - lower) / span, 0, 1))
+        self._contexts[task] = ctx
+        return ctx
+
+    # Actions -------------------------------------------------------------------------
+    def _index(self, action) -> int:
+        try:
+            if isinstance(action, (bool, np.bool_)):
+                raise TypeError
+            i = operator.index(action)
+        except TypeError:
+            raise ValueError(f"action {action!r} is not in {self.action_space}: give an integer index "
+                             f"0..{self.action_space.n - 1}") from None
+        if not 0 <= i < self.action_space.n:
+            raise ValueError(f"action {i} is not in {self.action_space}: give an integer index "
+                             f"0..{self.action_space.n - 1}")
+        return i
+
+    def _graph_action(self, ctx: _TaskContext, state: WorldState, i: int) -> "Action | Failure":
+        """The stance-graph Action for index i in `state`, or why the stance does not allow it."""
+        kind, a, b = self._table[i]
+        graph = ctx.graph
+        if kind == "release":
+            action = Action("release", a)
+        elif kind == "grasp":
+            action = Action("grasp", a, b)
+        else:
+            joint = graph.obj.joints[a]
+            if not graph.holds_both_links(state.stance, a):
+                return Failure(f"not allowed in stance {state.stance}: {joint.name} folds only while the grippers "
+                               f"hold {joint.parent} and {joint.child}", "illegal")
+            target = graph.step_value(a, state.object_q[a], b)
+            if target is None:
+                return Failure(f"{joint.name} is at its {'upper' if b > 0 else 'lower'} limit", "illegal")
+            return Action("fold", joint=joint.name, target=target)
+        if graph.target(state, action) is None:
+            return graph.step(state, action)  # the graph's own "not allowed" Failure; no check is made
+        return action
+
+    def _check(self, ctx: _TaskContext, state: WorldState, action: Action):
+        """The action's outcome from state: from the cache, else one StanceGraph.step (counted)."""
+        key = None
+        if self.cache is not None:
+            key = TransitionCache.key(ctx.identity, state, action)
+            out = self.cache.get(key)
+            if out is not None:
+                self._pending["cache_hits"] += 1
+                return out
+        before = Counter(self._world.work) if self._world is not None else Counter()
+        out = ctx.graph.step(state, action)
+        self._pending["reachability_checks"] += 1
+        self._world_work.update(Counter(self._world.work) - before)
+        if not isinstance(out, Failure):
+            out = CachedTransition(out.kind, out.end)
+        if self.cache is not None:
+            out = self.cache.put(key, out)
+        return out
+
+    def plan_actions(self, plan) -> list[int]:
+        """Action indices that replay a planner's plan (`planners.search.PlanStep`s) in this env.
+
+        Call after `reset` with the plan's task. A fold from v to v' becomes one index per
+        lattice step between them (to where the planner's fold really ended).
+        """
+        self._require_reset()
+        graph = self._ctx.graph
+        out = []
+        for step in plan:
+            a = step.action
+            if a.kind != "fold":
+                entry = (a.kind, a.arm, a.grasp if a.kind == "grasp" else None)
+                if entry not in self._index_of:
+                    raise ValueError(f"{a.label()} is not in this environment's action space")
+                out.append(self._index_of[entry])
+                continue
+            j = graph.obj.joint_names.index(a.joint)
+            v, end = step.state_before.object_q[j], step.state_after.object_q[j]
+            d = 1 if end > v else -1
+            while abs(v - end) > graph.resolution / 2:
+                v = graph.step_value(j, v, d)
+                if v is None or (v - end) * d > graph.resolution / 2:
+                    raise ValueError(f"{a.label()}: {end:.3f} is not on {a.joint}'s lattice")
+                out.append(self._index_of[("fold", j, d)])
+        return out
+
+    def legal_mask(self) -> np.ndarray:
+        """Actions the current stance allows, unchecked (no reachability work)."""
+        self._require_reset()
+        ctx, state = self._ctx, self._state
+        return np.array([not isinstance(self._graph_action(ctx, state, i), Failure)
+                         for i in range(self.action_space.n)], dtype=bool)
+
+    def action_masks(self) -> np.ndarray:
+        """Actions reachable from the current state (or only allowed, with mask="legal"); cached per state."""
+        self._require_reset()
+        ctx, state = self._ctx, self._state
+        key = (self.mask_kind, state.key())
+        mask = ctx.masks.get(key)
+        if mask is None:
+            mask = np.zeros(self.action_space.n, dtype=bool)
+            for i in range(self.action_space.n):
+                action = self._graph_action(ctx, state, i)
+                if isinstance(action, Failure):
+                    continue
+                mask[i] = self.mask_kind == "legal" or not isinstance(self._check(ctx, state, action), Failure)
+            ctx.masks[key] = mask
+        return mask.copy()
+
+    def _require_reset(self) -> None:
+        if self._state is None:
+            raise RuntimeError("call reset() before step(), action_masks() or render()")
+
+    # Observation ---------------------------------------------------------------------
+    def _stance_obs(self, ctx: _TaskContext, stance: Stance) -> np.ndarray:
+        part = ctx.stance_obs.get(stance)
+        if part is None:
+            J, G = len(self.joint_names), len(self.grasp_ids)
+            part = np.zeros(J + 2 * (G + 1), np.float32)
+            for j in range(J):
+                part[j] = ctx.graph.holds_both_links(stance, j)
+            for k, arm in enumerate(ARMS):
+                g = stance.grasp(arm)
+                part[J + k * (G + 1) + self._grasp_slot.get(g, G)] = 1.0
+            ctx.stance_obs[stance] = part
+        return part
+
+    def _obs(self) -> np.ndarray:
+        ctx, state = self._ctx, self._state
+        J = len(self.joint_names)
+        q = np.asarray(state.object_q)
+        obs = np.empty(self._n_obs, np.float32)
+        obs[:J] = np.clip((q - ctx.lower) / ctx.span, 0.0, 1.0)
+        obs[J:2 * J] = ctx.goal_obs
+        obs[2 * J:3 * J] = np.abs(q - ctx.graph.goal) <= ctx.graph.resolution / 2
+        n = 3 * J + len(self.grasp_ids) * 2 + 2 + J
+        obs[3 * J:n] = self._stance_obs(ctx, state.stance)
+        obs[n:n + 14] = np.clip((np.asarray(state.robot_q) - self._arm_lo) / self._arm_span, 0.0, 1.0)
+        obs[-1] = min(1.0, self._steps / self._horizon())
+        return obs
+
+    def _horizon(self) -> int:
+        if self.horizon is not None:
+            return self.horizon
+        spec = self.spec  # the registered spec: gym.make(max_episode_steps=...) does not update it
+        return int(spec.max_episode_steps) if spec is not None and spec.max_episode_steps else DEFAULT_MAX_EPISODE_STEPS
+
+    def _info(self, **extra) -> dict:
+        info = {"stance": str(self._state.stance), "object_q": self._state.object_q, **extra}
+        if self.mask_in_info:
+            info["action_mask"] = self.action_masks()
+        # The work since the last step: this step's check and any masks computed in between.
+        info["work"] = {"reachability_checks": self._pending["reachability_checks"],
+                        "cache_hits": self._pending["cache_hits"], "world": dict(self._world_work)}
+        self._pending.clear()
+        self._world_work = Counter()
+        return info
+
+    # Gymnasium API -------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        task = (options or {}).get("task")
+        if task is None:
+            task = self.distribution.sample(self.np_random)
+        elif not isinstance(task, Task):
+            task = resolve_tasks(task)[0]
+        self._ctx = self._context(task)
+        self._state = self._ctx.graph.start()
+        self._steps = 0
+        info = self._info(task=task.name, is_success=False)
+        if self.render_mode == "human":
+            self.render()
+        return self._obs(), info
+
+    def step(self, action):
+        i = self._index(action)
+        self._require_reset()
+        ctx, state = self._ctx, self._state
+        out = self._graph_action(ctx, state, i)
+        if not isinstance(out, Failure):
+            out = self._check(ctx, state, out)
+        reward = -self.step_cost
+        if isinstance(out, Failure):
+            reward -= self.unreachable_penalty
+            failure, kind, transition = out.reason, out.kind, None
+        else:
+            self._state = out.end
+            failure, kind, transition = None, None, out.kind
+        self._steps += 1
+        terminated = ctx.graph.is_goal(self._state)
+        if terminated:
+            reward += self.goal_bonus
+        info = self._info(action=self.action_names[i], failure=failure, failure_kind=kind,
+                          transition=transition, is_success=terminated)
+        if self.render_mode == "human":
+            self.render()
+        return self._obs(), reward, terminated, False, info
+
+    def render(self):
+        if self.render_mode is None:
+            gym.logger.warn("render() was called without a render_mode; pass render_mode='rgb_array' "
+                            "(or 'human') to the environment")
+            return None
+        self._require_reset()
+        reach = self._reachability(self._ctx.task)
+        world = self._world
+        if self.render_mode == "human":
+            reach.place(self._state)  # left in place: the GUI shows it
+            return None
+        with world.saved():
+            reach.place(self._state)
+            return world.render()
+
+    def close(self):
+        self._close_world()
+        if self._own_cache and self.cache is not None:
+            self.cache.close()
+        super().close()
