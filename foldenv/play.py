@@ -92,7 +92,8 @@ def run(args, stdin=None, out=None) -> int:
         task = task.with_seed(args.seed)
     cache = TransitionCache(args.cache)
     env = gym.make("foldenv/FoldChair-v0", tasks=[task], cache=cache,
-                   render_mode="rgb_array" if args.record else None, max_episode_steps=args.max_steps, horizon=args.max_steps)
+                   render_mode="rgb_array" if args.record else None,
+                   max_episode_steps=args.max_steps, horizon=args.max_steps)
     n = env.action_space.n
     try:
         script = parse_actions(args.actions, n) if args.actions is not None else None

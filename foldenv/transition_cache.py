@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import zlib
 from dataclasses import dataclass
 from functools import lru_cache
@@ -208,7 +207,3 @@ class TransitionCache:
         except Exception:  # interpreter shutdown
             pass
 
-
-def default_cache_path() -> Path:
-    """Where `foldenv play` and the benchmarks keep transitions unless told otherwise."""
-    return Path(os.environ.get("FOLDENV_CACHE", REPO_ROOT / "runs" / "cache" / "transitions.jsonl"))

@@ -151,6 +151,13 @@ def test_scripted_grasps_and_two_fold_steps(shared_cache):
     step = u.task.budget.fold_step
     J, G = len(u.joint_names), len(u.grasp_ids)
 
+    # The left gripper cannot take the right tube from the start (its forearm hits the
+    # shoulder on the approach): a failed check leaves the state as it was.
+    obs1, reward, term, trunc, info = env.step(index(env, "left gripper: grasp back_right_tube_55"))
+    if info["failure"] is not None:
+        assert reward == -2.0 and u.state == u.graph.start() and np.array_equal(obs1[:-1], obs[:-1])
+    obs, _ = env.reset(seed=0)
+
     # Folding with nothing held is not allowed: the state stays, the penalty is paid.
     obs1, reward, term, trunc, info = env.step(index(env, SEAT_UP))
     assert info["failure_kind"] == "illegal" and "seat_hinge folds only while" in info["failure"]
@@ -434,7 +441,8 @@ def test_transition_cache_file_survives_restarts_and_half_written_records(tmp_pa
 
 def test_cached_steps_never_touch_pybullet(tmp_path):
     path = tmp_path / "cache.jsonl"
-    names = [GRASP_SEAT, GRASP_BACK, SEAT_UP, SEAT_UP, "right gripper: release", "left gripper: grasp back_right_tube_55"]
+    names = [GRASP_SEAT, GRASP_BACK, SEAT_UP, SEAT_UP, "right gripper: release",
+             "left gripper: grasp back_right_tube_55"]
     first = gym.make(ENV_ID, grasps=SMALL, cache_file=str(path))
     first.reset(seed=0)
     ref = [first.step(index(first, n)) for n in names]

@@ -24,12 +24,11 @@ from foldenv.assets import CONFIG_DIR, pr2_urdf
 from foldenv.chair import ChairDims
 from foldenv.config import Task, load_task, load_tasks
 from foldenv.grasps import ConfigError
+from foldenv.reachability import Reachability
 from foldenv.robot import ARMS, CONTINUOUS, CONTINUOUS_RANGE, RobotPose, arm_joint_names
 from foldenv.stance import Stance, WorldState
-from foldenv.transition_cache import CachedTransition, TransitionCache, reach_identity
-
-from foldenv.reachability import Reachability
 from foldenv.stance_graph import Action, StanceGraph
+from foldenv.transition_cache import CachedTransition, TransitionCache, reach_identity
 from foldenv.world import World
 from planners.search import Failure
 
@@ -257,8 +256,8 @@ class FoldChairEnv(gym.Env):
     ## Action Space
 
     `Discrete(2 * (1 + G) + 2 * J)`, G the grasp points (the task's grasp list in file
-    order, or the `grasps` argument), J the object joints (the object's joint order).
-    With the default chair G = 20, J = 2: `Discrete(46)`.
+    order, or the `grasps` argument), J the object joints (the object's joint order;
+    the default chair's are rear_leg_hinge, seat_hinge).
 
     | index                 | action                                                  |
     |-----------------------|---------------------------------------------------------|
@@ -279,14 +278,14 @@ class FoldChairEnv(gym.Env):
     reachable from the current state, checked with `StanceGraph.step`, computed on first
     call and cached per state; the checked transitions go into the transition cache, so
     stepping a masked action afterwards is free. A full mask costs one reachability check
-    per allowed action (a grasp with an OMPL plan takes 10-200 ms: about 1.5 s for the
-    start state's 40 grasps). `mask="legal"` gives the cheap mask of actions the stance
+    per allowed action (a grasp with an OMPL plan takes 10-200 ms: about 1 s for the
+    start state of the default chair, where every grasp of both arms is allowed). `mask="legal"` gives the cheap mask of actions the stance
     allows, unchecked. `mask_in_info=True` also puts the mask into every `info` (each new
     state then pays for its mask in `step`, even when nobody reads it).
 
     ## Observation Space
 
-    `Box(0, 1, (4 J + 2 (G + 1) + 15,), float32)`; 65 values for the default chair:
+    `Box(0, 1, (4 J + 2 (G + 1) + 15,), float32)`:
 
     | slice                          | meaning                                                     |
     |--------------------------------|-------------------------------------------------------------|
@@ -390,6 +389,8 @@ class FoldChairEnv(gym.Env):
         if horizon is not None and int(horizon) < 1:
             raise ValueError(f"horizon={horizon!r} must be a positive number of steps")
         self.horizon = None if horizon is None else int(horizon)
+        if isinstance(cache, TransitionCache) and cache_file is not None:
+            raise ValueError("give cache (a TransitionCache) or cache_file, not both")
         if cache is False:
             self.cache = None
         elif isinstance(cache, TransitionCache):
