@@ -14,11 +14,9 @@ import json
 import math
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # runnable before the editable install
 
 from foldenv.config import DEFAULT_TASK, load_task  # noqa: E402
 from foldenv.perception import MarkerSimulator, joint_frames, observe_state, wrap_angle  # noqa: E402
