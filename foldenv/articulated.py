@@ -26,24 +26,24 @@ class ArticulatedObject:
         self.model = pin.buildModelFromXML(urdf_text)
         self.data = self.model.createData()
         self.joints: list[ObjectJoint] = []
-        body_of_joint = {}
-        for f in self.model.frames:
-            if f.type == pin.FrameType.BODY:
-                body_of_joint.setdefault(f.parentJoint, f.name)
-        self.base_link = self.model.frames[1].name if len(self.model.frames) > 1 else "base"
-        for f in self.model.frames:
-            if f.type == pin.FrameType.BODY and f.parentJoint == 0:
-                self.base_link = f.name
-                break
-        self.link_names = frozenset(f.name for f in self.model.frames if f.type == pin.FrameType.BODY)
+        frames = self.model.frames
+        # A joint's frame hangs from its parent link's frame (through any fixed joints), and
+        # its child link is the body frame hanging from the joint frame.
+        def body_above(fid: int) -> str:
+            while frames[fid].type != pin.FrameType.BODY and fid != 0:
+                fid = frames[fid].parentFrame
+            return frames[fid].name
+        self.base_link = next(f.name for f in frames if f.type == pin.FrameType.BODY)
+        self.link_names = frozenset(f.name for f in frames if f.type == pin.FrameType.BODY)
         for j in range(1, self.model.njoints):
+            name = self.model.names[j]
             if self.model.joints[j].nq != 1:
-                raise ValueError(f"object joint {self.model.names[j]!r}: only revolute/prismatic joints are supported")
-            parent_joint = self.model.parents[j]
-            parent = body_of_joint.get(parent_joint, self.base_link) if parent_joint else self.base_link
+                raise ValueError(f"object joint {name!r}: only revolute/prismatic joints are supported")
+            jf = self.model.getFrameId(name, pin.FrameType.JOINT)
+            child = next(f.name for f in frames if f.type == pin.FrameType.BODY and f.parentFrame == jf)
             q = self.model.idx_qs[j]
             self.joints.append(ObjectJoint(
-                self.model.names[j], parent, body_of_joint[j],
+                name, body_above(frames[jf].parentFrame), child,
                 float(self.model.lowerPositionLimit[q]), float(self.model.upperPositionLimit[q]),
             ))
         self.joint_names = [j.name for j in self.joints]

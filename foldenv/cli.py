@@ -1,4 +1,4 @@
-"""The `foldenv` console script: plan, validate, observe (and play, train, eval as they land)."""
+"""The `foldenv` console script: plan, validate, observe, play, train, eval."""
 
 from __future__ import annotations
 
@@ -17,7 +17,8 @@ def _plan_args(p: argparse.ArgumentParser) -> None:
     from foldenv.config import DEFAULT_TASK
 
     p.add_argument("--task", default=str(DEFAULT_TASK), help="task file (default: %(default)s)")
-    p.add_argument("--planner", default="bfs", choices=["bfs"], help="frontier order (default: bfs)")
+    p.add_argument("--planner", default="bfs", choices=["bfs", "learned"], help="frontier order (default: bfs)")
+    p.add_argument("--model", default=None, help="learned planner's model (default: the shipped models/fold_chair_policy.zip)")
     p.add_argument("--seed", type=int, default=None, help="seed (default: the task file's)")
     p.add_argument("--time-limit", type=float, default=None, help="search time budget in s (default: the task file's)")
     p.add_argument("--out", default="runs/plan", help="output folder (default: %(default)s)")
@@ -51,7 +52,7 @@ def cmd_plan(args) -> int:
         bar.update(stats.reachability_checks - bar.n)
         bar.set_postfix(nodes=stats.nodes_reached, t=f"{stats.wall_s:.0f}/{limit:.0f}s", refresh=False)
 
-    result = plan_task(task, args.planner, on_progress=progress, time_limit=limit)
+    result = plan_task(task, args.planner, model=args.model, on_progress=progress, time_limit=limit)
     bar.close()
     stats = result.stats()
     summary = (f"{result.search.status}: {result.search.reason}\n"
@@ -93,6 +94,37 @@ def cmd_validate(args) -> int:
     return 0
 
 
+def _train_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--config", default="configs/train/default.yaml", help="training config (default: %(default)s)")
+    p.add_argument("--resume", default=None, help="a checkpoint (.zip) to continue PPO from")
+    p.add_argument("--out", default=None, help="output folder (default: the config's)")
+
+
+def cmd_train(args) -> int:
+    from training.config import load_train_config
+    from training.train import train
+
+    cfg = load_train_config(args.config)
+    if args.out:
+        cfg = replace(cfg, out=args.out)
+    train(cfg, resume=args.resume)
+    return 0
+
+
+def _eval_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--config", default="configs/eval/default.yaml", help="evaluation config (default: %(default)s)")
+    p.add_argument("--tasks", default=None, help="task suite file (default: the config's)")
+    p.add_argument("--model", default=None, help="learned planner's model (default: the config's)")
+    p.add_argument("--out", default=None, help="output folder (default: the config's)")
+
+
+def cmd_eval(args) -> int:
+    from training.evaluate import evaluate, load_eval_config
+
+    summary = evaluate(load_eval_config(args.config), args.tasks, args.model, args.out)
+    return 0 if not summary.get("missed") else EXIT_FAIL
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="foldenv", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -107,14 +139,17 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("observe", help="estimate the chair's joint angles from simulated noisy markers")
     observe_cli.add_arguments(p)
     p.set_defaults(func=observe_cli.run)
-    try:
-        from foldenv import play
-    except ImportError:
-        play = None
-    if play is not None:
-        p = sub.add_parser("play", help="step the stance-graph environment by hand")
-        play.add_arguments(p)
-        p.set_defaults(func=play.run)
+    from foldenv import play
+
+    p = sub.add_parser("play", help="step the stance-graph environment by hand")
+    play.add_arguments(p)
+    p.set_defaults(func=play.run)
+    p = sub.add_parser("train", help="train the learned frontier heuristic (Stable-Baselines3) from a config")
+    _train_args(p)
+    p.set_defaults(func=cmd_train)
+    p = sub.add_parser("eval", help="compare BFS and the learned planner on a task suite")
+    _eval_args(p)
+    p.set_defaults(func=cmd_eval)
     return parser
 
 

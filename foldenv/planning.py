@@ -7,12 +7,13 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 from foldenv.config import Task
-from foldenv.reachability import Reachability
+from foldenv.reachability import Reachability, ReachSettings
 from foldenv.stance_graph import StanceGraph
 from foldenv.world import World
+from planners.arm_motion import ArmMotionSettings
 from planners.search import FifoFrontier, Frontier, SearchResult, SearchStats, search
 
-PLANNERS = ("bfs",)
+PLANNERS = ("bfs", "learned")
 
 
 @dataclass
@@ -55,6 +56,12 @@ class PlanResult:
 def make_frontier(planner: str, graph: StanceGraph, model: str | None = None) -> Frontier:
     if planner == "bfs":
         return FifoFrontier()
+    if planner == "learned":
+        from foldenv.heuristic import PolicyHeuristic
+        from planners.learned import policy_frontier
+
+        heuristic = PolicyHeuristic(graph.task, model)
+        return policy_frontier(heuristic.log_prob, graph.key)
     raise ValueError(f"unknown planner {planner!r}; choose one of {PLANNERS}")
 
 
@@ -66,7 +73,8 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
     own = world is None
     world = world or World(task.scene)
     try:
-        graph = StanceGraph(task, Reachability(world, seed=task.budget.seed))
+        settings = ReachSettings(arm=ArmMotionSettings(time_limit=task.budget.arm_time_limit))
+        graph = StanceGraph(task, Reachability(world, seed=task.budget.seed, settings=settings))
         frontier = make_frontier(planner, graph, model)
         result = search(graph, frontier, max_expansions=task.budget.max_expansions,
                         time_limit=time_limit if time_limit is not None else task.budget.time_limit,

@@ -598,6 +598,31 @@ class FoldChairEnv(gym.Env):
                 out.append(self._index_of[("fold", j, d)])
         return out
 
+    # For planners that score states with a learned network ---------------------------
+    def observation_of(self, state: WorldState, steps: int = 0) -> np.ndarray:
+        """The observation this env would give in `state` of the current task after `steps` steps."""
+        self._require_reset()
+        saved = self._state, self._steps
+        self._state, self._steps = state, steps
+        try:
+            return self._obs()
+        finally:
+            self._state, self._steps = saved
+
+    def legal_mask_of(self, state: WorldState) -> np.ndarray:
+        """`legal_mask` for any world state of the current task (no reachability work)."""
+        self._require_reset()
+        ctx = self._ctx
+        return np.array([not isinstance(self._graph_action(ctx, state, i), Failure)
+                         for i in range(self.action_space.n)], dtype=bool)
+
+    def action_index(self, state: WorldState, action: Action) -> int:
+        """The index of a stance-graph Action; a fold maps to its first lattice step's direction."""
+        if action.kind != "fold":
+            return self._index_of[(action.kind, action.arm, action.grasp if action.kind == "grasp" else None)]
+        j = self._ctx.graph.obj.joint_names.index(action.joint)
+        return self._index_of[("fold", j, 1 if action.target > state.object_q[j] else -1)]
+
     def legal_mask(self) -> np.ndarray:
         """Actions the current stance allows, unchecked (no reachability work)."""
         self._require_reset()

@@ -1,0 +1,105 @@
+"""Task distributions for training and evaluation: chair variants, robot placements, start/goal.
+
+Tasks are drawn from continuous ranges with a seeded generator, so a held-out suite drawn
+with other seeds shares no task with training. A suite is written out as a task list
+(the task-file schema) so evaluation does not depend on this code staying the same.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from foldenv.chair import ChairDims, named_configurations
+from foldenv.config import Task, load_task
+from foldenv.grasps import ConfigError
+from foldenv.robot import RobotPose
+
+
+@dataclass(frozen=True)
+class TaskRanges:
+    """Ranges (low, high) to draw from; a missing range keeps the base task's value."""
+
+    seat_height: tuple[float, float] = (0.43, 0.47)
+    rear_hinge_height: tuple[float, float] = (0.41, 0.43)
+    rear_leg_spread: tuple[float, float] = (0.38, 0.42)
+    base_dx: tuple[float, float] = (-0.04, 0.04)
+    base_dy: tuple[float, float] = (-0.03, 0.03)
+    base_dyaw: tuple[float, float] = (-0.06, 0.06)
+    torso: tuple[float, float] = (0.13, 0.17)
+    # (start, goal) pairs: a named configuration, or {joint: value in rad} (others 0).
+    problems: tuple = field(default_factory=lambda: (
+        ("unfolded", "folded"),
+        ("unfolded", "folded"),
+        ("folded", "unfolded"),
+        ({"seat_hinge": 0.5}, "folded"),
+        ("unfolded", {"seat_hinge": 1.0}),
+        ("unfolded", {"rear_leg_hinge": 1.0}),
+        ({"rear_leg_hinge": 1.0}, {"seat_hinge": 1.0, "rear_leg_hinge": 1.0}),
+    ))
+
+    @classmethod
+    def from_dict(cls, data: dict | None, where: str) -> "TaskRanges":
+        data = dict(data or {})
+        known = set(cls.__dataclass_fields__)
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise ConfigError(f"{where}: unknown task range(s) {unknown}; known: {sorted(known)}")
+        kw = {}
+        for k, v in data.items():
+            if k == "problems":
+                kw[k] = tuple(tuple(p) for p in v)
+                continue
+            if not (isinstance(v, (list, tuple)) and len(v) == 2):
+                raise ConfigError(f"{where}: {k} must be [low, high], got {v!r}")
+            kw[k] = (float(v[0]), float(v[1]))
+        return cls(**kw)
+
+
+def _fraction_values(task: Task, spec, dims: ChairDims) -> tuple[float, ...]:
+    """A named configuration, or {joint: value in rad}, snapped to the fold lattice from 0."""
+    obj = task.scene.articulated
+    if isinstance(spec, str):
+        return obj.values(named_configurations(dims).get(spec, spec) if spec in named_configurations(dims) else spec)
+    values = {j: 0.0 for j in obj.joint_names}
+    values.update({k: float(v) for k, v in spec.items()})
+    return obj.values({j: min(max(v, jt.lower), jt.upper) for (j, v), jt in zip(values.items(), obj.joints)})
+
+
+def draw_task(base: Task, ranges: TaskRanges, rng: np.random.Generator, name: str) -> Task:
+    def u(r):
+        return float(rng.uniform(*r))
+
+    dims = replace(base.scene.object.dims, seat_height=round(u(ranges.seat_height), 4),
+                   rear_hinge_height=round(u(ranges.rear_hinge_height), 4),
+                   rear_leg_spread=round(u(ranges.rear_leg_spread), 4))
+    r = base.scene.robot
+    robot = RobotPose(round(r.x + u(ranges.base_dx), 4), round(r.y + u(ranges.base_dy), 4),
+                      round(r.yaw + u(ranges.base_dyaw), 4), round(u(ranges.torso), 4))
+    scene = replace(base.scene, object=replace(base.scene.object, dims=dims), robot=robot)
+    task = replace(base, scene=scene, name=name)
+    start_spec, goal_spec = ranges.problems[int(rng.integers(len(ranges.problems)))]
+    return replace(task, start=_fraction_values(task, start_spec, dims), goal=_fraction_values(task, goal_spec, dims))
+
+
+def draw_tasks(n: int, seed: int, ranges: TaskRanges = TaskRanges(), base: Task | None = None,
+               prefix: str = "task") -> list[Task]:
+    base = base or load_task()
+    rng = np.random.default_rng(seed)
+    return [draw_task(base, ranges, rng, f"{prefix}_{seed}_{i:03d}") for i in range(n)]
+
+
+def write_suite(tasks: list[Task], path: Path, comment: str = "") -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    docs = []
+    for t in tasks:
+        d = t.to_dict()
+        d["object"]["grasps"] = str(Path(d["object"]["grasps"]).relative_to(Path.cwd())) \
+            if Path(d["object"]["grasps"]).is_absolute() and Path.cwd() in Path(d["object"]["grasps"]).parents \
+            else d["object"]["grasps"]
+        docs.append(d)
+    head = "".join(f"# {line}\n" for line in comment.splitlines())
+    path.write_text(head + yaml.safe_dump({"tasks": docs}, sort_keys=False))

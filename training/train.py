@@ -1,0 +1,207 @@
+"""Train the learned frontier heuristic with Stable-Baselines3.
+
+Planner experience as supervision, in the spirit of Hauser, Bretl and Latombe's learned
+search guidance: BFS solves the training tasks, and the solutions' (state, action) pairs
+are cloned into a MaskablePPO policy on `foldenv/FoldChair-v0` (its policy network and
+value head, trained through SB3's own `evaluate_actions`). MaskablePPO can then fine-tune
+the clone on the environment (`ppo.timesteps`). The config says how much of each.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from foldenv.config import Task
+from foldenv.stance import Configuration, WorldState
+from training.config import TrainConfig
+from training.tasks import draw_tasks
+
+STEP_COST, GOAL_BONUS = 1.0, 50.0  # the environment's rewards, for the value head's targets
+
+
+def expert_pairs(env, result) -> list[tuple[np.ndarray, int, np.ndarray]]:
+    """(observation, action index, legal mask) along a BFS plan, in the env's encoding.
+
+    A fold from v to v' is one env action per lattice step; the intermediate states take
+    the robot joints the fold's own path had there.
+    """
+    graph = env.unwrapped.graph
+    out = []
+    depth = 0  # the heuristic scores states, not paths: the step count is not shown to the policy
+    for step in result.plan:
+        state, action = step.state_before, step.action
+        if action.kind != "fold":
+            out.append((env.observation_of(state, depth), env.action_index(state, action), env.legal_mask_of(state)))
+            continue
+        j = graph.obj.joint_names.index(action.joint)
+        seg = step.path.segments[0]
+        objects = np.array(seg.object)
+        v, end = state.object_q[j], step.state_after.object_q[j]
+        d = 1 if end > v else -1
+        s = state
+        while abs(v - end) > graph.resolution / 2:
+            out.append((env.observation_of(s, depth), env.action_index(s, replace(action, target=end)),
+                        env.legal_mask_of(s)))
+            v = graph.step_value(j, v, d)
+            k = int(np.argmin(np.abs(objects[:, j] - v)))
+            s = WorldState(Configuration(state.stance, tuple(objects[k])), tuple(seg.robot[k]))
+    return out
+
+
+def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print):
+    from tqdm import tqdm
+
+    from foldenv.envs.fold_chair import FoldChairEnv
+    from foldenv.planning import plan_task
+
+    env = FoldChairEnv(tasks, mask="legal", cache=False)
+    obs, acts, masks, rets = [], [], [], []
+    summary = []
+    for task in tqdm(tasks, desc="expert BFS plans", unit="task"):
+        result = plan_task(task, "bfs", time_limit=cfg.expert.time_limit)
+        s = result.stats()
+        summary.append({"task": task.name, "status": s["status"], "checks": s["reachability_checks"],
+                        "wall_s": s["wall_s"]})
+        if not result.solved:
+            continue
+        env.reset(options={"task": task})
+        pairs = expert_pairs(env, result)
+        n = len(pairs)
+        for i, (o, a, m) in enumerate(pairs):
+            remaining = n - i  # steps to the goal from here, the last one earning the bonus
+            g = cfg.ppo.gamma
+            ret = -STEP_COST * (1 - g**remaining) / (1 - g) + GOAL_BONUS * g ** (remaining - 1)
+            obs.append(o)
+            acts.append(a)
+            masks.append(m)
+            rets.append(ret)
+    env.close()
+    solved = sum(s["status"] == "solved" for s in summary)
+    log(f"expert: {solved}/{len(tasks)} training tasks solved by BFS, {len(acts)} (state, action) pairs")
+    return (np.array(obs, np.float32), np.array(acts, np.int64), np.array(masks, bool),
+            np.array(rets, np.float32)), summary
+
+
+def make_vec_env(cfg: TrainConfig, tasks: list[Task]):
+    from gymnasium.wrappers import TimeLimit
+    from stable_baselines3.common.monitor import Monitor
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from foldenv.envs.fold_chair import FoldChairEnv
+
+    def make(i):
+        def thunk():
+            env = FoldChairEnv(tasks, mask="legal", horizon=cfg.ppo.max_episode_steps)
+            return Monitor(TimeLimit(env, cfg.ppo.max_episode_steps))
+        return thunk
+
+    venv = DummyVecEnv([make(i) for i in range(max(1, cfg.ppo.n_envs))])
+    venv.seed(cfg.seed)
+    return venv
+
+
+def behaviour_clone(model, data, cfg: TrainConfig, writer=None) -> float:
+    import torch
+    import torch.nn.functional as F
+    from tqdm import tqdm
+
+    obs, acts, masks, rets = data
+    if len(acts) == 0:
+        raise RuntimeError("no expert data: BFS solved none of the training tasks (raise expert.time_limit?)")
+    policy = model.policy
+    opt = torch.optim.Adam(policy.parameters(), lr=cfg.bc.learning_rate)
+    rng = np.random.default_rng(cfg.seed)
+    obs_t, acts_t, rets_t = torch.as_tensor(obs), torch.as_tensor(acts), torch.as_tensor(rets)
+    loss = float("nan")
+    bar = tqdm(range(cfg.bc.epochs), desc="behaviour cloning", unit="epoch")
+    for epoch in bar:
+        order = rng.permutation(len(acts))
+        for b in range(0, len(order), cfg.bc.batch_size):
+            idx = order[b:b + cfg.bc.batch_size]
+            values, log_prob, _ = policy.evaluate_actions(obs_t[idx], acts_t[idx], action_masks=masks[idx])
+            l_pi = -log_prob.mean()
+            l_v = F.mse_loss(values.flatten(), rets_t[idx])
+            total = l_pi + cfg.bc.vf_coef * l_v
+            opt.zero_grad()
+            total.backward()
+            opt.step()
+            loss = l_pi.item()
+        with torch.no_grad():
+            _, lp, _ = policy.evaluate_actions(obs_t, acts_t, action_masks=masks)
+            acc = float((lp > np.log(0.5)).float().mean())
+        bar.set_postfix(nll=f"{loss:.3f}", p_gt_half=f"{acc:.2f}")
+        if writer is not None:
+            writer.add_scalar("bc/nll", loss, epoch)
+            writer.add_scalar("bc/frac_expert_prob_over_half", acc, epoch)
+    return loss
+
+
+class _TqdmCallback:
+    """A progress bar for model.learn (SB3's own needs `rich`)."""
+
+    def __new__(cls, total: int):
+        from stable_baselines3.common.callbacks import BaseCallback
+        from tqdm import tqdm
+
+        class Bar(BaseCallback):
+            def _on_training_start(self):
+                self.bar = tqdm(total=total, desc="MaskablePPO", unit="step")
+
+            def _on_step(self) -> bool:
+                self.bar.update(self.training_env.num_envs)
+                return True
+
+            def _on_training_end(self):
+                self.bar.close()
+
+        return Bar()
+
+
+def train(cfg: TrainConfig, resume: str | None = None, log=print) -> Path:
+    """Train per `cfg`; returns the final model's path (a config.yaml is written beside it)."""
+    import torch
+    from sb3_contrib import MaskablePPO
+    from stable_baselines3.common.callbacks import CheckpointCallback
+    from torch.utils.tensorboard import SummaryWriter
+
+    t0 = time.monotonic()
+    torch.manual_seed(cfg.seed)
+    torch.set_num_threads(2)
+    out = Path(cfg.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "config.yaml").write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
+    tasks = draw_tasks(cfg.tasks.n, cfg.seed, cfg.tasks.ranges, prefix="train")
+    venv = make_vec_env(cfg, tasks)
+    ppo_kw = dict(n_steps=cfg.ppo.n_steps, batch_size=cfg.ppo.batch_size, n_epochs=cfg.ppo.n_epochs,
+                  learning_rate=cfg.ppo.learning_rate, gamma=cfg.ppo.gamma, ent_coef=cfg.ppo.ent_coef)
+    if resume:
+        if not Path(resume).is_file():
+            raise FileNotFoundError(f"checkpoint not found: {resume}")
+        model = MaskablePPO.load(resume, env=venv, device="cpu", tensorboard_log=str(out / "tb"))
+        log(f"resumed from {resume} at {model.num_timesteps} timesteps")
+    else:
+        model = MaskablePPO("MlpPolicy", venv, seed=cfg.seed, device="cpu", verbose=0,
+                            policy_kwargs=dict(net_arch=list(cfg.net_arch)),
+                            tensorboard_log=str(out / "tb"), **ppo_kw)
+        data, summary = collect_expert(cfg, tasks, log)
+        (out / "expert.json").write_text(json.dumps(summary, indent=1))
+        writer = SummaryWriter(str(out / "tb" / "bc"))
+        behaviour_clone(model, data, cfg, writer)
+        writer.close()
+        model.save(str(out / "checkpoints" / "bc"))
+    if cfg.ppo.timesteps > 0:
+        callbacks = [CheckpointCallback(max(1, cfg.checkpoint_every // max(1, cfg.ppo.n_envs)),
+                                        str(out / "checkpoints"), name_prefix="ppo"),
+                     _TqdmCallback(cfg.ppo.timesteps)]
+        model.learn(cfg.ppo.timesteps, callback=callbacks, reset_num_timesteps=not resume, tb_log_name="ppo")
+    path = out / "model.zip"
+    model.save(str(path))
+    venv.close()
+    log(f"trained in {time.monotonic() - t0:.0f} s: {path} (config beside it: {out / 'config.yaml'})")
+    return path
