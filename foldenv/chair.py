@@ -43,21 +43,62 @@ class ChairDims:
     rear_fold: float = 2.0
     rear_width: float = 0.52  # outside the back frame, so the legs fold beside it
 
+    def __post_init__(self):
+        problems = self.problems()
+        if problems:
+            raise ValueError("invalid chair dimensions: " + "; ".join(problems))
+
+    def problems(self) -> list[str]:
+        """What is wrong with these dimensions (empty when they make a foldable chair)."""
+        out = []
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                out.append(f"{f.name} must be a finite number, got {v!r}")
+            elif not v > 0:
+                out.append(f"{f.name} must be > 0, got {v!r}")
+        if out:
+            return out
+        if self.back_tilt >= math.radians(45):
+            out.append(f"back_tilt={self.back_tilt:g} rad must be under 45 degrees")
+        for name in ("seat_height", "rear_hinge_height"):
+            if getattr(self, name) >= self.back_height - 0.2:
+                out.append(f"{name}={getattr(self, name):g} must be at least 0.2 below back_height={self.back_height:g}")
+        if self.seat_thickness >= self.seat_height:
+            out.append(f"seat_thickness={self.seat_thickness:g} must be less than seat_height={self.seat_height:g}")
+        if self.frame_width <= 2 * self.tube:
+            out.append(f"frame_width={self.frame_width:g} must exceed two tubes (2 * tube = {2 * self.tube:g})")
+        if self.rear_width <= self.frame_width:
+            out.append(f"rear_width={self.rear_width:g} must exceed frame_width={self.frame_width:g} "
+                       "(the rear legs fold outside the back frame)")
+        if not out:
+            if self.rear_leg_length <= 0.05 + self.tube:
+                out.append(f"rear legs too short ({self.rear_leg_length:.3f} m): raise rear_hinge_height or rear_leg_spread")
+            if self.folded()[REAR_LEG_JOINT] <= 0:
+                out.append("the rear legs cannot fold: lower rear_leg_spread or back_tilt")
+        return out
+
     @classmethod
     def from_dict(cls, data: dict | None, where: str = "chair") -> "ChairDims":
+        if data is not None and not isinstance(data, dict):
+            raise ValueError(f"{where}: expected a mapping of chair dimension to value, got {data!r}")
         data = dict(data or {})
         known = {f.name for f in fields(cls)}
         unknown = sorted(set(data) - known)
         if unknown:
             raise ValueError(f"{where}: unknown chair dimension(s) {unknown}; known: {sorted(known)}")
+        values = {}
+        for k, v in data.items():
+            try:
+                if isinstance(v, bool):
+                    raise TypeError
+                values[k] = float(v)
+            except (TypeError, ValueError):
+                raise ValueError(f"{where}: chair dimension {k} must be a number, got {v!r}") from None
         try:
-            dims = cls(**{k: float(v) for k, v in data.items()})
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"{where}: chair dimensions must be numbers ({exc})") from None
-        for f in fields(dims):
-            if not getattr(dims, f.name) > 0:
-                raise ValueError(f"{where}: chair dimension {f.name} must be > 0")
-        return dims
+            return cls(**values)
+        except ValueError as exc:
+            raise ValueError(f"{where}: {exc}") from None
 
     def to_dict(self) -> dict:
         return asdict(self)

@@ -20,7 +20,7 @@ import numpy as np
 
 from foldenv.robot import ARMS, ArmKinematics
 from foldenv.stance import Configuration, Stance, WorldState
-from foldenv.world import World
+from foldenv.world import PLAN_MARGIN, World
 from planners.arm_motion import ArmMotionPlanner, ArmMotionSettings, densify
 from planners.closed_chain import ClosedChainSettings, interpolate_closed_chain
 from planners.ik import IKSettings, solve_ik
@@ -181,6 +181,11 @@ class Reachability:
     def _reachable(self, a: WorldState, b: WorldState, rng, stops=None) -> "Transition | Failure":
         if a.robot_q is None:
             return Failure("the start state must give the robot's joints", "illegal")
+        for g in list(a.stance.held().values()) + list(b.stance.held().values()):
+            if g not in self.grasps:
+                return Failure(f"illegal: unknown grasp {g!r} (the task's grasps are {sorted(self.grasps)})", "illegal")
+        if b.robot_q is not None and len(b.robot_q) != 14 or len(a.robot_q) != 14:
+            return Failure("illegal: robot joints must be 14 values (right arm, then left arm)", "illegal")
         changed = a.stance.changed_arms(b.stance)
         moving = self.obj.moving_joint(a.object_q, b.object_q, tol=a.config.resolution / 2)
         if len(changed) > 1:
@@ -208,8 +213,14 @@ class Reachability:
             world.set_arm(arm, q)
             return world.collision() is None
 
+        # Clear by a margin away from the ends, so that no path grazes an obstacle between
+        # two of its checks (the validator replays paths far more densely).
+        def clear(q) -> bool:
+            world.set_arm(arm, q)
+            return world.collision(margin=PLAN_MARGIN) is None
+
         k = self.arms[arm]
-        return ArmMotionPlanner(k.lower, k.upper, valid, self.settings.arm)
+        return ArmMotionPlanner(k.lower, k.upper, valid, self.settings.arm, is_clear=clear)
 
     def _straight(self, arm, q0, q1, other_q, object_q, grasped_links) -> str | None:
         """Check a short joint-space line (approach or retreat); None when it is clear."""
@@ -230,7 +241,13 @@ class Reachability:
         start_q = np.array(a.arm_q(arm))
         target = self.grasp_target(g, obj_q)
         if b.robot_q is not None:
+            if np.abs(np.array(b.arm_q(_other(arm))) - other_q).max() > 1e-9:
+                return Failure(f"illegal: the {_other(arm)} arm moves while the {arm} gripper grasps", "illegal")
             q_grasp = np.array(b.arm_q(arm))
+            self.world.set_arm(arm, q_grasp)
+            err = np.linalg.norm(self.world.tool_pose(arm)[:3, 3] - target[:3, 3])
+            if err > self.settings.grasp_tol:
+                return Failure(f"the target state's {arm} gripper is {err * 1000:.1f} mm from grasp {g}", "ik")
         else:
             q_grasp = self.grasp_ik(arm, g, obj_q, start_q, rng)
             if isinstance(q_grasp, Failure):

@@ -23,6 +23,12 @@ from foldenv.robot import ARMS, PREFIX, arm_joint_names
 GRIPPER_OPEN = 0.5  # finger joint angle, rad
 GRIPPER_CLOSED = 0.12  # around a 25 mm tube
 PENETRATION_TOL = 1e-3  # m: contacts shallower than this are touching, not colliding
+# For planners that check states a step apart: `collision(margin=PLAN_MARGIN)` counts every
+# robot contact pybullet reports closer than PLAN_MARGIN - PENETRATION_TOL: any penetration
+# at all, and near-touching pairs (pybullet reports those only up to ~0.5 mm apart for a box
+# and a mesh, a few mm for two meshes). That buffer of at least PENETRATION_TOL is what keeps
+# a denser recheck without margin from finding a graze between the planner's checks.
+PLAN_MARGIN = 3e-3
 
 
 class World:
@@ -87,6 +93,7 @@ class World:
         for j, name in ((joints["torso_lift_joint"], "torso"),):
             p.resetJointState(self.robot, j, scene.robot.torso, physicsClientId=c)
         self.grasped: dict[str, str] = {}  # arm -> chair link allowed to touch that gripper
+        self._allowed: frozenset = frozenset()  # (gripper link, chair link) index pairs, from set_grasped
 
     def obj_urdf_text(self) -> str:
         return self.scene.object.urdf_text()
@@ -99,11 +106,15 @@ class World:
         return out
 
     def _apply_srdf(self) -> None:
+        """Turn off the robot's self-collision pairs its SRDF disables (kept in `disabled_pairs`)."""
         root = ET.parse(pr2_srdf()).getroot()
+        pairs = set()
         for d in root.iter("disable_collisions"):
             a, b = self.robot_links.get(d.get("link1")), self.robot_links.get(d.get("link2"))
             if a is not None and b is not None:
                 p.setCollisionFilterPair(self.robot, self.robot, a, b, 0, physicsClientId=self.client)
+                pairs.add(frozenset((d.get("link1"), d.get("link2"))))
+        self.disabled_pairs: frozenset[frozenset[str]] = frozenset(pairs)
 
     def close(self) -> None:
         if self.client is not None and p.isConnected(self.client):
@@ -135,10 +146,17 @@ class World:
 
     def set_grasped(self, grasped: dict[str, str]) -> None:
         """Which chair link each gripper holds: that contact is allowed, and the gripper is closed."""
+        for arm, link in grasped.items():
+            if arm not in ARMS:
+                raise ValueError(f"set_grasped: unknown arm {arm!r}; arms are {ARMS}")
+            if link not in self.chair_links:
+                raise ValueError(f"set_grasped: unknown chair link {link!r}; links are {sorted(self.chair_links)}")
         for arm in ARMS:
             if (arm in grasped) != (arm in self.grasped):  # fingers move only when that changes
                 self.set_gripper(arm, arm in grasped)
         self.grasped = dict(grasped)
+        self._allowed = frozenset(
+            (g, self.chair_links[link]) for arm, link in self.grasped.items() for g in self.gripper_links[arm])
 
     def get_robot(self) -> tuple[float, ...]:
         js = self.arm_joints["right"] + self.arm_joints["left"]
@@ -159,30 +177,50 @@ class World:
             self.set_grasped(grasped)
 
     # Checks ------------------------------------------------------------------------
-    def collision(self) -> str | None:
-        """The first collision in the current state, named, or None when it is free. Counted."""
+    def collision(self, margin: float = 0.0) -> str | None:
+        """A collision in the current state, named, or None when it is free. Counted.
+
+        `margin` (m): the robot's contacts count when closer than margin - PENETRATION_TOL
+        (see PLAN_MARGIN; pybullet reports positive distances only up to a few mm, so a
+        margin is a buffer of that order, not a clearance guarantee). The chair's own
+        contacts (its links, the floor) are checked without it.
+        When several contacts penetrate, the name is the same whatever pybullet's order.
+        """
         self.work["collision_checks"] += 1
         c = self.client
         p.performCollisionDetection(physicsClientId=c)
-        allowed = {(g, self.chair_links[link]) for arm, link in self.grasped.items() for g in self.gripper_links[arm]}
+        limit = margin - PENETRATION_TOL
+        allowed = self._allowed
+        hits = []
         for pt in p.getContactPoints(bodyA=self.robot, physicsClientId=c):
-            if pt[8] > -PENETRATION_TOL:
+            if pt[8] >= limit:
                 continue
             other, la, lb = pt[2], pt[3], pt[4]
             if other == self.chair:
-                if (la, lb) in allowed:
-                    continue
-                return f"robot {self.robot_link_name[la]} hits chair {self.chair_link_name[lb]}"
-            if other == self.robot:
-                return f"robot self-collision {self.robot_link_name[la]} / {self.robot_link_name[lb]}"
-            return f"robot {self.robot_link_name[la]} hits the floor"
+                if (la, lb) not in allowed:
+                    hits.append(f"robot {self.robot_link_name[la]} hits chair {self.chair_link_name[lb]}")
+            elif other == self.robot:
+                a, b = sorted((self.robot_link_name[la], self.robot_link_name[lb]))
+                hits.append(f"robot self-collision {a} / {b}")
+            else:
+                hits.append(f"robot {self.robot_link_name[la]} hits {self._body_name(other)}")
+        if hits:
+            return min(hits)
         for pt in p.getContactPoints(bodyA=self.chair, physicsClientId=c):
             if pt[8] > -PENETRATION_TOL or pt[2] == self.robot:
                 continue
-            if pt[2] == self.floor:
-                return f"chair {self.chair_link_name[pt[3]]} hits the floor"
-            return f"chair self-collision {self.chair_link_name[pt[3]]} / {self.chair_link_name[pt[4]]}"
-        return None
+            if pt[2] == self.chair:
+                a, b = sorted((self.chair_link_name[pt[3]], self.chair_link_name[pt[4]]))
+                hits.append(f"chair self-collision {a} / {b}")
+            else:
+                hits.append(f"chair {self.chair_link_name[pt[3]]} hits {self._body_name(pt[2])}")
+        return min(hits) if hits else None
+
+    def _body_name(self, body: int) -> str:
+        if body == self.floor:
+            return "the floor"
+        name = p.getBodyInfo(body, physicsClientId=self.client)[1].decode()
+        return f"body {name or body}"
 
     def tool_pose(self, arm: str) -> np.ndarray:
         """World pose of the gripper tool frame, read from pybullet."""
@@ -197,7 +235,10 @@ class World:
         i = self.chair_links[link]
         c = self.client
         if i == -1:
+            # pybullet gives the base's inertial frame; step back to the URDF link frame.
             pos, orn = p.getBasePositionAndOrientation(self.chair, physicsClientId=c)
+            lpos, lorn = p.getDynamicsInfo(self.chair, -1, physicsClientId=c)[3:5]
+            pos, orn = p.multiplyTransforms(pos, orn, *p.invertTransform(lpos, lorn))
         else:
             s = p.getLinkState(self.chair, i, computeForwardKinematics=True, physicsClientId=c)
             pos, orn = s[4], s[5]
@@ -207,12 +248,13 @@ class World:
         return T
 
     # Rendering ---------------------------------------------------------------------
-    def render(self, width: int = 480, height: int = 360, yaw: float = 35.0, pitch: float = -25.0,
-               distance: float = 2.4, target=(0.0, -0.3, 0.5)) -> np.ndarray:
+    def render(self, width: int = 480, height: int = 360, yaw: float = 135.0, pitch: float = -22.0,
+               distance: float = 2.0, target=(0.0, -0.3, 0.5)) -> np.ndarray:
         """An RGB image (height, width, 3) from pybullet's software renderer (works headless)."""
         c = self.client
         view = p.computeViewMatrixFromYawPitchRoll(target, distance, yaw, pitch, 0, 2, physicsClientId=c)
         proj = p.computeProjectionMatrixFOV(50, width / height, 0.05, 10, physicsClientId=c)
         img = p.getCameraImage(width, height, view, proj, renderer=p.ER_TINY_RENDERER,
-                               lightDirection=[1, -1, 2], shadow=0, physicsClientId=c)
+                               lightDirection=[1, -1, 2], lightAmbientCoeff=0.6, lightDiffuseCoeff=0.5,
+                               shadow=0, physicsClientId=c)
         return np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3]

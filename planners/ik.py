@@ -39,6 +39,11 @@ def solve_ik(
 
     Tries the seed first, then `settings.restarts` random starts drawn from `rng`.
     """
+    target = np.asarray(target, dtype=float)
+    if target.shape != (4, 4):
+        raise ValueError(f"IK target must be a 4x4 pose, got shape {target.shape}")
+    if seed is not None and np.shape(seed) != (7,):
+        raise ValueError(f"IK seed must have 7 joint values, got shape {np.shape(seed)}")
     if np.linalg.norm(target[:3, 3] - arm.shoulder) > arm.reach:
         return None
     goal = pin.SE3(arm.base_inv @ target)
@@ -49,6 +54,11 @@ def solve_ik(
         if theta is not None:
             # Nearest the seed, so a chain of seeded solves moves continuously.
             theta = _wrap(theta, None if seed is None else np.asarray(seed, float))
+            for k in CONTINUOUS:  # nearest the seed may lie past the range: a turn back is the same pose
+                if theta[k] > arm.upper[k]:
+                    theta[k] -= 2 * np.pi
+                elif theta[k] < arm.lower[k]:
+                    theta[k] += 2 * np.pi
             return np.clip(theta, arm.lower, arm.upper)
     return None
 

@@ -174,7 +174,7 @@ def train(cfg: TrainConfig, resume: str | None = None, log=print) -> Path:
     torch.manual_seed(cfg.seed)
     torch.set_num_threads(2)
     out = Path(cfg.out)
-    out.mkdir(parents=True, exist_ok=True)
+    (out / "checkpoints").mkdir(parents=True, exist_ok=True)
     (out / "config.yaml").write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
     tasks = draw_tasks(cfg.tasks.n, cfg.seed, cfg.tasks.ranges, prefix="train")
     venv = make_vec_env(cfg, tasks)

@@ -1,0 +1,209 @@
+"""Timings of the continuous planner's parts on the default task.
+
+Medians of: one IK solve, one collision check, one free-arm OMPL plan (simplified), one
+fold check (the seat 0.5 rad, both grippers holding), and reachable() calls per second over
+a mix of queries (grasps, releases and folds; ok, IK failures, collisions, illegal).
+
+Last line: one JSON object {ik_ms, collision_us, arm_plan_ms, fold_ms, reachable_per_s}.
+Run: python benchmarks/reachability.py [--profile]   (about 10 s)
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import json
+import pstats
+import time
+
+import numpy as np
+
+from foldenv.chair import SEAT_JOINT
+from foldenv.config import load_task
+from foldenv.reachability import HOME, Reachability, Transition
+from foldenv.robot import ARMS
+from foldenv.stance import Configuration, Stance, WorldState
+from foldenv.world import PLAN_MARGIN, World
+from planners.arm_motion import ArmMotionPlanner, ArmMotionSettings
+from planners.ik import solve_ik
+
+HOME_Q = HOME["right"] + HOME["left"]
+TARGETS = {"ik_ms": 2.0, "collision_us": 150.0, "arm_plan_ms": 100.0}
+
+
+def median_ms(times) -> float:
+    return float(np.median(times) * 1e3)
+
+
+def bench_ik(r: Reachability, n: int = 150) -> tuple[float, float]:
+    """Targets from FK of random joint values; seeded at HOME, as a grasp from the start is."""
+    rng = np.random.default_rng(0)
+    times, ok = [], 0
+    for i in range(n):
+        arm = ARMS[i % 2]
+        k = r.arms[arm]
+        T = k.fk(k.sample(rng))
+        t = time.perf_counter()
+        q = solve_ik(k, T, np.array(HOME[arm]), rng)
+        times.append(time.perf_counter() - t)
+        ok += q is not None
+    return median_ms(times), ok / n
+
+
+def bench_collision(w: World, r: Reachability, n: int = 2000) -> tuple[float, float]:
+    """Random poses of one arm (about a third collide). Returns (check, set + check) in us."""
+    rng = np.random.default_rng(1)
+    check, both = [], []
+    for i in range(n):
+        arm = ARMS[i % 2]
+        q = r.arms[arm].sample(rng)
+        t0 = time.perf_counter()
+        w.set_arm(arm, q)
+        t1 = time.perf_counter()
+        w.collision()
+        t2 = time.perf_counter()
+        check.append(t2 - t1)
+        both.append(t2 - t0)
+    w.set_robot(HOME_Q)
+    return float(np.median(check) * 1e6), float(np.median(both) * 1e6)
+
+
+def bench_arm_plans(w: World, r: Reachability, task, simplify: bool, seeds=range(1, 5)) -> list[float]:
+    """HOME to the pre-grasp pose of each grasp reachable from the start, per arm, over seeds."""
+    goals = []
+    rng = np.random.default_rng(2)
+    for g in sorted(r.grasps):
+        for arm in ARMS:
+            q = r.grasp_ik(arm, g, task.start, np.array(HOME[arm]), rng)
+            if isinstance(q, np.ndarray):
+                pre = r.ik(arm, r.grasp_target(g, task.start) @ r._approach, q, rng)
+                if pre is not None:
+                    goals.append((arm, pre))
+    times = []
+    for arm in ARMS:
+        other = "left" if arm == "right" else "right"
+        w.set_robot(HOME_Q)
+        w.set_object(task.start)
+        w.set_grasped({})
+
+        def valid(q, arm=arm) -> bool:
+            w.set_arm(arm, q)
+            return w.collision() is None
+
+        def clear(q, arm=arm) -> bool:
+            w.set_arm(arm, q)
+            return w.collision(margin=PLAN_MARGIN) is None
+
+        k = r.arms[arm]
+        planner = ArmMotionPlanner(k.lower, k.upper, valid, ArmMotionSettings(simplify=simplify), is_clear=clear)
+        for a, goal in goals:
+            if a != arm:
+                continue
+            w.set_arm(other, np.array(HOME[other]))
+            for seed in seeds:
+                t = time.perf_counter()
+                path, why = planner.plan(np.array(HOME[arm]), goal, seed)
+                times.append(time.perf_counter() - t)
+    w.set_robot(HOME_Q)
+    return times
+
+
+def two_handed(r: Reachability, task) -> WorldState:
+    s0 = WorldState(Configuration(Stance(), task.start), HOME_Q)
+    t1 = r.reachable(s0, WorldState(Configuration(Stance(left="back_right_tube_55"), task.start)))
+    t2 = r.reachable(t1.end, WorldState(Configuration(Stance("seat_right_edge_12", "back_right_tube_55"), task.start)))
+    assert isinstance(t2, Transition), t2
+    return t2.end
+
+
+def bench_fold(r: Reachability, task, n: int = 8) -> float:
+    both = two_handed(r, task)
+    half = WorldState(Configuration(both.stance, r.obj.values({SEAT_JOINT: 0.5})))
+    times = []
+    for _ in range(n):
+        t = time.perf_counter()
+        out = r.reachable(both, half)
+        times.append(time.perf_counter() - t)
+        assert isinstance(out, Transition), out
+    return median_ms(times)
+
+
+def mix(r: Reachability, task) -> list[tuple[WorldState, WorldState]]:
+    """Queries a stance search makes: grasps that work and fail, releases, folds of every outcome."""
+    obj = r.obj
+    s0 = WorldState(Configuration(Stance(), task.start), HOME_Q)
+    both = two_handed(r, task)
+    left = WorldState(Configuration(Stance(left="back_right_tube_55"), task.start), HOME["right"] + both.robot_q[7:])
+    seat = obj.joint_names.index(SEAT_JOINT)
+
+    def at(stance, **joints):
+        return WorldState(Configuration(stance, obj.values(joints) if joints else task.start))
+
+    queries = [(s0, at(Stance().with_grasp(arm, g))) for g in sorted(r.grasps)[::3] for arm in ARMS]
+    queries += [
+        (left, at(Stance())),  # release
+        (left, at(Stance("seat_right_edge_12", "back_right_tube_55"))),  # second grasp
+        (left, at(Stance("seat_front_right", "back_right_tube_55"))),  # second grasp, IK fails
+        (both, at(both.stance, seat_hinge=0.3)),  # folds
+        (both, at(both.stance, seat_hinge=0.8)),
+        (both, at(both.stance, seat_hinge=float(obj.upper[seat]))),  # stops: collision
+        (both, at(both.stance, rear_leg_hinge=0.5)),  # illegal
+        (s0, at(Stance(left="back_right_tube_55"), seat_hinge=0.5)),  # illegal
+        (both, at(Stance(left="back_right_tube_55"))),  # release of the seat
+    ]
+    return queries
+
+
+def bench_reachable(w: World, task, seeds=range(3)) -> tuple[float, dict]:
+    """The mix (its states built with seed 0) answered by Reachability objects of several seeds."""
+    queries = mix(Reachability(w, seed=0), task)
+    n, total, kinds = 0, 0.0, {}
+    for seed in seeds:
+        r = Reachability(w, seed=seed)
+        for a, b in queries:
+            t = time.perf_counter()
+            out = r.reachable(a, b)
+            total += time.perf_counter() - t
+            n += 1
+            kinds[out.kind] = kinds.get(out.kind, 0) + 1
+    return n / total, kinds
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--profile", action="store_true", help="print where the time goes")
+    args = ap.parse_args()
+    prof = cProfile.Profile() if args.profile else None
+    if prof:
+        prof.enable()
+    task = load_task()
+    w = World(task.scene)
+    w.set_robot(HOME_Q)
+    w.set_object(task.start)
+    r = Reachability(w, seed=0)
+
+    ik_ms, ik_ok = bench_ik(r)
+    print(f"IK solve: median {ik_ms:.2f} ms ({ik_ok:.0%} of sampled targets solved)")
+    col_us, set_col_us = bench_collision(w, r)
+    print(f"collision check: median {col_us:.1f} us ({set_col_us:.1f} us with setting the arm)")
+    raw = bench_arm_plans(w, r, task, simplify=False)
+    simp = bench_arm_plans(w, r, task, simplify=True)
+    print(f"free-arm OMPL plan, HOME to {len(simp)} pre-grasps x seeds: median {median_ms(simp):.1f} ms simplified "
+          f"(p90 {np.percentile(simp, 90) * 1e3:.0f} ms), {median_ms(raw):.1f} ms unsimplified")
+    fold_ms = bench_fold(r, task)
+    print(f"fold check, seat 0 -> 0.5 rad held on both links: median {fold_ms:.1f} ms")
+    per_s, kinds = bench_reachable(w, task)
+    print(f"reachable(): {per_s:.1f} calls/s over a mix of {sum(kinds.values())} queries {kinds}")
+    w.close()
+    if prof:
+        prof.disable()
+        pstats.Stats(prof).sort_stats("tottime").print_stats(15)
+    out = {"ik_ms": round(ik_ms, 3), "collision_us": round(col_us, 1), "arm_plan_ms": round(median_ms(simp), 1),
+           "fold_ms": round(fold_ms, 1), "reachable_per_s": round(per_s, 1)}
+    missed = [k for k, v in TARGETS.items() if out[k] > v]
+    print("targets met" if not missed else f"targets missed: {missed} (targets {TARGETS})")
+    print(json.dumps(out))
+
+
+if __name__ == "__main__":
+    main()

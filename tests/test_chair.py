@@ -1,0 +1,171 @@
+"""The folding chair's URDF: real dimensions, two limited hinges, named configurations,
+variants from ChairDims, and self-collision between parent and child links."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pybullet as p
+import pytest
+
+from foldenv.articulated import ArticulatedObject
+from foldenv.chair import REAR_LEG_JOINT, SEAT_JOINT, ChairDims, chair_urdf, named_configurations, write_chair_urdf
+from foldenv.config import DEFAULT_GRASPS, ConfigError, ObjectSpec, Scene, task_from_dict
+from foldenv.reachability import HOME
+from foldenv.world import World
+
+
+def aabb(world: World, link: str) -> np.ndarray:
+    """(min, max) corners of a chair link's collision boxes (pybullet pads them by ~1 mm)."""
+    return np.array(p.getAABB(world.chair, world.chair_links[link], physicsClientId=world.client))
+
+
+def test_default_dimensions(world):
+    seat = aabb(world, "seat")
+    back = aabb(world, "back_frame")
+    legs = aabb(world, "rear_legs")
+    assert seat[1, 2] == pytest.approx(0.45, abs=0.005), "seat top 0.45 m above the floor"
+    assert seat[1, 0] - seat[0, 0] == pytest.approx(0.40, abs=0.01), "seat 0.40 m deep"
+    assert seat[1, 1] - seat[0, 1] == pytest.approx(0.40, abs=0.01), "seat 0.40 m wide"
+    assert back[1, 2] == pytest.approx(0.80, abs=0.01), "back frame 0.80 m high"
+    assert back[0, 2] == pytest.approx(0.0, abs=0.01), "front feet on the floor"
+    assert legs[0, 2] == pytest.approx(0.0, abs=0.01), "rear feet on the floor"
+    assert back[1, 1] - back[0, 1] == pytest.approx(0.44, abs=0.01)
+    assert legs[1, 1] - legs[0, 1] == pytest.approx(0.52, abs=0.01), "rear legs outside the back frame"
+    # The rear feet stand rear_leg_spread behind the front feet.
+    assert legs[0, 0] == pytest.approx(-0.40, abs=0.02)
+
+
+def test_two_revolute_joints_with_limits(world):
+    obj = world.obj
+    assert sorted(obj.joint_names) == sorted([SEAT_JOINT, REAR_LEG_JOINT])
+    assert obj.link_names == {"back_frame", "seat", "rear_legs"}
+    assert obj.base_link == "back_frame"
+    children = {j.name: (j.parent, j.child) for j in obj.joints}
+    assert children[SEAT_JOINT] == ("back_frame", "seat")
+    assert children[REAR_LEG_JOINT] == ("back_frame", "rear_legs")
+    dims = ChairDims()
+    for j, name in zip(world.chair_joints, obj.joint_names):
+        info = p.getJointInfo(world.chair, j, physicsClientId=world.client)
+        assert info[1].decode() == name
+        assert info[2] == p.JOINT_REVOLUTE
+        lo, hi = info[8], info[9]
+        assert lo == pytest.approx(0.0) and hi == pytest.approx(dims.limits()[name][1], abs=1e-4)
+        assert 1.0 < hi < math.pi
+    with pytest.raises(ValueError, match="outside its limits"):
+        obj.values({SEAT_JOINT: 3.0})
+    with pytest.raises(ValueError, match="unknown joint"):
+        obj.values({"knee": 0.1})
+
+
+@pytest.mark.parametrize("name", ["unfolded", "folded"])
+def test_named_configurations_free_and_within_limits(world, name):
+    obj = world.obj
+    q = obj.values(name)
+    assert np.all(np.asarray(q) >= obj.lower) and np.all(np.asarray(q) <= obj.upper)
+    world.set_object(q)
+    assert world.get_object() == pytest.approx(q)
+    assert world.collision() is None
+
+
+def test_folded_is_compact(world):
+    """Folded, the seat and the rear legs stand up near the back frame: the chair's footprint shrinks."""
+    depth = {}
+    for name in ("unfolded", "folded"):
+        world.set_object(world.obj.values(name))
+        boxes = np.array([aabb(world, link) for link in ("back_frame", "seat", "rear_legs")])
+        depth[name] = boxes[:, 1, 0].max() - boxes[:, 0, 0].min()
+        seat = aabb(world, "seat")
+        if name == "folded":
+            assert seat[1, 2] - seat[0, 2] > 0.35, "the folded seat stands up"
+    assert depth["folded"] < 0.7 * depth["unfolded"], depth
+
+
+def test_pinocchio_link_poses_match_pybullet(world, rng):
+    obj = world.obj
+    for _ in range(10):
+        q = rng.uniform(obj.lower, obj.upper)
+        world.set_object(q)
+        poses = obj.link_poses(q)
+        for link in obj.link_names:
+            assert np.abs(world.chair_link_pose(link) - poses[link]).max() < 1e-6, link
+
+
+def test_variants_change_the_geometry(tmp_path):
+    tall = ChairDims(seat_height=0.50, seat_depth=0.36, back_height=0.90)
+    assert chair_urdf(tall) != chair_urdf(ChairDims())
+    path = write_chair_urdf(tall, tmp_path)
+    assert path.exists() and write_chair_urdf(tall, tmp_path) == path  # named by content, written once
+    scene = Scene(ObjectSpec(DEFAULT_GRASPS, tall))
+    with World(scene) as w:
+        w.set_robot(HOME["right"] + HOME["left"])
+        seat = aabb(w, "seat")
+        back = aabb(w, "back_frame")
+        assert seat[1, 2] == pytest.approx(0.50, abs=0.005)
+        assert seat[1, 0] - seat[0, 0] == pytest.approx(0.36, abs=0.01)
+        assert back[1, 2] == pytest.approx(0.90, abs=0.01)
+        for name, q in named_configurations(tall).items():
+            w.set_object(w.obj.values(q))
+            assert w.collision() is None, name
+    # The folded values follow the dimensions too.
+    steep = ChairDims(back_tilt=0.20, rear_fold=3.0)
+    assert steep.folded()[SEAT_JOINT] == pytest.approx(math.pi / 2 + 0.20 - 0.12)
+    assert steep.folded()[REAR_LEG_JOINT] != ChairDims(rear_fold=3.0).folded()[REAR_LEG_JOINT]
+    assert ArticulatedObject(chair_urdf(steep)).upper.max() == pytest.approx(max(steep.folded().values()), abs=1e-4)
+
+
+@pytest.mark.parametrize("dims, match", [
+    ({"seat_height": -0.45}, "seat_height must be > 0"),
+    ({"seat_height": 0}, "seat_height must be > 0"),
+    ({"tube": "thick"}, "tube must be a number, got 'thick'"),
+    ({"back_height": float("nan")}, "back_height must be a finite number"),
+    ({"seat_height": 0.75}, "seat_height=0.75 must be at least 0.2 below back_height"),
+    ({"rear_width": 0.40}, "rear_width=0.4 must exceed frame_width"),
+    ({"back_tilt": 1.2}, "back_tilt=1.2 rad must be under 45 degrees"),
+    ({"frame_width": 0.04}, "frame_width=0.04 must exceed two tubes"),
+    ({"legs": 4}, r"unknown chair dimension\(s\) \['legs'\]"),
+])
+def test_invalid_dims_give_clear_errors(dims, match):
+    with pytest.raises(ValueError, match=match):
+        ChairDims.from_dict(dims, "test.yaml: object.dims")
+    try:
+        ChairDims.from_dict(dims, "test.yaml: object.dims")
+    except ValueError as exc:
+        assert str(exc).startswith("test.yaml: object.dims: ")
+    # The same through a task file, as a ConfigError.
+    with pytest.raises(ConfigError, match=match):
+        task_from_dict({"object": {"dims": dims}}, "test.yaml")
+
+
+def test_invalid_dims_rejected_on_construction():
+    with pytest.raises(ValueError, match="seat_depth must be > 0"):
+        ChairDims(seat_depth=-0.1)
+    with pytest.raises(ValueError, match="rear_width"):
+        replace(ChairDims(), rear_width=0.3)
+
+
+def test_seat_forced_past_its_limit_hits_the_back_frame(world):
+    """Parent/child pairs are checked: the seat folded beyond its stop passes into the back frame."""
+    obj = world.obj
+    seat = obj.joint_names.index(SEAT_JOINT)
+    q = list(obj.values("unfolded"))
+    q[seat] = obj.upper[seat] + 0.3
+    world.set_object(q)  # pybullet's reset ignores the limit
+    assert world.collision() == "chair self-collision back_frame / seat"
+    q[seat] = obj.upper[seat]
+    world.set_object(q)
+    assert world.collision() is None
+
+
+def test_rear_legs_forced_past_limits(world):
+    obj = world.obj
+    legs = obj.joint_names.index(REAR_LEG_JOINT)
+    q = list(obj.values("unfolded"))
+    q[legs] = -0.3  # swung forward below zero: the rear feet go through the floor
+    world.set_object(q)
+    assert world.collision() == "chair rear_legs hits the floor"
+    q[legs] = 2.6  # past the stop, into the back frame
+    world.set_object(q)
+    assert world.collision() == "chair self-collision back_frame / rear_legs"
