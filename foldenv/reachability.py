@@ -163,6 +163,25 @@ class Reachability:
             reason = self.state_collision(state)
         return Failure(f"collision: {reason}", "collision") if reason else state
 
+    def shorten(self, t: Transition) -> Transition:
+        """The transition with its free-arm moves shortcut (same checks as when planned).
+
+        The search keeps RRTConnect's raw paths (feasibility is all a check needs); a
+        finished plan is shortened once, here.
+        """
+        segments = []
+        with self.world.saved():
+            for seg in t.segments:
+                if seg.kind == "move" and len(seg.robot) > 2:
+                    arm = seg.arm
+                    other = np.array(seg.robot[0])[_slot(_other(arm))]
+                    held = {x: self.grasps[y].link for x, y in seg.grasped_before.items()}
+                    planner = self._arm_planner(arm, other, seg.object[0], held)
+                    path = planner.shorten([np.array(q)[_slot(arm)] for q in seg.robot], _stable_seed(t.start.key()))
+                    seg = replace(seg, robot=[_joined(arm, q, other) for q in path])
+                segments.append(seg)
+        return replace(t, segments=segments)
+
     # The query ---------------------------------------------------------------------
     def reachable(self, a: WorldState, b: WorldState, stops=None) -> "Transition | Failure":
         """The robot path from world state a to world state b, or why there is none.

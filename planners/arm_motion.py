@@ -73,19 +73,63 @@ class ArmMotionPlanner:
                 return None, f"{name} state is in collision"
             ends.append(q)
         start, goal = ends
-        check = self.is_valid
-        if self.is_clear is not None:
-            near = self.settings.near_end
-            clear, valid = self.is_clear, self.is_valid
-
-            def check(q) -> bool:  # clear, or at least valid close to an end (a pre-grasp pose can be close)
-                if clear(q):
-                    return True
-                return (min(np.linalg.norm(q - start), np.linalg.norm(q - goal)) <= near) and valid(q)
-
+        check = self._check(start, goal)
         return self._solve(start, goal, seed, check)
 
+    def _check(self, start, goal):
+        if self.is_clear is None:
+            return self.is_valid
+        near = self.settings.near_end
+        clear, valid = self.is_clear, self.is_valid
+
+        def check(q) -> bool:  # clear, or at least valid close to an end (a pre-grasp pose can be close)
+            if clear(q):
+                return True
+            return (min(np.linalg.norm(q - start), np.linalg.norm(q - goal)) <= near) and valid(q)
+
+        return check
+
+    def shorten(self, path: list[np.ndarray], seed: int, rounds: int | None = None) -> list[np.ndarray]:
+        """A shortcut version of a valid path (the search plans unsimplified; the final plan is
+        shortened once). Same checks as planning; returns the path unchanged if nothing helps."""
+        start, goal = np.asarray(path[0], float), np.asarray(path[-1], float)
+        check = self._check(start, goal)
+        ss, space = self._setup(start, goal, seed, check)
+        geo = og.PathGeometric(ss.getSpaceInformation())
+        for q in path:
+            st = space.allocState()
+            for i in range(self.dim):
+                st[i] = float(q[i])
+            geo.append(st)
+        self._simplify(ss, geo, self.settings.simplify_rounds if rounds is None else rounds)
+        return [np.array([geo.getState(k)[i] for i in range(self.dim)]) for k in range(geo.getStateCount())]
+
+    def _simplify(self, ss, path, rounds: int) -> None:
+        ps = og.PathSimplifier(ss.getSpaceInformation())
+        ps.reduceVertices(path)
+        ps.collapseCloseVertices(path)
+        for _ in range(rounds):
+            # Each call tries as many times as the path has states; stop once neither helps.
+            if not (ps.reduceVertices(path) | ps.partialShortcutPath(path)):
+                break
+
     def _solve(self, start, goal, seed: int, check) -> tuple[list[np.ndarray] | None, str]:
+        ss, space = self._setup(start, goal, seed, check)
+        s, g = space.allocState(), space.allocState()
+        for i in range(self.dim):
+            s[i] = float(start[i])
+            g[i] = float(goal[i])
+        ss.setStartAndGoalStates(s, g)
+        ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
+        status = ss.solve(self.settings.time_limit)
+        if not ss.haveExactSolutionPath():
+            return None, f"no path in {self.settings.time_limit:g} s ({status})"
+        path = ss.getSolutionPath()
+        if self.settings.simplify:
+            self._simplify(ss, path, self.settings.simplify_rounds)
+        return [np.array([path.getState(k)[i] for i in range(self.dim)]) for k in range(path.getStateCount())], "ok"
+
+    def _setup(self, start, goal, seed: int, check):
         ou.RNG.setSeed(int(seed) % (2**31 - 1) + 1)  # per query, so the same seed replays the same path
         space = ob.RealVectorStateSpace(self.dim)
         bounds = ob.RealVectorBounds(self.dim)
@@ -109,25 +153,7 @@ class ArmMotionPlanner:
         ss.setStateValidityChecker(valid)
         si = ss.getSpaceInformation()
         si.setStateValidityCheckingResolution(self.settings.check_step / space.getMaximumExtent())
-        s, g = space.allocState(), space.allocState()
-        for i in range(self.dim):
-            s[i] = float(start[i])
-            g[i] = float(goal[i])
-        ss.setStartAndGoalStates(s, g)
-        ss.setPlanner(og.RRTConnect(si))
-        status = ss.solve(self.settings.time_limit)
-        if not ss.haveExactSolutionPath():
-            return None, f"no path in {self.settings.time_limit:g} s ({status})"
-        path = ss.getSolutionPath()
-        if self.settings.simplify:
-            ps = ss.getPathSimplifier()
-            ps.reduceVertices(path)
-            ps.collapseCloseVertices(path)
-            for _ in range(self.settings.simplify_rounds):
-                # Each call tries as many times as the path has states; stop once neither helps.
-                if not (ps.reduceVertices(path) | ps.partialShortcutPath(path)):
-                    break
-        return [np.array([path.getState(k)[i] for i in range(self.dim)]) for k in range(path.getStateCount())], "ok"
+        return ss, space
 
 
 def densify(path: list[np.ndarray], step: float) -> list[np.ndarray]:
