@@ -26,6 +26,7 @@ bench: setup
 	$(BIN)/python benchmarks/reachability.py
 	$(BIN)/python benchmarks/plan.py
 	$(BIN)/python benchmarks/env.py
+	$(BIN)/python benchmarks/perception.py
 
 clean:
 	rm -rf $(VENV) runs
