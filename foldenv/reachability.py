@@ -19,7 +19,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from foldenv.robot import ARMS, ArmKinematics
-from foldenv.stance import Configuration, Stance, WorldState
+from foldenv.stance import Configuration, WorldState
 from foldenv.world import PLAN_MARGIN, World
 from planners.arm_motion import ArmMotionPlanner, ArmMotionSettings, densify
 from planners.closed_chain import ClosedChainSettings, interpolate_closed_chain

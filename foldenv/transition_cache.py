@@ -33,6 +33,7 @@ from typing import Hashable
 from foldenv.assets import PACKAGE_ROOT, REPO_ROOT
 from foldenv.config import Task
 from foldenv.stance import Configuration, Stance, WorldState
+from foldenv.stance_graph import Action
 from planners.search import Failure
 
 FORMAT = "foldenv-transitions-1"

@@ -7,7 +7,6 @@ for IK come from pinocchio (foldenv.robot); a test checks the two agree.
 from __future__ import annotations
 
 import contextlib
-import math
 import xml.etree.ElementTree as ET
 from collections import Counter
 from pathlib import Path

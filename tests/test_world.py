@@ -12,7 +12,7 @@ import pytest
 from foldenv.assets import pr2_srdf, pr2_urdf, suppress_stdout
 from foldenv.reachability import HOME
 from foldenv.stance import RESOLUTION, Configuration, Stance, WorldState
-from foldenv.world import PENETRATION_TOL, PLAN_MARGIN, World
+from foldenv.world import PENETRATION_TOL, PLAN_MARGIN
 from planners.ik import solve_ik
 
 HOME_Q = HOME["right"] + HOME["left"]
@@ -159,7 +159,6 @@ def test_srdf_pairs_are_disabled(world, task):
                                 "wrist_flex", "wrist_roll"], HOME[arm]):
                 p.resetJointState(robot, names[f"{prefix}_{name}_joint"], v, physicsClientId=c)
         for j in names.values():  # fingers open as in the world
-            n = p.getJointInfo(robot, j, physicsClientId=c)[1].decode()
             state = p.getJointState(world.robot, j, physicsClientId=world.client)[0]
             p.resetJointState(robot, j, state, physicsClientId=c)
         p.performCollisionDetection(physicsClientId=c)

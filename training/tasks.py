@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from foldenv.chair import ChairDims, named_configurations
+from foldenv.assets import REPO_ROOT
 from foldenv.config import Task, load_task
 from foldenv.grasps import ConfigError
 from foldenv.robot import RobotPose
@@ -59,14 +59,14 @@ class TaskRanges:
         return cls(**kw)
 
 
-def _fraction_values(task: Task, spec, dims: ChairDims) -> tuple[float, ...]:
-    """A named configuration, or {joint: value in rad}, snapped to the fold lattice from 0."""
+def _joint_values(task: Task, spec) -> tuple[float, ...]:
+    """A named configuration of the task's chair, or {joint: value in rad} (others 0), within limits."""
     obj = task.scene.articulated
     if isinstance(spec, str):
-        return obj.values(named_configurations(dims).get(spec, spec) if spec in named_configurations(dims) else spec)
-    values = {j: 0.0 for j in obj.joint_names}
-    values.update({k: float(v) for k, v in spec.items()})
-    return obj.values({j: min(max(v, jt.lower), jt.upper) for (j, v), jt in zip(values.items(), obj.joints)})
+        return obj.values(spec)
+    values = {k: float(v) for k, v in spec.items()}
+    obj.values({k: 0.0 for k in values})  # unknown joint names fail here, by name
+    return obj.values({j.name: min(max(values.get(j.name, 0.0), j.lower), j.upper) for j in obj.joints})
 
 
 def draw_task(base: Task, ranges: TaskRanges, rng: np.random.Generator, name: str) -> Task:
@@ -82,7 +82,7 @@ def draw_task(base: Task, ranges: TaskRanges, rng: np.random.Generator, name: st
     scene = replace(base.scene, object=replace(base.scene.object, dims=dims), robot=robot)
     task = replace(base, scene=scene, name=name)
     start_spec, goal_spec = ranges.problems[int(rng.integers(len(ranges.problems)))]
-    return replace(task, start=_fraction_values(task, start_spec, dims), goal=_fraction_values(task, goal_spec, dims))
+    return replace(task, start=_joint_values(task, start_spec), goal=_joint_values(task, goal_spec))
 
 
 def draw_tasks(n: int, seed: int, ranges: TaskRanges = TaskRanges(), base: Task | None = None,
@@ -93,13 +93,14 @@ def draw_tasks(n: int, seed: int, ranges: TaskRanges = TaskRanges(), base: Task 
 
 
 def write_suite(tasks: list[Task], path: Path, comment: str = "") -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
+    """Write tasks as a suite file; paths inside the repository are written relative to it."""
     docs = []
     for t in tasks:
         d = t.to_dict()
-        d["object"]["grasps"] = str(Path(d["object"]["grasps"]).relative_to(Path.cwd())) \
-            if Path(d["object"]["grasps"]).is_absolute() and Path.cwd() in Path(d["object"]["grasps"]).parents \
-            else d["object"]["grasps"]
+        grasps = Path(d["object"]["grasps"])
+        if grasps.is_absolute() and REPO_ROOT in grasps.parents:
+            d["object"]["grasps"] = str(grasps.relative_to(REPO_ROOT))
         docs.append(d)
+    path.parent.mkdir(parents=True, exist_ok=True)
     head = "".join(f"# {line}\n" for line in comment.splitlines())
     path.write_text(head + yaml.safe_dump({"tasks": docs}, sort_keys=False))
