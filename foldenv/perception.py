@@ -33,6 +33,7 @@ import pybullet as p
 from foldenv.articulated import ArticulatedObject
 from foldenv.assets import suppress_stdout
 from foldenv.grasps import pose_matrix
+from foldenv.world import bullet_pose
 
 UNIT_TOL = 1e-6  # how far from unit norm / orthonormal an input may be
 LIMIT_TOL = 1e-6  # rad: an estimate this close outside a limit is within it (simulator rounding)
@@ -400,7 +401,7 @@ class MarkerSimulator:
         self.joints = [joints[n] for n in obj.joint_names]
         # pybullet reports the base's inertial frame; the URDF link frame is offset from it.
         pos, orn = p.getDynamicsInfo(self.body, -1, physicsClientId=c)[3:5]
-        self._base_inertial = self._pose(pos, orn)
+        self._base_inertial = bullet_pose(pos, orn)
 
     def close(self) -> None:
         if self.client is not None and p.isConnected(self.client):
@@ -413,13 +414,6 @@ class MarkerSimulator:
     def __exit__(self, *exc):
         self.close()
 
-    @staticmethod
-    def _pose(pos, orn_xyzw) -> np.ndarray:
-        T = np.eye(4)
-        T[:3, :3] = np.array(p.getMatrixFromQuaternion(orn_xyzw)).reshape(3, 3)
-        T[:3, 3] = pos
-        return T
-
     def set_state(self, q) -> None:
         p.resetJointStatesMultiDof(self.body, self.joints, [[float(v)] for v in q], physicsClientId=self.client)
 
@@ -430,9 +424,9 @@ class MarkerSimulator:
         i, c = self.link_index[link], self.client
         if i == -1:
             pos, orn = p.getBasePositionAndOrientation(self.body, physicsClientId=c)
-            return self._pose(pos, orn) @ np.linalg.inv(self._base_inertial)
+            return bullet_pose(pos, orn) @ np.linalg.inv(self._base_inertial)
         s = p.getLinkState(self.body, i, computeForwardKinematics=True, physicsClientId=c)
-        return self._pose(s[4], s[5])
+        return bullet_pose(s[4], s[5])
 
     def marker_poses(self, q, noise_deg: float = 0.0, noise_mm: float = 0.0,
                      rng: np.random.Generator | None = None, missing: Iterable[str] = ()) -> dict[str, np.ndarray]:

@@ -99,6 +99,7 @@ class StanceGraph:
         self.index = IntersectionIndex(task.budget.samples_per_intersection)
         self.goal = np.array(task.goal)
         self.resolution = Configuration(Stance(), task.start).resolution
+        self._lattices = [self._lattice(j) for j in range(len(self.obj.joints))]  # fixed per task
 
     # SearchProblem -------------------------------------------------------------------
     def start(self) -> WorldState:
@@ -146,6 +147,9 @@ class StanceGraph:
 
     def lattice(self, j: int) -> np.ndarray:
         """The values joint j may take: start + k*step, plus its goal value and limits."""
+        return self._lattices[j]
+
+    def _lattice(self, j: int) -> np.ndarray:
         joint = self.obj.joints[j]
         s = self.task.start[j]
         ks = np.arange(np.floor((joint.lower - s) / self.step_size), np.ceil((joint.upper - s) / self.step_size) + 1)

@@ -30,6 +30,14 @@ PENETRATION_TOL = 1e-3  # m: contacts shallower than this are touching, not coll
 PLAN_MARGIN = 3e-3
 
 
+def bullet_pose(pos, orn_xyzw) -> np.ndarray:
+    """4x4 transform from a pybullet position and (x, y, z, w) quaternion."""
+    T = np.eye(4)
+    T[:3, :3] = np.array(p.getMatrixFromQuaternion(orn_xyzw)).reshape(3, 3)
+    T[:3, 3] = pos
+    return T
+
+
 class World:
     """Owns one pybullet client holding the robot, the object and the floor.
 
@@ -55,7 +63,7 @@ class World:
             )
             with tempfile.TemporaryDirectory() as tmp:
                 path = Path(tmp) / "object.urdf"
-                path.write_text(self.obj_urdf_text())
+                path.write_text(scene.object.urdf_text())
                 # Parent-child pairs too: a folding link must not pass through its parent.
                 flags = p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_INCLUDE_PARENT
                 self.chair = p.loadURDF(str(path), [0, 0, 0], useFixedBase=True, flags=flags, physicsClientId=c)
@@ -67,8 +75,8 @@ class World:
                   for j in range(p.getNumJoints(self.robot, physicsClientId=c))}
         self.arm_joints = {arm: [joints[n] for n in arm_joint_names(arm)] for arm in ARMS}
         self.finger_joints = {
-            arm: [joints[n] for n in joints if n.startswith(f"{PREFIX[arm]}_gripper_") and "finger" in n or
-                  n.startswith(f"{PREFIX[arm]}_gripper_") and "parallel_root" in n]
+            arm: [j for n, j in joints.items()
+                  if n.startswith(f"{PREFIX[arm]}_gripper_") and ("finger" in n or "parallel_root" in n)]
             for arm in ARMS
         }
         cj = {p.getJointInfo(self.chair, j, physicsClientId=c)[1].decode(): j
@@ -89,13 +97,9 @@ class World:
         p.setCollisionFilterPair(self.chair, self.floor, -1, -1, 0, physicsClientId=c)
         self._set(self.robot, [j for a in ARMS for j in self.finger_joints[a]],
                   [GRIPPER_OPEN] * sum(len(self.finger_joints[a]) for a in ARMS))
-        for j, name in ((joints["torso_lift_joint"], "torso"),):
-            p.resetJointState(self.robot, j, scene.robot.torso, physicsClientId=c)
+        p.resetJointState(self.robot, joints["torso_lift_joint"], scene.robot.torso, physicsClientId=c)
         self.grasped: dict[str, str] = {}  # arm -> chair link allowed to touch that gripper
         self._allowed: frozenset = frozenset()  # (gripper link, chair link) index pairs, from set_grasped
-
-    def obj_urdf_text(self) -> str:
-        return self.scene.object.urdf_text()
 
     def _links(self, body: int) -> dict[str, int]:
         c = self.client
@@ -225,10 +229,7 @@ class World:
         """World pose of the gripper tool frame, read from pybullet."""
         i = self.robot_links[f"{PREFIX[arm]}_gripper_tool_frame"]
         s = p.getLinkState(self.robot, i, computeForwardKinematics=True, physicsClientId=self.client)
-        T = np.eye(4)
-        T[:3, :3] = np.array(p.getMatrixFromQuaternion(s[5])).reshape(3, 3)
-        T[:3, 3] = s[4]
-        return T
+        return bullet_pose(s[4], s[5])
 
     def chair_link_pose(self, link: str) -> np.ndarray:
         i = self.chair_links[link]
@@ -241,10 +242,7 @@ class World:
         else:
             s = p.getLinkState(self.chair, i, computeForwardKinematics=True, physicsClientId=c)
             pos, orn = s[4], s[5]
-        T = np.eye(4)
-        T[:3, :3] = np.array(p.getMatrixFromQuaternion(orn)).reshape(3, 3)
-        T[:3, 3] = pos
-        return T
+        return bullet_pose(pos, orn)
 
     # Rendering ---------------------------------------------------------------------
     def render(self, width: int = 480, height: int = 360, yaw: float = 135.0, pitch: float = -22.0,
