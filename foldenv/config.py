@@ -1,24 +1,32 @@
 """Task files: the object, the robot's placement, start and goal, and the planner budget.
 
 One schema serves `foldenv plan`, the environment and `foldenv eval` (a list of tasks).
-Every file is validated into typed objects on load; errors name the file and the field.
+Every file is validated into typed objects on load (`foldenv.loader`); errors name the
+file and the field.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from functools import cached_property
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
-import yaml
+import numpy as np
+from pydantic import BaseModel, Field, PlainValidator, Strict, create_model
 
 from foldenv.articulated import ArticulatedObject
 from foldenv.assets import CONFIG_DIR, REPO_ROOT
 from foldenv.chair import ChairDims, chair_urdf, named_configurations
-from foldenv.grasps import ConfigError, GraspPoint, load_grasps
+from foldenv.grasps import GraspPoint, load_grasps
+from foldenv.loader import (FORBID, ConfigError, Name, PositiveFloat, PositiveInt, Seed, Str, field_path,
+                            read_yaml, validate)
 from foldenv.robot import RobotPose
+from foldenv.stance import RESOLUTION
+
+__all__ = ["ConfigError", "DEFAULT_GRASPS", "DEFAULT_TASK", "ObjectSpec", "PlannerBudget", "Scene", "Task",
+           "chair_dims", "load_task", "load_tasks", "start_is_goal", "task_from_dict"]
 
 DEFAULT_TASK = CONFIG_DIR / "tasks" / "fold_chair.yaml"
 DEFAULT_GRASPS = CONFIG_DIR / "grasps" / "folding_chair.yaml"
@@ -26,12 +34,13 @@ DEFAULT_GRASPS = CONFIG_DIR / "grasps" / "folding_chair.yaml"
 
 @dataclass(frozen=True)
 class PlannerBudget:
-    time_limit: float = 120.0  # s
-    max_expansions: int = 5000
-    seed: int = 0
-    fold_step: float = 0.5  # rad between object values a fold may stop at
-    samples_per_intersection: int = 1
-    arm_time_limit: float = 1.0  # s per OMPL query
+    __pydantic_config__ = FORBID
+    time_limit: PositiveFloat = 120.0  # s
+    max_expansions: PositiveInt = 5000
+    seed: Seed = 0
+    fold_step: PositiveFloat = 0.5  # rad between object values a fold may stop at
+    samples_per_intersection: PositiveInt = 1
+    arm_time_limit: PositiveFloat = 1.0  # s per OMPL query
 
 
 @dataclass(frozen=True)
@@ -101,6 +110,90 @@ class Task:
         }
 
 
+def start_is_goal(start, goal) -> bool:
+    """Start and goal are the same configuration (a task with nothing to do)."""
+    return bool(np.all(np.abs(np.asarray(start) - np.asarray(goal)) <= RESOLUTION / 2))
+
+
+# The task file's schema ----------------------------------------------------------------
+def _finite_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _joint_map(v):
+    if not isinstance(v, dict):
+        raise ValueError(f"must be a map of joint name to value, got {v!r}")
+    for k, x in v.items():
+        if not isinstance(k, str) or not _finite_number(x):
+            raise ValueError(f"{k}: must be a finite number, got {x!r}")
+    return {k: float(x) for k, x in v.items()}
+
+
+def _joint_values(v):
+    if isinstance(v, str):
+        return v
+    if not isinstance(v, dict):
+        raise ValueError(f"must be a configuration name or a map of joint name to value, got {v!r}")
+    return _joint_map(v)
+
+
+JointMap = Annotated[dict, PlainValidator(_joint_map)]
+JointValues = Annotated[str | dict, PlainValidator(_joint_values)]
+# Sane bounds: anything beyond them is a typo, and 1e308 would overflow the geometry.
+MAX_LENGTH = 3.0  # m, any chair dimension
+MAX_PLACEMENT = 10.0  # m, the robot's distance from the chair frame's origin along x or y
+_ANGLES = {"back_tilt", "rear_fold"}
+_Dims = create_model("ChairDimsFile", __config__=FORBID, **{
+    f.name: (Annotated[float, Strict(), Field(gt=0, le=math.pi if f.name in _ANGLES else MAX_LENGTH,
+                                              allow_inf_nan=False)], f.default)
+    for f in fields(ChairDims)})
+Placement = Annotated[float, Strict(), Field(ge=-MAX_PLACEMENT, le=MAX_PLACEMENT, allow_inf_nan=False)]
+
+
+class _File(BaseModel):
+    model_config = FORBID
+
+
+class _Base(_File):
+    x: Placement = RobotPose.x
+    y: Placement = RobotPose.y
+    yaw: Annotated[float, Strict(), Field(ge=-2 * math.pi, le=2 * math.pi, allow_inf_nan=False)] = RobotPose.yaw
+
+
+class _Robot(_File):
+    base: _Base = _Base()
+    torso: Annotated[float, Strict(), Field(ge=0.0, le=0.31, allow_inf_nan=False)] = RobotPose.torso  # the PR2's lift
+
+
+class _Object(_File):
+    grasps: Str | None = None
+    urdf: Str | None = None
+    dims: _Dims = _Dims()
+    named: dict[Name, JointMap] = {}
+
+
+class _TaskFile(_File):
+    name: Name | None = None
+    object: _Object = _Object()
+    robot: _Robot = _Robot()
+    start: JointValues = "unfolded"
+    goal: JointValues = "folded"
+    planner: PlannerBudget = PlannerBudget()
+
+
+class _Suite(_File):
+    tasks: Annotated[list, Field(min_length=1)]
+
+
+def chair_dims(data: Any, where: str, loc: tuple = ()) -> ChairDims:
+    """ChairDims from a mapping of overrides, checked field by field and as a whole."""
+    dims = validate(_Dims, {} if data is None else data, where, loc)
+    try:
+        return ChairDims(**dims.model_dump())
+    except ValueError as exc:
+        raise ConfigError(f"{where}: {field_path(loc) + ': ' if loc else ''}{exc}") from None
+
+
 def _resolve(path: str, base: Path) -> Path:
     p = Path(path)
     if p.is_absolute():
@@ -111,101 +204,44 @@ def _resolve(path: str, base: Path) -> Path:
     return REPO_ROOT / p
 
 
-def _section(data: dict, key: str, where: str, allowed: set[str]) -> dict:
-    value = data.get(key) or {}
-    if not isinstance(value, dict):
-        raise ConfigError(f"{where}: '{key}' must be a mapping")
-    unknown = sorted(set(value) - allowed)
-    if unknown:
-        raise ConfigError(f"{where}: unknown field(s) {unknown} in '{key}'; allowed: {sorted(allowed)}")
-    return value
-
-
-def _number(value, where: str) -> float:
-    try:
-        out = float(value)
-    except (TypeError, ValueError):
-        raise ConfigError(f"{where} must be a number, got {value!r}") from None
-    if not math.isfinite(out):
-        raise ConfigError(f"{where} must be finite, got {value!r}")
-    return out
-
-
-def task_from_dict(data: dict, where: str = "<task>", base: Path = REPO_ROOT) -> Task:
-    if not isinstance(data, dict):
-        raise ConfigError(f"{where}: a task must be a mapping")
-    unknown = sorted(set(data) - {"name", "object", "robot", "start", "goal", "planner"})
-    if unknown:
-        raise ConfigError(f"{where}: unknown field(s) {unknown}")
-    o = _section(data, "object", where, {"grasps", "urdf", "dims", "named"})
+def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc: tuple = ()) -> Task:
+    """A Task from a task file's contents; ConfigError names `where` and the field."""
+    f = validate(_TaskFile, data, where, loc)
+    at = f"{where}: {field_path(loc)}" if loc else where
     urdf = None
-    if o.get("urdf"):
-        urdf = _resolve(o["urdf"], base)
+    if f.object.urdf:
+        urdf = _resolve(f.object.urdf, base)
         if not urdf.is_file():
-            raise ConfigError(f"{where}: object.urdf: file not found: {urdf}")
-    grasps = _resolve(o.get("grasps") or str(DEFAULT_GRASPS), base)
+            raise ConfigError(f"{at}: object.urdf: file not found: {urdf}")
+    grasps = _resolve(f.object.grasps or str(DEFAULT_GRASPS), base)
     if not grasps.is_file():
-        raise ConfigError(f"{where}: object.grasps: file not found: {grasps}")
-    try:
-        dims = ChairDims.from_dict(o.get("dims"), f"{where}: object.dims")
-    except ValueError as exc:
-        raise ConfigError(str(exc)) from None
-    spec = ObjectSpec(grasps, dims, urdf, dict(o.get("named") or {}))
-
-    r = _section(data, "robot", where, {"base", "torso"})
-    b = r.get("base") or {}
-    if not isinstance(b, dict) or set(b) - {"x", "y", "yaw"}:
-        raise ConfigError(f"{where}: robot.base must be a mapping with x, y, yaw")
-    default = RobotPose()
-    pose = RobotPose(
-        _number(b.get("x", default.x), f"{where}: robot.base.x"),
-        _number(b.get("y", default.y), f"{where}: robot.base.y"),
-        _number(b.get("yaw", default.yaw), f"{where}: robot.base.yaw"),
-        _number(r.get("torso", default.torso), f"{where}: robot.torso"),
-    )
-    if not 0.0 <= pose.torso <= 0.31:
-        raise ConfigError(f"{where}: robot.torso={pose.torso} is outside the PR2's torso range [0, 0.31]")
-    scene = Scene(spec, pose)
+        raise ConfigError(f"{at}: object.grasps: file not found: {grasps}")
+    dims = chair_dims(f.object.dims.model_dump(), where, loc + ("object", "dims"))
+    scene = Scene(ObjectSpec(grasps, dims, urdf, f.object.named),
+                  RobotPose(f.robot.base.x, f.robot.base.y, f.robot.base.yaw, f.robot.torso))
     try:
         obj = scene.articulated
     except ValueError as exc:
-        raise ConfigError(f"{where}: object: {exc}") from None
+        raise ConfigError(f"{at}: object: {exc}") from None
     try:
         scene.grasps  # validate now, not mid-search
-        start = obj.values(data.get("start", "unfolded"), f"{where}: start")
-        goal = obj.values(data.get("goal", "folded"), f"{where}: goal")
+        start = obj.values(f.start, f"{at}: start")
+        goal = obj.values(f.goal, f"{at}: goal")
     except ValueError as exc:
         raise ConfigError(str(exc)) from None
-
-    p = _section(data, "planner", where, set(PlannerBudget.__dataclass_fields__))
-    kw = {}
-    for k, v in p.items():
-        kind = PlannerBudget.__dataclass_fields__[k].type
-        kw[k] = int(_number(v, f"{where}: planner.{k}")) if kind == "int" else _number(v, f"{where}: planner.{k}")
-    budget = PlannerBudget(**kw)
-    return Task(str(data.get("name", Path(where).stem)), scene, start, goal, budget, where)
-
-
-def _read_yaml(path: Path) -> Any:
-    if not path.is_file():
-        raise ConfigError(f"file not found: {path}")
-    try:
-        return yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: not valid YAML ({exc})") from None
+    if start_is_goal(start, goal):
+        raise ConfigError(f"{at}: start equals goal ({obj.as_dict(start)}): there is nothing to plan")
+    return Task(f.name or Path(at).stem, scene, start, goal, f.planner, at)
 
 
 def load_task(path: str | Path = DEFAULT_TASK) -> Task:
     path = Path(path)
-    return task_from_dict(_read_yaml(path), str(path), path.parent)
+    return task_from_dict(read_yaml(path), str(path), path.parent)
 
 
 def load_tasks(path: str | Path) -> list[Task]:
     """A task suite: a YAML list of tasks (or a mapping with a 'tasks' list)."""
     path = Path(path)
-    data = _read_yaml(path)
-    if isinstance(data, dict):
-        data = data.get("tasks")
-    if not isinstance(data, list) or not data:
-        raise ConfigError(f"{path}: expected a non-empty list of tasks")
-    return [task_from_dict(t, f"{path}: tasks[{i}]", path.parent) for i, t in enumerate(data)]
+    data = read_yaml(path)
+    suite = validate(_Suite, {"tasks": data} if isinstance(data, list) else data, str(path))
+    return [task_from_dict(t, str(path), path.parent, ("tasks", i)) for i, t in enumerate(suite.tasks)]

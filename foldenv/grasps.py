@@ -8,13 +8,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Annotated
 
 import numpy as np
-import yaml
+from pydantic import Field
 
+from foldenv.loader import FORBID, ConfigError, Float, Name, Str, load
 
-class ConfigError(ValueError):
-    """A config file is wrong; the message names the file and the field."""
+__all__ = ["ConfigError", "GraspPoint", "load_grasps", "pose_matrix"]
 
 
 @dataclass(frozen=True)
@@ -43,47 +44,37 @@ def pose_matrix(xyz, rpy) -> np.ndarray:
     return T
 
 
-def _vector(entry: dict, key: str, where: str) -> tuple[float, float, float]:
-    value = entry.get(key)
-    if not isinstance(value, (list, tuple)) or len(value) != 3:
-        raise ConfigError(f"{where}: '{key}' must be a list of 3 numbers, got {value!r}")
-    try:
-        out = tuple(float(v) for v in value)
-    except (TypeError, ValueError):
-        raise ConfigError(f"{where}: '{key}' must be a list of 3 numbers, got {value!r}") from None
-    if not all(math.isfinite(v) for v in out):
-        raise ConfigError(f"{where}: '{key}' has a non-finite number: {value!r}")
-    return out  # type: ignore[return-value]
+Vector3 = Annotated[list[Float], Field(min_length=3, max_length=3)]
+
+
+@dataclass(frozen=True)
+class GraspEntry:
+    """One grasp as written in a grasp file."""
+
+    __pydantic_config__ = FORBID
+    id: Name
+    link: Name
+    xyz: Vector3
+    rpy: Vector3
+    note: Str | None = None
+
+
+@dataclass(frozen=True)
+class GraspFile:
+    __pydantic_config__ = FORBID
+    grasps: Annotated[list[GraspEntry], Field(min_length=1)]
+    object: Str | None = None  # what the list is for (a comment the loader keeps)
 
 
 def load_grasps(path: str | Path, link_names: set[str] | frozenset[str]) -> dict[str, GraspPoint]:
     """Read and validate a grasp list. Raises ConfigError naming the file and the entry."""
-    path = Path(path)
-    if not path.is_file():
-        raise ConfigError(f"grasp list not found: {path}")
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: not valid YAML ({exc})") from None
-    entries = data.get("grasps") if isinstance(data, dict) else None
-    if not isinstance(entries, list) or not entries:
-        raise ConfigError(f"{path}: expected a non-empty list under 'grasps'")
+    data = load(path, GraspFile)
     grasps: dict[str, GraspPoint] = {}
-    for i, entry in enumerate(entries):
-        where = f"{path}: grasps[{i}]"
-        if not isinstance(entry, dict):
-            raise ConfigError(f"{where}: expected a mapping with id, link, xyz, rpy")
-        gid = entry.get("id")
-        if not isinstance(gid, str) or not gid:
-            raise ConfigError(f"{where}: 'id' must be a non-empty string")
-        where = f"{path}: grasp '{gid}'"
-        unknown = sorted(set(entry) - {"id", "link", "xyz", "rpy", "note"})
-        if unknown:
-            raise ConfigError(f"{where}: unknown field(s) {unknown}")
-        if gid in grasps:
+    for i, e in enumerate(data.grasps):
+        where = f"{path}: grasps[{i}] (id {e.id!r})"
+        if e.id in grasps:
             raise ConfigError(f"{where}: duplicate id")
-        link = entry.get("link")
-        if link not in link_names:
-            raise ConfigError(f"{where}: unknown link {link!r}; the object's links are {sorted(link_names)}")
-        grasps[gid] = GraspPoint(gid, link, _vector(entry, "xyz", where), _vector(entry, "rpy", where))
+        if e.link not in link_names:
+            raise ConfigError(f"{where}: link: unknown link {e.link!r}; the object's links are {sorted(link_names)}")
+        grasps[e.id] = GraspPoint(e.id, e.link, tuple(e.xyz), tuple(e.rpy))
     return grasps

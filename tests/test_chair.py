@@ -134,9 +134,11 @@ def test_invalid_dims_give_clear_errors(dims, match):
         ChairDims.from_dict(dims, "test.yaml: object.dims")
     except ValueError as exc:
         assert str(exc).startswith("test.yaml: object.dims: ")
-    # The same through a task file, as a ConfigError.
-    with pytest.raises(ConfigError, match=match):
+    # The same through a task file, as a one-line ConfigError naming the field.
+    with pytest.raises(ConfigError) as info:
         task_from_dict({"object": {"dims": dims}}, "test.yaml")
+    name = next(iter(dims))
+    assert str(info.value).startswith("test.yaml: object.dims") and name in str(info.value), str(info.value)
 
 
 def test_invalid_dims_rejected_on_construction():

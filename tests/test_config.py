@@ -60,55 +60,96 @@ def test_small_task_file(tmp_path):
     assert task.budget.seed == 4 and isinstance(task.budget.seed, int) and task.budget.time_limit == 10.0
 
 
-@pytest.mark.parametrize("extra, field, match", [
-    ("colour: red\n", "colour", r"unknown field\(s\) \['colour'\]"),
-    ("planner: {seeds: 3}\n", "seeds", r"unknown field\(s\) \['seeds'\] in 'planner'"),
-    ("planner: {seed: many}\n", "planner.seed", "must be a number, got 'many'"),
-    ("start: {knee_hinge: 0.3}\n", "start", r"unknown joint\(s\) \['knee_hinge'\]"),
+def one_line_error(path, loader=load_task) -> str:
+    with pytest.raises(ConfigError) as info:
+        loader(path)
+    msg = str(info.value)
+    assert "\n" not in msg, msg
+    return msg
+
+
+PLANNER_FIELDS = "arm_time_limit, fold_step, max_expansions, samples_per_intersection, seed, time_limit"
+
+
+@pytest.mark.parametrize("extra, field, what", [
+    ("colour: red\n", "colour", "unknown field; known: goal, name, object, planner, robot, start"),
+    ("planner: {seeds: 3}\n", "planner.seeds", f"unknown field; known: {PLANNER_FIELDS}"),
+    ("planner: {seed: many}\n", "planner.seed", "must be an integer, got 'many'"),
+    ("planner: {seed: -1}\n", "planner.seed", "must be >= 0, got -1"),
+    ("planner: {seed: 1.5}\n", "planner.seed", "must be an integer, got 1.5"),
+    ("planner: {seed: '3'}\n", "planner.seed", "must be an integer, got '3'"),
+    ("planner: {fold_step: 0}\n", "planner.fold_step", "must be > 0, got 0"),
+    ("planner: {fold_step: -0.5}\n", "planner.fold_step", "must be > 0, got -0.5"),
+    ("planner: {time_limit: 0}\n", "planner.time_limit", "must be > 0, got 0"),
+    ("planner: {time_limit: -5}\n", "planner.time_limit", "must be > 0, got -5"),
+    ("planner: {time_limit: .nan}\n", "planner.time_limit", "must be a finite number, got nan"),
+    ("planner: {time_limit: .inf}\n", "planner.time_limit", "must be a finite number, got inf"),
+    ("planner: {arm_time_limit: 0}\n", "planner.arm_time_limit", "must be > 0, got 0"),
+    ("planner: {max_expansions: 10.5}\n", "planner.max_expansions", "must be an integer, got 10.5"),
+    ("planner: {max_expansions: 0}\n", "planner.max_expansions", "must be > 0, got 0"),
+    ("planner: {samples_per_intersection: true}\n", "planner.samples_per_intersection", "must be an integer, got True"),
+    ("planner: [1]\n", "planner", "must be a mapping, got [1]"),
+    ("name: 5\n", "name", "must be a string, got 5"),
+    ("start: {knee_hinge: 0.3}\n", "start", r"unknown joint(s) ['knee_hinge']"),
     ("start: {seat_hinge: 2.5}\n", "start", "seat_hinge=2.5000 is outside its limits"),
     ("goal: {rear_leg_hinge: -0.2}\n", "goal", "rear_leg_hinge=-0.2000 is outside its limits"),
-    ("goal: {seat_hinge: wide}\n", "goal", "seat_hinge must be a number, got 'wide'"),
+    ("goal: {seat_hinge: wide}\n", "goal", "seat_hinge: must be a finite number, got 'wide'"),
+    ("start: {seat_hinge: true}\n", "start", "seat_hinge: must be a finite number, got True"),
+    ("start: {seat_hinge: '0.5'}\n", "start", "seat_hinge: must be a finite number, got '0.5'"),
+    ("start: {seat_hinge: .nan}\n", "start", "seat_hinge: must be a finite number, got nan"),
+    ("start: true\n", "start", "must be a configuration name or a map of joint name to value, got True"),
+    ("start: [0.1, 0.2]\n", "start", "must be a configuration name or a map of joint name to value"),
     ("start: sideways\n", "start", "unknown named configuration 'sideways'"),
-    ("start: [0.1, 0.2]\n", "start", "expected a map of joint name to value"),
+    ("start: folded\n", "", "start equals goal"),
+    ("start: {seat_hinge: 0.3}\ngoal: {seat_hinge: 0.3001}\n", "", "start equals goal"),
+    ("object: {named: [1, 2]}\n", "object.named", "must be a mapping, got [1, 2]"),
+    ("object: {named: abc}\n", "object.named", "must be a mapping, got 'abc'"),
+    ("object: {named: {half: 3}}\n", "object.named.half", "must be a map of joint name to value, got 3"),
+    ("object: {dims: {seat_height: 1.0e+308}}\n", "object.dims.seat_height", "must be <= 3, got 1e+308"),
+    ("object: {dims: {back_tilt: 7}}\n", "object.dims.back_tilt", "must be <= 3.14159, got 7"),
+    ("object: {dims: {tube: thick}}\n", "object.dims.tube", "must be a number, got 'thick'"),
+    ("object: {dims: {legs: 4}}\n", "object.dims.legs", "unknown field; known: back_height, back_tilt"),
+    ("object: {dims: {seat_height: 0.75}}\n", "object.dims", "seat_height=0.75 must be at least 0.2 below"),
+    ("object: {grasps: 3}\n", "object.grasps", "must be a string, got 3"),
 ])
-def test_bad_fields(tmp_path, extra, field, match):
+def test_bad_fields(tmp_path, extra, field, what):
     path = write(tmp_path, BASE + extra)
-    with pytest.raises(ConfigError, match=match) as info:
-        load_task(path)
-    msg = str(info.value)
-    assert str(path) in msg and field in msg, msg
+    msg = one_line_error(path)
+    prefix = f"{path}: {field}: " if field else f"{path}: "
+    assert msg.startswith(prefix), msg
+    assert what in msg, msg
 
 
-@pytest.mark.parametrize("robot, field, match", [
-    ("robot: {torso: 0.5}\n", "robot.torso", r"outside the PR2's torso range \[0, 0.31\]"),
-    ("robot: {torso: -0.01}\n", "robot.torso", "outside the PR2's torso range"),
+@pytest.mark.parametrize("robot, field, what", [
+    ("robot: {torso: 0.5}\n", "robot.torso", "must be <= 0.31, got 0.5"),
+    ("robot: {torso: -0.01}\n", "robot.torso", "must be >= 0, got -0.01"),
     ("robot: {torso: high}\n", "robot.torso", "must be a number, got 'high'"),
-    ("robot: {torso: .nan}\n", "robot.torso", "must be finite"),
-    ("robot: {base: {x: 0, z: 1}}\n", "robot.base", "must be a mapping with x, y, yaw"),
-    ("robot: {base: {x: left}}\n", "robot.base.x", "must be a number"),
-    ("robot: {arms: 2}\n", "robot", r"unknown field\(s\) \['arms'\] in 'robot'"),
+    ("robot: {torso: .nan}\n", "robot.torso", "must be a finite number, got nan"),
+    ("robot: {base: {x: 0, z: 1}}\n", "robot.base.z", "unknown field; known: x, y, yaw"),
+    ("robot: {base: {x: left}}\n", "robot.base.x", "must be a number, got 'left'"),
+    ("robot: {base: {y: 1.0e+308}}\n", "robot.base.y", "must be <= 10, got 1e+308"),
+    ("robot: {arms: 2}\n", "robot.arms", "unknown field; known: base, torso"),
 ])
-def test_bad_robot(tmp_path, robot, field, match):
+def test_bad_robot(tmp_path, robot, field, what):
     path = write(tmp_path, "object: {grasps: configs/grasps/folding_chair.yaml}\n" + robot)
-    with pytest.raises(ConfigError, match=match) as info:
-        load_task(path)
-    assert field in str(info.value) and str(path) in str(info.value)
+    msg = one_line_error(path)
+    assert msg.startswith(f"{path}: {field}: ") and what in msg, msg
 
 
-def test_missing_files(tmp_path):
+def test_missing_and_unreadable_files(tmp_path):
     path = write(tmp_path, "object: {urdf: chairs/nowhere.urdf}\n")
-    with pytest.raises(ConfigError, match="object.urdf: file not found") as info:
-        load_task(path)
-    assert "nowhere.urdf" in str(info.value)
+    assert "object.urdf: file not found" in one_line_error(path) and "nowhere.urdf" in one_line_error(path)
     path = write(tmp_path, "object: {grasps: nowhere.yaml}\n")
-    with pytest.raises(ConfigError, match="object.grasps: file not found"):
-        load_task(path)
-    with pytest.raises(ConfigError, match="file not found"):
-        load_task(tmp_path / "absent.yaml")
-    with pytest.raises(ConfigError, match="not valid YAML"):
-        load_task(write(tmp_path, "name: [\n", "broken.yaml"))
-    with pytest.raises(ConfigError, match="a task must be a mapping"):
-        load_task(write(tmp_path, "- 1\n- 2\n", "list.yaml"))
+    assert "object.grasps: file not found" in one_line_error(path)
+    assert one_line_error(tmp_path / "absent.yaml") == f"file not found: {tmp_path / 'absent.yaml'}"
+    assert one_line_error(tmp_path) == f"{tmp_path}: is a folder, not a file"
+    msg = one_line_error(write(tmp_path, "name: t\nstart: [\n", "broken.yaml"))
+    assert msg.startswith(f"{tmp_path / 'broken.yaml'}: not valid YAML at line 3"), msg
+    binary = tmp_path / "model.zip"
+    binary.write_bytes(bytes(range(256)) * 4)
+    assert one_line_error(binary) == f"{binary}: not a text file (is it binary?)"
+    assert one_line_error(write(tmp_path, "- 1\n- 2\n", "list.yaml")).endswith("must be a mapping, got [1, 2]")
+    assert one_line_error(write(tmp_path, "5\n", "five.yaml")).endswith("must be a mapping, got 5")
 
 
 def test_urdf_file_and_named_configurations(tmp_path):
@@ -140,8 +181,27 @@ def test_task_suites(tmp_path):
     path = write(tmp_path, "tasks:\n  - {name: a}\n  - {name: b, start: {seat_hinge: 0.3}}\n", "suite.yaml")
     tasks = load_tasks(path)
     assert [t.name for t in tasks] == ["a", "b"]
+    assert tasks[1].source == f"{path}: tasks[1]"
     bad = write(tmp_path, "- {name: a}\n- {name: b, torso: 1}\n", "bad.yaml")
-    with pytest.raises(ConfigError, match=r"tasks\[1\]: unknown field\(s\) \['torso'\]"):
-        load_tasks(bad)
-    with pytest.raises(ConfigError, match="expected a non-empty list of tasks"):
-        load_tasks(write(tmp_path, "tasks: []\n", "empty.yaml"))
+    assert one_line_error(bad, load_tasks).startswith(f"{bad}: tasks[1].torso: unknown field")
+    bad = write(tmp_path, "- {name: a}\n- {name: b, planner: {fold_step: 0}}\n", "bad2.yaml")
+    assert one_line_error(bad, load_tasks) == f"{bad}: tasks[1].planner.fold_step: must be > 0, got 0"
+    bad = write(tmp_path, "- {name: a}\n- {name: b, goal: unfolded}\n", "same.yaml")
+    assert one_line_error(bad, load_tasks).startswith(f"{bad}: tasks[1]: start equals goal")
+    empty = write(tmp_path, "tasks: []\n", "empty.yaml")
+    assert one_line_error(empty, load_tasks) == f"{empty}: tasks: must have at least 1 item(s), got []"
+    assert "must have at least 1 item(s)" in one_line_error(write(tmp_path, "[]\n", "e2.yaml"), load_tasks)
+
+
+def test_shipped_files_all_load():
+    """Every task, suite and config file in configs/ loads with the one loader."""
+    from training.config import load_train_config
+    from training.evaluate import load_eval_config
+
+    root = DEFAULT_TASK.parent.parent
+    for f in sorted((root / "tasks").glob("*.yaml")):
+        load_task(f)
+    assert len(load_tasks(root / "eval" / "heldout.yaml")) == 24
+    for f in sorted((root / "train").glob("*.yaml")):
+        load_train_config(f)
+    assert load_eval_config(root / "eval" / "default.yaml").tasks == "configs/eval/heldout.yaml"

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import io
-import os
 import subprocess
 import sys
 import warnings
@@ -98,15 +97,18 @@ def _checker_warnings(record) -> list[str]:
     return [str(w.message) for w in record if "pybullet" not in str(w.filename)]
 
 
-def test_gymnasium_check_env(shared_cache):
+def test_gymnasium_check_env(shared_cache, monkeypatch):
     from gymnasium.utils.env_checker import check_env
 
+    # Headless, as in CI: the instance lists only the modes it can show, so the full check
+    # (which makes an environment in every listed mode and renders it) passes.
+    monkeypatch.delenv("DISPLAY", raising=False)
     env = gym.make(ENV_ID, grasps=SMALL, cache=shared_cache, render_mode="rgb_array", max_episode_steps=8)
+    assert env.unwrapped.metadata["render_modes"] == ["rgb_array"]
+    assert "human" in FoldChairEnv.metadata["render_modes"]  # what the class can do with a display
     with warnings.catch_warnings(record=True) as record:
         warnings.simplefilter("always")
-        # Without a display the "human" mode the checker would also open cannot start: that
-        # is covered by test_human_render_without_display_says_so.
-        check_env(env.unwrapped, skip_render_check=not os.environ.get("DISPLAY"))
+        check_env(env.unwrapped, skip_render_check=False)
         from gymnasium.utils.passive_env_checker import env_render_passive_checker
 
         env_render_passive_checker(env.unwrapped)

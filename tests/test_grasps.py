@@ -59,26 +59,30 @@ def write(tmp_path, entries: str, name: str = "grasps.yaml"):
     return path
 
 
-@pytest.mark.parametrize("entry, entry_name, match", [
-    ("  - {id: g1, link: armrest, xyz: [0, 0, 0], rpy: [0, 0, 0]}\n", "g1", "unknown link 'armrest'"),
-    ("  - {id: g1, link: seat, xyz: [0, 0], rpy: [0, 0, 0]}\n", "g1", "'xyz' must be a list of 3 numbers"),
-    ("  - {id: g1, link: seat, xyz: 'here', rpy: [0, 0, 0]}\n", "g1", "'xyz' must be a list of 3 numbers"),
-    ("  - {id: g1, link: seat, xyz: [0, a, 0], rpy: [0, 0, 0]}\n", "g1", "'xyz' must be a list of 3 numbers"),
-    ("  - {id: g1, link: seat, xyz: [0, 0, 0], rpy: [0, .nan, 0]}\n", "g1", "'rpy' has a non-finite number"),
-    ("  - {id: g1, link: seat, xyz: [0, 0, .inf], rpy: [0, 0, 0]}\n", "g1", "'xyz' has a non-finite number"),
-    ("  - {id: g1, link: seat, xyz: [0, 0, 0]}\n", "g1", "'rpy' must be a list of 3 numbers"),
-    ("  - {id: g0, link: seat, xyz: [0, 0, 0], rpy: [0, 0, 0]}\n", "g0", "duplicate id"),
-    ("  - {id: g1, link: seat, xyz: [0, 0, 0], rpy: [0, 0, 0], width: 3}\n", "g1", r"unknown field\(s\) \['width'\]"),
-    ("  - {link: seat, xyz: [0, 0, 0], rpy: [0, 0, 0]}\n", "grasps[1]", "'id' must be a non-empty string"),
-    ("  - just a string\n", "grasps[1]", "expected a mapping"),
+@pytest.mark.parametrize("entry, field, match", [
+    ("  - {id: g1, link: armrest, xyz: [0, 0, 0], rpy: [0, 0, 0]}\n", "grasps[1] (id 'g1'): link", "unknown link 'armrest'"),
+    ("  - {id: g1, link: seat, xyz: [0, 0], rpy: [0, 0, 0]}\n", "grasps[1].xyz", r"must have at least 3 item\(s\), got \[0, 0\]"),
+    ("  - {id: g1, link: seat, xyz: [0, 0, 0, 1], rpy: [0, 0, 0]}\n", "grasps[1].xyz", r"must have at most 3 item\(s\)"),
+    ("  - {id: g1, link: seat, xyz: 'here', rpy: [0, 0, 0]}\n", "grasps[1].xyz", "must be a list, got 'here'"),
+    ("  - {id: g1, link: seat, xyz: [0, a, 0], rpy: [0, 0, 0]}\n", "grasps[1].xyz[1]", "must be a number, got 'a'"),
+    ("  - {id: g1, link: seat, xyz: [0, '0.5', 0], rpy: [0, 0, 0]}\n", "grasps[1].xyz[1]", "must be a number, got '0.5'"),
+    ("  - {id: g1, link: seat, xyz: [0, 0, 0], rpy: [0, .nan, 0]}\n", "grasps[1].rpy[1]", "must be a finite number, got nan"),
+    ("  - {id: g1, link: seat, xyz: [0, 0, .inf], rpy: [0, 0, 0]}\n", "grasps[1].xyz[2]", "must be a finite number, got inf"),
+    ("  - {id: g1, link: seat, xyz: [0, 0, 0]}\n", "grasps[1].rpy", "required"),
+    ("  - {id: g0, link: seat, xyz: [0, 0, 0], rpy: [0, 0, 0]}\n", "grasps[1] (id 'g0')", "duplicate id"),
+    ("  - {id: g1, link: seat, xyz: [0, 0, 0], rpy: [0, 0, 0], width: 3}\n", "grasps[1].width", "unknown field; known: id, link, note, rpy, xyz"),
+    ("  - {link: seat, xyz: [0, 0, 0], rpy: [0, 0, 0]}\n", "grasps[1].id", "required"),
+    ("  - {id: 7, link: seat, xyz: [0, 0, 0], rpy: [0, 0, 0]}\n", "grasps[1].id", "must be a string, got 7"),
+    ("  - {id: '', link: seat, xyz: [0, 0, 0], rpy: [0, 0, 0]}\n", "grasps[1].id", "must not be empty"),
+    ("  - just a string\n", "grasps[1]", "must be a mapping, got 'just a string'"),
 ])
-def test_bad_entries_name_file_and_entry(tmp_path, entry, entry_name, match):
+def test_bad_entries_name_file_and_entry(tmp_path, entry, field, match):
     path = write(tmp_path, entry)
     with pytest.raises(ConfigError, match=match) as info:
         load_grasps(path, LINKS)
     msg = str(info.value)
-    assert str(path) in msg, msg
-    assert entry_name in msg, msg
+    assert msg.startswith(f"{path}: {field}: "), msg
+    assert "\n" not in msg
 
 
 def test_missing_file(tmp_path):
@@ -90,8 +94,9 @@ def test_missing_file(tmp_path):
 
 @pytest.mark.parametrize("text, match", [
     ("grasps: [\n", "not valid YAML"),
-    ("grasps: []\n", "non-empty list under 'grasps'"),
-    ("- {id: g0}\n", "non-empty list under 'grasps'"),
+    ("grasps: []\n", r"grasps: must have at least 1 item\(s\), got \[\]"),
+    ("- {id: g0}\n", "must be a mapping, got"),
+    ("grasp: []\n", "grasp: unknown field; known: grasps, object"),
 ])
 def test_bad_files(tmp_path, text, match):
     path = tmp_path / "g.yaml"

@@ -4,16 +4,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass, fields, is_dataclass
 from pathlib import Path
+from typing import Annotated
 
-import yaml
+from pydantic import Field
 
-from foldenv.grasps import ConfigError
+from foldenv.loader import (FORBID, Fraction, Name, NonNegativeFloat, NonNegativeInt, PositiveFloat, PositiveInt,
+                            Seed, load)
 from training.tasks import TaskRanges
 
 
 @dataclass(frozen=True)
 class TaskSpec:
-    n: int = 40  # training tasks drawn from the ranges
+    __pydantic_config__ = FORBID
+    n: PositiveInt = 40  # training tasks drawn from the ranges
     ranges: TaskRanges = TaskRanges()
 
 
@@ -21,44 +24,48 @@ class TaskSpec:
 class ExpertSpec:
     """Planner experience as supervision: BFS solutions of the training tasks."""
 
-    time_limit: float = 60.0  # s per BFS plan
+    __pydantic_config__ = FORBID
+    time_limit: PositiveFloat = 60.0  # s per BFS plan
 
 
 @dataclass(frozen=True)
 class BCSpec:
     """Behaviour cloning of the BFS solutions into the SB3 policy (and its value head)."""
 
-    epochs: int = 300
-    batch_size: int = 256
-    learning_rate: float = 1e-3
-    vf_coef: float = 0.5
+    __pydantic_config__ = FORBID
+    epochs: NonNegativeInt = 300
+    batch_size: PositiveInt = 256
+    learning_rate: PositiveFloat = 1e-3
+    vf_coef: NonNegativeFloat = 0.5
 
 
 @dataclass(frozen=True)
 class PPOSpec:
     """MaskablePPO fine-tuning on foldenv/FoldChair-v0 after cloning (timesteps 0: none)."""
 
-    timesteps: int = 0
-    n_envs: int = 1
-    n_steps: int = 64
-    batch_size: int = 64
-    n_epochs: int = 4
-    learning_rate: float = 3e-4
-    gamma: float = 0.99
-    ent_coef: float = 0.0
-    max_episode_steps: int = 40
+    __pydantic_config__ = FORBID
+    timesteps: NonNegativeInt = 0
+    n_envs: PositiveInt = 1
+    n_steps: PositiveInt = 64
+    batch_size: PositiveInt = 64
+    n_epochs: PositiveInt = 4
+    learning_rate: PositiveFloat = 3e-4
+    gamma: Fraction = 0.99
+    ent_coef: NonNegativeFloat = 0.0
+    max_episode_steps: PositiveInt = 40
 
 
 @dataclass(frozen=True)
 class TrainConfig:
-    seed: int = 0
-    net_arch: tuple[int, ...] = (64, 64)
+    __pydantic_config__ = FORBID
+    seed: Seed = 0
+    net_arch: Annotated[tuple[PositiveInt, ...], Field(min_length=1)] = (64, 64)
     tasks: TaskSpec = TaskSpec()
     expert: ExpertSpec = ExpertSpec()
     bc: BCSpec = BCSpec()
     ppo: PPOSpec = PPOSpec()
-    checkpoint_every: int = 1000  # PPO timesteps between checkpoints
-    out: str = "runs/train/default"
+    checkpoint_every: PositiveInt = 1000  # PPO timesteps between checkpoints
+    out: Name = "runs/train/default"
 
     def to_dict(self) -> dict:
         def conv(x):
@@ -70,43 +77,5 @@ class TrainConfig:
         return conv(self)
 
 
-def _build(cls, data, where: str):
-    if data is None:
-        return cls()
-    if not isinstance(data, dict):
-        raise ConfigError(f"{where}: expected a mapping")
-    if cls is TaskRanges:
-        return TaskRanges.from_dict(data, where)
-    known = {f.name: f for f in fields(cls)}
-    unknown = sorted(set(data) - set(known))
-    if unknown:
-        raise ConfigError(f"{where}: unknown field(s) {unknown}; known: {sorted(known)}")
-    kw = {}
-    for name, value in data.items():
-        default = getattr(cls(), name)
-        sub = f"{where}.{name}"
-        if is_dataclass(default):
-            kw[name] = _build(type(default), value, sub)
-        elif isinstance(default, tuple):
-            kw[name] = tuple(int(v) for v in value)
-        elif isinstance(default, bool) or isinstance(default, str):
-            kw[name] = type(default)(value)
-        else:
-            try:
-                kw[name] = type(default)(value)
-            except (TypeError, ValueError):
-                raise ConfigError(f"{sub} must be a {type(default).__name__}, got {value!r}") from None
-            if isinstance(default, (int, float)) and kw[name] < 0:
-                raise ConfigError(f"{sub} must be >= 0, got {value!r}")
-    return cls(**kw)
-
-
 def load_train_config(path: str | Path) -> TrainConfig:
-    path = Path(path)
-    if not path.is_file():
-        raise ConfigError(f"training config not found: {path}")
-    try:
-        data = yaml.safe_load(path.read_text()) or {}
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: not valid YAML ({exc})") from None
-    return _build(TrainConfig, data, str(path))
+    return load(path, TrainConfig)

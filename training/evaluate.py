@@ -10,12 +10,13 @@ from __future__ import annotations
 import csv
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Annotated, Literal
 
 import numpy as np
-import yaml
+from pydantic import Field
 
 from foldenv.config import load_tasks
-from foldenv.grasps import ConfigError
+from foldenv.loader import FORBID, Name, PositiveFloat, PositiveInt, load
 
 COLUMNS = ["task", "planner", "solved", "steps", "reachability_checks", "ik_solves", "collision_checks", "wall_s"]
 METRICS = ["reachability_checks", "ik_solves", "collision_checks", "wall_s"]
@@ -23,29 +24,17 @@ METRICS = ["reachability_checks", "ik_solves", "collision_checks", "wall_s"]
 
 @dataclass(frozen=True)
 class EvalConfig:
-    tasks: str = "configs/eval/heldout.yaml"
-    planners: tuple[str, ...] = ("bfs", "learned")
-    model: str | None = None  # None: the shipped model
-    time_limit: float = 120.0
-    max_tasks: int | None = None
-    out: str = "runs/eval"
+    __pydantic_config__ = FORBID
+    tasks: Name = "configs/eval/heldout.yaml"
+    planners: Annotated[tuple[Literal["bfs", "learned"], ...], Field(min_length=1)] = ("bfs", "learned")
+    model: Name | None = None  # None: the shipped model
+    time_limit: PositiveFloat = 120.0
+    max_tasks: PositiveInt | None = None  # None: all
+    out: Name = "runs/eval"
 
 
 def load_eval_config(path: str | Path) -> EvalConfig:
-    path = Path(path)
-    if not path.is_file():
-        raise ConfigError(f"evaluation config not found: {path}")
-    data = yaml.safe_load(path.read_text()) or {}
-    known = set(EvalConfig.__dataclass_fields__)
-    unknown = sorted(set(data) - known)
-    if unknown:
-        raise ConfigError(f"{path}: unknown field(s) {unknown}; known: {sorted(known)}")
-    if "planners" in data:
-        data["planners"] = tuple(data["planners"])
-        bad = [p for p in data["planners"] if p not in ("bfs", "learned")]
-        if bad:
-            raise ConfigError(f"{path}: unknown planner(s) {bad}; choose from bfs, learned")
-    return EvalConfig(**data)
+    return load(path, EvalConfig)
 
 
 def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None = None,

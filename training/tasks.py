@@ -9,29 +9,41 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Annotated
 
 import numpy as np
 import yaml
+from pydantic import AfterValidator
 
 from foldenv.assets import REPO_ROOT
-from foldenv.config import Task, load_task
-from foldenv.grasps import ConfigError
+from foldenv.config import JointValues, Task, load_task
+from foldenv.loader import FORBID, Float
 from foldenv.robot import RobotPose
+
+
+def _ordered(r: tuple[float, float]) -> tuple[float, float]:
+    if r[0] > r[1]:
+        raise ValueError(f"must be [low, high] with low <= high, got {list(r)}")
+    return r
+
+
+Range = Annotated[tuple[Float, Float], AfterValidator(_ordered)]
 
 
 @dataclass(frozen=True)
 class TaskRanges:
     """Ranges (low, high) to draw from; a missing range keeps the base task's value."""
 
-    seat_height: tuple[float, float] = (0.43, 0.47)
-    rear_hinge_height: tuple[float, float] = (0.41, 0.43)
-    rear_leg_spread: tuple[float, float] = (0.38, 0.42)
-    base_dx: tuple[float, float] = (-0.04, 0.04)
-    base_dy: tuple[float, float] = (-0.03, 0.03)
-    base_dyaw: tuple[float, float] = (-0.06, 0.06)
-    torso: tuple[float, float] = (0.13, 0.17)
+    __pydantic_config__ = FORBID
+    seat_height: Range = (0.43, 0.47)
+    rear_hinge_height: Range = (0.41, 0.43)
+    rear_leg_spread: Range = (0.38, 0.42)
+    base_dx: Range = (-0.04, 0.04)
+    base_dy: Range = (-0.03, 0.03)
+    base_dyaw: Range = (-0.06, 0.06)
+    torso: Range = (0.13, 0.17)
     # (start, goal) pairs: a named configuration, or {joint: value in rad} (others 0).
-    problems: tuple = field(default_factory=lambda: (
+    problems: tuple[tuple[JointValues, JointValues], ...] = field(default_factory=lambda: (
         ("unfolded", "folded"),
         ("unfolded", "folded"),
         ("folded", "unfolded"),
@@ -40,23 +52,6 @@ class TaskRanges:
         ("unfolded", {"rear_leg_hinge": 1.0}),
         ({"rear_leg_hinge": 1.0}, {"seat_hinge": 1.0, "rear_leg_hinge": 1.0}),
     ))
-
-    @classmethod
-    def from_dict(cls, data: dict | None, where: str) -> "TaskRanges":
-        data = dict(data or {})
-        known = set(cls.__dataclass_fields__)
-        unknown = sorted(set(data) - known)
-        if unknown:
-            raise ConfigError(f"{where}: unknown task range(s) {unknown}; known: {sorted(known)}")
-        kw = {}
-        for k, v in data.items():
-            if k == "problems":
-                kw[k] = tuple(tuple(p) for p in v)
-                continue
-            if not (isinstance(v, (list, tuple)) and len(v) == 2):
-                raise ConfigError(f"{where}: {k} must be [low, high], got {v!r}")
-            kw[k] = (float(v[0]), float(v[1]))
-        return cls(**kw)
 
 
 def _joint_values(task: Task, spec) -> tuple[float, ...]:

@@ -17,13 +17,11 @@ from typing import Any, Sequence
 
 import gymnasium as gym
 import numpy as np
-import yaml
 from gymnasium import spaces
 
 from foldenv.assets import CONFIG_DIR, pr2_urdf
-from foldenv.chair import ChairDims
-from foldenv.config import Task, load_task, load_tasks
-from foldenv.grasps import ConfigError
+from foldenv.config import Task, chair_dims, load_task, load_tasks, start_is_goal
+from foldenv.loader import FORBID, ConfigError, NonNegativeFloat, NonNegativeInt, read_yaml, validate
 from foldenv.reachability import Reachability
 from foldenv.robot import ARMS, CONTINUOUS, CONTINUOUS_RANGE, RobotPose, arm_joint_names
 from foldenv.stance import Stance, WorldState
@@ -56,10 +54,7 @@ def resolve_tasks(spec: "str | Path | Task | Sequence[str | Path | Task]") -> li
                 known = sorted(p.stem for p in (CONFIG_DIR / "tasks").glob("*.yaml"))
                 raise ConfigError(f"task {item!r}: no such file, nor a config name (known: {known})")
             path = named
-        try:
-            data = yaml.safe_load(path.read_text())
-        except yaml.YAMLError as exc:
-            raise ConfigError(f"{path}: not valid YAML ({exc})") from None
+        data = read_yaml(path)
         suite = isinstance(data, list) or (isinstance(data, dict) and "tasks" in data)
         out += load_tasks(path) if suite else [load_task(path)]
     if not out:
@@ -73,6 +68,17 @@ def _named_as(task: Task, values: tuple[float, ...]) -> str | None:
         if np.allclose(q, values, atol=1e-6):
             return name
     return None
+
+
+@dataclass(frozen=True)
+class DistributionOptions:
+    """The variations a TaskDistribution draws (see its docstring), checked like a config file."""
+
+    __pydantic_config__ = FORBID
+    start_steps: NonNegativeInt = 0
+    goal_steps: NonNegativeInt = 0
+    base_jitter: tuple[NonNegativeFloat, NonNegativeFloat, NonNegativeFloat] | None = None  # dx, dy, dyaw
+    chair_variants: tuple[dict, ...] = ()
 
 
 class TaskDistribution:
@@ -96,14 +102,11 @@ class TaskDistribution:
                  base_jitter: Sequence[float] | None = None,
                  chair_variants: Sequence[dict] | None = None):
         self.tasks = resolve_tasks(tasks)
-        self.start_steps = int(start_steps)
-        self.goal_steps = int(goal_steps)
-        if self.start_steps < 0 or self.goal_steps < 0:
-            raise ConfigError("start_steps and goal_steps must be >= 0")
-        self.base_jitter = None if base_jitter is None else tuple(float(v) for v in base_jitter)
-        if self.base_jitter is not None and len(self.base_jitter) != 3:
-            raise ConfigError(f"base_jitter must be (dx, dy, dyaw), got {base_jitter!r}")
-        self.chair_variants = [dict(v) for v in chair_variants] if chair_variants else []
+        opts = validate(DistributionOptions, {"start_steps": start_steps, "goal_steps": goal_steps,
+                                              "base_jitter": base_jitter, "chair_variants": chair_variants or ()},
+                        "FoldChairEnv")
+        self.start_steps, self.goal_steps, self.base_jitter = opts.start_steps, opts.goal_steps, opts.base_jitter
+        self.chair_variants = [dict(v) for v in opts.chair_variants]
         first = self.tasks[0]
         self.joint_names = list(first.scene.articulated.joint_names)
         self.grasp_ids = list(first.scene.grasps)
@@ -116,14 +119,11 @@ class TaskDistribution:
             if self.chair_variants and t.scene.object.urdf_file is not None:
                 raise ConfigError(f"{t.source}: chair_variants need a chair built from dims, not object.urdf")
         for i, v in enumerate(self.chair_variants):
-            try:
-                ChairDims.from_dict({**first.scene.object.dims.to_dict(), **v}, f"chair_variants[{i}]")
-            except ValueError as exc:
-                raise ConfigError(str(exc)) from None
+            chair_dims({**first.scene.object.dims.to_dict(), **v}, "FoldChairEnv", ("chair_variants", i))
         self._memo: dict[tuple, Task] = {}
         if not self.start_steps and not self.goal_steps:
             for t in self.tasks:
-                if np.allclose(t.start, t.goal):
+                if start_is_goal(t.start, t.goal):
                     raise ConfigError(f"{t.source}: start equals goal: an episode would begin at its end")
 
     def _scene_variant(self, i: int, variant: int | None, jitter: tuple[int, int, int]) -> Task:
@@ -176,6 +176,11 @@ class TaskDistribution:
             if not np.allclose(start, goal, atol=1e-3):
                 return replace(task, start=start, goal=goal)
         raise ConfigError(f"{task.source}: could not draw a start different from the goal")
+
+
+def render_modes() -> list[str]:
+    """The render modes this machine can show: 'human' (pybullet's GUI) needs a display."""
+    return ["human", "rgb_array"] if os.environ.get("DISPLAY") else ["rgb_array"]
 
 
 # Observation helpers -----------------------------------------------------------------
@@ -330,7 +335,8 @@ class FoldChairEnv(gym.Env):
       observation's last entry is divided by. `gym.make(..., max_episode_steps=N)` does not
       tell the environment about N: pass `horizon=N` with it.
     - `render_mode`: None, "rgb_array" (pybullet's TinyRenderer, headless, 480x360) or
-      "human" (pybullet's GUI; needs a display: without DISPLAY it raises RuntimeError).
+      "human" (pybullet's GUI; needs a display: without DISPLAY it raises RuntimeError, and
+      the instance's `metadata["render_modes"]` leaves it out).
 
     Outcomes are a function of the environment's history of checks as well as of the
     seed: the stance graph samples each grasp solution once per intersection and the cache
@@ -371,11 +377,14 @@ class FoldChairEnv(gym.Env):
                  cache: "TransitionCache | bool | None" = None, cache_file: str | None = None,
                  step_cost: float = 1.0, unreachable_penalty: float = 1.0, goal_bonus: float = 50.0,
                  horizon: int | None = None, render_mode: str | None = None):
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode={render_mode!r}; choose one of {self.metadata['render_modes']} or None")
-        if render_mode == "human" and not os.environ.get("DISPLAY"):
+        # The class lists every mode; an instance lists those this machine can show, so a
+        # checker trying each mode (gymnasium's check_env) skips 'human' on a headless machine.
+        self.metadata = {**type(self).metadata, "render_modes": render_modes()}
+        if render_mode == "human" and "human" not in self.metadata["render_modes"]:
             raise RuntimeError("render_mode='human' opens pybullet's GUI, which needs a display, but DISPLAY is "
                                "not set; use render_mode='rgb_array' (headless) instead")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode={render_mode!r}; choose one of {self.metadata['render_modes']} or None")
         if mask not in MASK_KINDS:
             raise ValueError(f"mask={mask!r}; choose one of {MASK_KINDS}")
         self.render_mode = render_mode
