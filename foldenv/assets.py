@@ -31,20 +31,39 @@ def pr2_srdf() -> Path:
     return erd_share() / "example-robot-data/robots/pr2_description/srdf/pr2.srdf"
 
 
+@lru_cache(maxsize=1)
+def _libc():
+    import ctypes
+
+    return ctypes.CDLL(None)
+
+
 class suppress_stdout:
-    """Silence fd 1 around pybullet loads, which print warnings from C code."""
+    """Silence fd 1 (and fd 2 with `stderr=True`) around pybullet calls that print from C code.
+
+    C's stdout is block-buffered into a pipe: what C code printed is flushed while the fd
+    still points at /dev/null, or it would reach the pipe later (at exit, and once more
+    from every forked child holding a copy of the buffer).
+    """
+
+    def __init__(self, stderr: bool = False):
+        self._fds = (1, 2) if stderr else (1,)
 
     def __enter__(self):
         import sys
 
         sys.stdout.flush()
-        self._saved = os.dup(1)
+        sys.stderr.flush()
+        self._saved = [os.dup(fd) for fd in self._fds]
         self._null = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(self._null, 1)
+        for fd in self._fds:
+            os.dup2(self._null, fd)
         return self
 
     def __exit__(self, *exc):
-        os.dup2(self._saved, 1)
-        os.close(self._saved)
+        _libc().fflush(None)
+        for fd, saved in zip(self._fds, self._saved):
+            os.dup2(saved, fd)
+            os.close(saved)
         os.close(self._null)
         return False

@@ -7,7 +7,8 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-from foldenv.grasps import ConfigError
+from foldenv import flags
+from foldenv.loader import ConfigError
 
 EXIT_FAIL = 2
 
@@ -18,9 +19,10 @@ def _plan_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--task", default=str(DEFAULT_TASK), help="task file (default: %(default)s)")
     p.add_argument("--planner", default="bfs", choices=["bfs", "learned"], help="frontier order (default: bfs)")
     p.add_argument("--model", default=None, help="learned planner's model (default: the shipped models/fold_chair_policy.zip)")
-    p.add_argument("--seed", type=int, default=None, help="seed (default: the task file's)")
-    p.add_argument("--time-limit", type=float, default=None, help="search time budget in s (default: the task file's)")
-    p.add_argument("--out", default="runs/plan", help="output folder (default: %(default)s)")
+    p.add_argument("--seed", type=flags.seed, default=None, help="seed (default: the task file's)")
+    p.add_argument("--time-limit", type=flags.seconds, default=None,
+                   help="search time budget in s (default: the task file's)")
+    p.add_argument("--out", type=flags.output_dir, default="runs/plan", help="output folder (default: %(default)s)")
     p.add_argument("--no-render", action="store_true", help="skip plan.gif")
     p.add_argument("--observe", action="store_true",
                    help="estimate the start state from simulated noisy markers instead of the task file")
@@ -96,7 +98,7 @@ def cmd_validate(args) -> int:
 def _train_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", default="configs/train/default.yaml", help="training config (default: %(default)s)")
     p.add_argument("--resume", default=None, help="a checkpoint (.zip) to continue PPO from")
-    p.add_argument("--out", default=None, help="output folder (default: the config's)")
+    p.add_argument("--out", type=flags.output_dir, default=None, help="output folder (default: the config's)")
 
 
 def cmd_train(args) -> int:
@@ -114,7 +116,7 @@ def _eval_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", default="configs/eval/default.yaml", help="evaluation config (default: %(default)s)")
     p.add_argument("--tasks", default=None, help="task suite file (default: the config's)")
     p.add_argument("--model", default=None, help="learned planner's model (default: the config's)")
-    p.add_argument("--out", default=None, help="output folder (default: the config's)")
+    p.add_argument("--out", type=flags.output_dir, default=None, help="output folder (default: the config's)")
 
 
 def cmd_eval(args) -> int:
@@ -156,7 +158,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except (ConfigError, ValueError, FileNotFoundError) as exc:
+    except (ConfigError, ValueError, OSError) as exc:  # bad input, or a file that cannot be written
         print(f"foldenv {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_FAIL
     except KeyboardInterrupt:

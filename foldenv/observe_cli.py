@@ -11,6 +11,7 @@ import json
 import math
 import sys
 
+from foldenv import flags
 from foldenv.config import DEFAULT_TASK, load_task
 from foldenv.perception import PerceptionError, observe
 
@@ -21,7 +22,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="each marker's orientation error, degrees about a random axis (default: %(default)s)")
     parser.add_argument("--noise-mm", type=float, default=2.0,
                         help="each marker's position error, mm in a random direction (default: %(default)s)")
-    parser.add_argument("--seed", type=int, default=0, help="noise seed (default: %(default)s)")
+    parser.add_argument("--seed", type=flags.seed, default=0, help="noise seed (default: %(default)s)")
     parser.add_argument("--missing", action="append", default=[], metavar="LINK",
                         help="a link whose marker is not seen (repeatable)")
 

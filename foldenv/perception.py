@@ -28,10 +28,10 @@ from typing import Iterable, Mapping
 
 import numpy as np
 import pinocchio as pin
-import pybullet as p
 
 from foldenv.articulated import ArticulatedObject
 from foldenv.assets import suppress_stdout
+from foldenv.bullet import pybullet as p
 from foldenv.grasps import pose_matrix
 from foldenv.world import bullet_pose
 

@@ -10,6 +10,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from foldenv import flags
+
 EXIT_FAIL = 2
 
 
@@ -17,14 +19,14 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     from foldenv.config import DEFAULT_TASK
 
     p.add_argument("--task", default=str(DEFAULT_TASK), help="task file or config name (default: %(default)s)")
-    p.add_argument("--seed", type=int, default=None,
+    p.add_argument("--seed", type=flags.seed, default=None,
                    help="seed of the reachability checks and of reset (default: the task file's)")
     p.add_argument("--actions", default=None,
                    help="comma-separated action numbers to run without prompting, e.g. 3,7,1")
-    p.add_argument("--record", default=None, metavar="OUT.gif", help="save a frame per step as a GIF")
-    p.add_argument("--cache", default=None, metavar="FILE",
+    p.add_argument("--record", type=flags.output_file, default=None, metavar="OUT.gif", help="save a frame per step as a GIF")
+    p.add_argument("--cache", type=flags.output_file, default=None, metavar="FILE",
                    help="transition cache file (JSON lines) kept across runs (default: in memory)")
-    p.add_argument("--max-steps", type=int, default=60, help="episode time limit (default: %(default)s)")
+    p.add_argument("--max-steps", type=flags.positive_int, default=60, help="episode time limit (default: %(default)s)")
     p.add_argument("--legal", action="store_true",
                    help="list the actions the stance allows without checking reachability (fast)")
 

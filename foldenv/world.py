@@ -13,9 +13,9 @@ from pathlib import Path
 import tempfile
 
 import numpy as np
-import pybullet as p
 
 from foldenv.assets import pr2_srdf, pr2_urdf, suppress_stdout
+from foldenv.bullet import pybullet as p
 from foldenv.config import Scene
 from foldenv.robot import ARMS, PREFIX, arm_joint_names
 
