@@ -78,18 +78,24 @@ def cmd_plan(args) -> int:
 
 def _validate_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("plan", nargs="?", default="runs/plan/plan.json", help="plan file (default: %(default)s)")
+    p.add_argument("--task", default=None,
+                   help="validate against this task file (default: the task embedded in the plan)")
 
 
 def cmd_validate(args) -> int:
+    from foldenv.config import load_task
     from foldenv.plan_io import read_plan
     from foldenv.validate import validate_plan
 
+    task = load_task(args.task) if args.task else None
     doc = read_plan(args.plan)
-    violations = validate_plan(doc)
+    violations = validate_plan(doc, task=task, source=args.plan)
     if violations:
-        print(f"INVALID: {violations[0]}")
+        print(f"INVALID: {args.plan}: {violations[0]}")
         return EXIT_FAIL
-    print(f"valid: {len(doc['steps'])} steps replayed densely; collisions, grasps, joint limits, object motion all pass")
+    against = f"task {args.task}" if args.task else "its embedded task"
+    print(f"valid: {len(doc['steps'])} steps replayed densely against {against}; start, stances, "
+          "collisions, grasps, joint limits, object motion and goal all pass")
     return 0
 
 

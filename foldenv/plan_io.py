@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 from foldenv.planning import PlanResult
@@ -69,24 +70,138 @@ def write_plan(result: PlanResult, path: Path) -> dict:
 
 
 class PlanFileError(ValueError):
-    pass
+    """A plan file is malformed; the message names the file and the field.
+
+    `step` is the index of the step at fault (None for the plan as a whole), so the
+    validator can report a malformed step like any other violation.
+    """
+
+    def __init__(self, message: str, step: int | None = None):
+        super().__init__(message)
+        self.step = step
+
+
+def _type(x) -> str:
+    return "null" if x is None else type(x).__name__
+
+
+def _nonfinite(x, where: str) -> str | None:
+    """The first non-finite number inside x, by its place (NaN compares false with everything)."""
+    if isinstance(x, float) and not math.isfinite(x):
+        return f"{where} is {x}: numbers must be finite"
+    if isinstance(x, int) and not isinstance(x, bool) and abs(x) > 1e300:
+        return f"{where} is too large to be a number of a plan"
+    if isinstance(x, dict):
+        items = ((f"{where}.{k}", v) for k, v in x.items())
+    elif isinstance(x, list):
+        items = ((f"{where}[{i}]", v) for i, v in enumerate(x))
+    else:
+        return None
+    for w, v in items:
+        if (why := _nonfinite(v, w)) is not None:
+            return why
+    return None
+
+
+def _vectors(value, where: str, size: int, step: int) -> None:
+    if not isinstance(value, list) or not value:
+        raise PlanFileError(f"{where} must be a non-empty list of waypoints, got {_type(value)}", step)
+    for k, q in enumerate(value):
+        if not isinstance(q, list) or len(q) != size:
+            got = f"{len(q)} values" if isinstance(q, list) else repr(q)
+            raise PlanFileError(f"{where}[{k}] must be a list of {size} numbers, got {got}", step)
+        for j, v in enumerate(q):
+            if not isinstance(v, (int, float)) or isinstance(v, bool):
+                raise PlanFileError(f"{where}[{k}][{j}] must be a number, got {v!r}", step)
+
+
+def _stance_field(value, where: str, step: int) -> None:
+    if not isinstance(value, dict) or set(value) != set(ARMS):
+        got = sorted(value) if isinstance(value, dict) else _type(value)
+        raise PlanFileError(f"{where} must be a mapping with keys {list(ARMS)} (a grasp id or null each), got {got}", step)
+    for arm, g in value.items():
+        if g is not None and (not isinstance(g, str) or not g):
+            raise PlanFileError(f"{where}.{arm} must be a grasp id or null, got {g!r}", step)
+
+
+def _per_arm(value, where: str, step: int, ok, expected: str) -> None:
+    if not isinstance(value, dict) or set(value) != set(ARMS) or not all(ok(v) for v in value.values()):
+        raise PlanFileError(f"{where} must map {list(ARMS)} to {expected}, got {value!r}", step)
+
+
+def check_plan(doc, where: str = "plan") -> None:
+    """The plan's shape: types, sizes, finite numbers. Raises PlanFileError naming the field.
+
+    Only structure is checked here; whether the plan obeys physics is foldenv.validate's job.
+    Finger fields (`gripper_*`, `fingers_*`) are optional; when present they are checked.
+    """
+    if not isinstance(doc, dict):
+        raise PlanFileError(f"{where}: a plan must be a JSON object, got {_type(doc)}")
+    for key in ("task", "object_joints", "robot_joints", "steps"):
+        if key not in doc:
+            raise PlanFileError(f"{where}: missing '{key}'")
+    if not isinstance(doc["task"], dict):
+        raise PlanFileError(f"{where}: task must be a mapping, got {_type(doc['task'])}")
+    for key in ("object_joints", "robot_joints"):
+        names = doc[key]
+        if not isinstance(names, list) or not names or not all(isinstance(n, str) for n in names):
+            raise PlanFileError(f"{where}: {key} must be a non-empty list of joint names")
+    if not isinstance(doc["steps"], list):
+        raise PlanFileError(f"{where}: steps must be a list of steps, got {_type(doc['steps'])}")
+    n_obj, n_robot = len(doc["object_joints"]), len(doc["robot_joints"])
+    for i, s in enumerate(doc["steps"]):
+        at = f"{where}: steps[{i}]"
+        if not isinstance(s, dict):
+            raise PlanFileError(f"{at} must be a mapping, got {_type(s)}", i)
+        for k in ("kind", "robot_waypoints", "object_waypoints", "stance_before", "stance_after"):
+            if k not in s:
+                raise PlanFileError(f"{at} has no '{k}'", i)
+        if s["kind"] not in STEP_KINDS:
+            raise PlanFileError(f"{at}.kind is {s['kind']!r}, expected one of {STEP_KINDS}", i)
+        arm = s.get("arm")
+        if s["kind"] == "fold" and arm is not None:
+            raise PlanFileError(f"{at}.arm must be null in a fold step (both arms take part), got {arm!r}", i)
+        if s["kind"] != "fold" and arm not in ARMS:
+            raise PlanFileError(f"{at}.arm must be one of {ARMS} in a {s['kind']} step, got {arm!r}", i)
+        _vectors(s["robot_waypoints"], f"{at}.robot_waypoints", n_robot, i)
+        _vectors(s["object_waypoints"], f"{at}.object_waypoints", n_obj, i)
+        nr, no = len(s["robot_waypoints"]), len(s["object_waypoints"])
+        if no not in (1, nr):
+            raise PlanFileError(f"{at}: {no} object waypoints for {nr} robot waypoints (expected 1 or {nr})", i)
+        _stance_field(s["stance_before"], f"{at}.stance_before", i)
+        _stance_field(s["stance_after"], f"{at}.stance_after", i)
+        for k in ("gripper_before", "gripper_after"):
+            if k in s:
+                _per_arm(s[k], f"{at}.{k}", i, lambda v: v in ("open", "closed"), "'open' or 'closed'")
+        for k in ("fingers_before", "fingers_after"):
+            if k in s:
+                _per_arm(s[k], f"{at}.{k}", i, lambda v: isinstance(v, (int, float)) and not isinstance(v, bool),
+                         "finger angles (rad)")
+        if (why := _nonfinite(s, at)) is not None:
+            raise PlanFileError(why, i)
+    rest = {k: v for k, v in doc.items() if k != "steps"}
+    if (why := _nonfinite(rest, where)) is not None:
+        raise PlanFileError(why)
 
 
 def read_plan(path: str | Path) -> dict:
+    """A plan file, parsed and shape-checked; any problem is a PlanFileError naming the file."""
     path = Path(path)
     if not path.is_file():
-        raise PlanFileError(f"plan file not found: {path}")
+        raise PlanFileError(f"plan file not found: {path}" + (" (a directory)" if path.is_dir() else ""))
     try:
-        doc = json.loads(path.read_text())
+        text = path.read_bytes().decode("utf-8")
+    except OSError as exc:
+        raise PlanFileError(f"{path}: cannot read ({exc.strerror})") from None
+    except UnicodeDecodeError:
+        raise PlanFileError(f"{path}: not a text file (not UTF-8): not a plan") from None
+    if not text.strip():
+        raise PlanFileError(f"{path}: empty file, not a plan")
+    try:
+        doc = json.loads(text)
     except json.JSONDecodeError as exc:
-        raise PlanFileError(f"{path}: not valid JSON ({exc})") from None
-    for key in ("task", "steps", "object_joints", "robot_joints"):
-        if key not in doc:
-            raise PlanFileError(f"{path}: missing '{key}'")
-    for i, s in enumerate(doc["steps"]):
-        if s.get("kind") not in STEP_KINDS:
-            raise PlanFileError(f"{path}: steps[{i}].kind is {s.get('kind')!r}, expected one of {STEP_KINDS}")
-        for k in ("robot_waypoints", "object_waypoints", "stance_before", "stance_after"):
-            if k not in s:
-                raise PlanFileError(f"{path}: steps[{i}] has no '{k}'")
+        raise PlanFileError(f"{path}: not valid JSON ({exc}){' - truncated?' if exc.pos >= len(text.rstrip()) else ''}") from None
+    except RecursionError:
+        raise PlanFileError(f"{path}: nested too deeply to be a plan") from None
+    check_plan(doc, str(path))
     return doc

@@ -1,9 +1,24 @@
-"""Replay a plan independently of the planner and check every physical rule.
+"""Replay a plan independently of the planner and check every rule.
 
-Densely interpolated collision checks, held grasps kept (gripper within 5 mm and 2
-degrees of its grasp point), joint limits, the object moving only when held on both
-links of the moving joint, the chair's base (back frame and front legs) staying on the
-ground, and each step starting where the last one ended.
+The first broken rule is reported as a `Violation(step, what)`:
+
+- the plan's shape: types, sizes, finite numbers everywhere (foldenv.plan_io.check_plan);
+- it starts at the task's start: object values, both grippers free, the robot at HOME;
+- continuity: each step starts where the previous one ended (robot, object, stance);
+- stances change only through their steps: a grasp step adds a grasp on its arm and closes
+  that gripper, a release step removes it and opens it, move and fold steps change nothing;
+  in a grasp, move or release step only the step's arm moves, and a move's arm holds nothing;
+- the object moves only in a fold, one joint at a time, held on both of that joint's links
+  (foldenv.rules.holds_both_links);
+- replayed densely: joint limits (arms, object), no collision (World.collision: any robot
+  link against any object link not held, the floor, itself; the object against itself), and
+  every held gripper on its grasp point (within 5 mm and 2 degrees);
+- a grasp step's approach is replayed with that gripper open and not yet holding (contact
+  with the link is allowed only at its last, closing state); a release step, opening at its
+  first state, is replayed with the gripper open and no longer holding;
+- the plan ends at the task's goal.
+
+The task is the plan's embedded one unless another is given (`foldenv validate --task`).
 """
 
 from __future__ import annotations
@@ -13,23 +28,37 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from foldenv.config import task_from_dict
-from foldenv.robot import ARMS, ArmKinematics
+from foldenv.config import Task, task_from_dict
+from foldenv.plan_io import PlanFileError, check_plan
+from foldenv.reachability import HOME
+from foldenv.robot import ARMS, ArmKinematics, arm_joint_names
+from foldenv.rules import holds_both_links
+from foldenv.stance import RESOLUTION, Stance
 from foldenv.world import World
 
 POS_TOL = 0.005  # m
 ROT_TOL = math.radians(2.0)
 DENSE_STEP = 0.005  # rad between replayed states
 CONTINUITY_TOL = 1e-6
+GOAL_TOL = RESOLUTION / 2  # as the search's goal test
+ARM_SLOT = {"right": slice(0, 7), "left": slice(7, 14)}
+ROBOT_JOINTS = arm_joint_names("right") + arm_joint_names("left")
 
 
 @dataclass(frozen=True)
 class Violation:
-    step: int
+    step: int | None  # None: the plan as a whole
     what: str
 
     def __str__(self) -> str:
-        return f"step {self.step}: {self.what}"
+        return f"{'plan' if self.step is None else f'step {self.step}'}: {self.what}"
+
+
+class _Broken(Exception):
+    """A rule is broken at one step: unwinds the replay to its first violation."""
+
+    def __init__(self, step: int | None, what: str):
+        self.violation = Violation(step, what)
 
 
 def _rot_err(a: np.ndarray, b: np.ndarray) -> float:
@@ -45,90 +74,199 @@ def _dense(wps: list[np.ndarray], step: float) -> list[np.ndarray]:
     return out
 
 
-def validate_plan(doc: dict, world: World | None = None) -> list[Violation]:
-    """All violations found (empty when the plan is valid); stops at the first broken step."""
-    task = task_from_dict(doc["task"], "plan.json: task")
+def _held(stance: dict) -> dict[str, str]:
+    return {arm: g for arm, g in stance.items() if g is not None}
+
+
+def _label(held: dict[str, str]) -> str:
+    return str(Stance(held.get("right"), held.get("left")))
+
+
+def _jump(a: np.ndarray, b: np.ndarray, names: list[str]) -> str:
+    k = int(np.argmax(np.abs(a - b)))
+    return f"{names[k]} {a[k]:.4f} vs {b[k]:.4f}"
+
+
+# Fingers ---------------------------------------------------------------------------
+# The one place that sets the grippers of a replayed state. Without finger angles in the
+# step, a gripper is closed (World's closing angle) exactly when its arm holds; a step that
+# carries `fingers_before` / `fingers_after` (arm -> finger joint angle, rad) sets those.
+# Fingers open or close at the grasp pose: a grasp step's approach runs with its "before"
+# fingers and only its last state with its "after" fingers; a release step runs with its
+# "after" fingers (opened, then retreating); move and fold steps with their "before" fingers.
+def _place_grippers(world: World, grasps, held: dict[str, str], fingers: dict[str, float] | None) -> None:
+    world.set_grasped({arm: grasps[g].link for arm, g in held.items()})
+    for arm in ARMS:
+        if fingers is None:
+            world.set_gripper(arm, arm in held)
+        else:  # TODO(fingers): World's own per-angle setter, once it has one
+            world._set(world.robot, world.finger_joints[arm], [fingers[arm]] * len(world.finger_joints[arm]))
+
+
+def _gripper_rule(s: dict, before: dict, after: dict) -> str | None:
+    """The step's gripper fields (optional) agree with its stances; a grasp closes, a release opens."""
+    for which, held in (("before", before), ("after", after)):
+        g = s.get(f"gripper_{which}")
+        for arm in ARMS if g else ():
+            if (g[arm] == "closed") != (arm in held):
+                return f"gripper_{which}: the {arm} gripper is {g[arm]} while it {'holds' if arm in held else 'holds nothing'}"
+    fb, fa = s.get("fingers_before"), s.get("fingers_after")
+    if fb and fa:
+        for arm in ARMS:
+            closes = s["kind"] == "grasp" and arm == s["arm"]
+            opens = s["kind"] == "release" and arm == s["arm"]
+            if closes and not fa[arm] < fb[arm]:
+                return f"the {arm} gripper does not close in its grasp step (fingers {fb[arm]:.3f} -> {fa[arm]:.3f} rad)"
+            if opens and not fa[arm] > fb[arm]:
+                return f"the {arm} gripper does not open in its release step (fingers {fb[arm]:.3f} -> {fa[arm]:.3f} rad)"
+            if not (closes or opens) and abs(fa[arm] - fb[arm]) > CONTINUITY_TOL:
+                return f"the {arm} gripper's fingers move in a {s['kind']} step that does not grasp or release with it"
+    return None
+
+
+def _stance_rule(kind: str, arm: str | None, before: dict, after: dict) -> str | None:
+    """Grasps change only through grasp and release steps, one arm at a time."""
+    changed = [a for a in ARMS if before.get(a) != after.get(a)]
+    change = f"{_label(before)} -> {_label(after)}"
+    if kind in ("move", "fold"):
+        if changed:
+            return f"the stance changes in a {kind} step ({change}): grasps change only in grasp and release steps"
+        if kind == "move" and arm in before:
+            return f"a move step moves the {arm} arm while it holds {before[arm]}"
+        return None
+    if changed != [arm]:
+        return f"a {kind} step of the {arm} gripper must change that gripper's grasp only ({change})"
+    if kind == "grasp" and arm in before:
+        return f"the {arm} gripper grasps while it already holds {before[arm]} ({change})"
+    if kind == "release" and arm in after:
+        return f"the {arm} gripper's release step leaves it holding {after[arm]} ({change})"
+    return None
+
+
+def validate_plan(doc, world: World | None = None, task: Task | None = None,
+                  source: str = "plan") -> list[Violation]:
+    """The first violation found ([] when the plan is valid).
+
+    `task`: check against this task instead of the plan's embedded one. `source` names the
+    plan in messages. A plan whose embedded task does not load raises ConfigError.
+    """
+    try:
+        check_plan(doc, source)
+    except PlanFileError as exc:
+        return [Violation(exc.step, str(exc))]
+    task = task or task_from_dict(doc["task"], f"{source}: task")
     obj = task.scene.articulated
     if doc["object_joints"] != obj.joint_names:
-        return [Violation(-1, f"object joints {doc['object_joints']} do not match the task's {obj.joint_names}")]
+        return [Violation(None, f"object joints {doc['object_joints']} do not match the task's {obj.joint_names}")]
+    if doc["robot_joints"] != ROBOT_JOINTS:
+        return [Violation(None, f"robot joints {doc['robot_joints']} are not the PR2's arm joints {ROBOT_JOINTS}")]
     own = world is None
     world = world or World(task.scene)
-    arms = {arm: ArmKinematics(arm, task.scene.robot) for arm in ARMS}
-    grasps = task.scene.grasps
-    lo, hi = obj.lower, obj.upper
     try:
-        prev_robot, prev_obj = None, np.array(task.start)
-        for s in doc["steps"]:
-            i = s["index"] if "index" in s else doc["steps"].index(s)
-            robot = [np.array(q, float) for q in s["robot_waypoints"]]
-            objq = [np.array(q, float) for q in s["object_waypoints"]]
-            if not robot or not objq:
-                return [Violation(i, "no waypoints")]
-            if any(len(q) != 14 for q in robot) or any(len(q) != len(lo) for q in objq):
-                return [Violation(i, "waypoints of the wrong length")]
-            if prev_robot is not None and np.abs(robot[0] - prev_robot).max() > CONTINUITY_TOL:
-                return [Violation(i, "robot does not start where the previous step ended")]
-            if np.abs(objq[0] - prev_obj).max() > CONTINUITY_TOL:
-                return [Violation(i, "object does not start where the previous step left it")]
-            before = {a: g for a, g in s["stance_before"].items() if g}
-            after = {a: g for a, g in s["stance_after"].items() if g}
-            for g in list(before.values()) + list(after.values()):
-                if g not in grasps:
-                    return [Violation(i, f"unknown grasp {g!r}")]
-            # Which grasps must hold throughout, and which contacts are allowed.
-            kept = {a: g for a, g in before.items() if after.get(a) == g}
-            contact = dict(before, **after)
-            moving = [j for j in range(len(lo)) if any(abs(q[j] - objq[0][j]) > 1e-9 for q in objq)]
-            if moving:
-                if s["kind"] != "fold":
-                    return [Violation(i, f"the object moves during a {s['kind']} step")]
-                if len(moving) != 1:
-                    return [Violation(i, "more than one object joint moves at once")]
-                joint = obj.joints[moving[0]]
-                links = {grasps[g].link for g in kept.values()}
-                if len(kept) != 2 or links != {joint.parent, joint.child}:
-                    return [Violation(i, f"{joint.name} moves without both {joint.parent} and {joint.child} held")]
-            if len(robot) != len(objq) and len(objq) != 1:
-                return [Violation(i, "robot and object waypoints do not pair up")]
-            pairs = list(zip(robot, objq)) if len(objq) == len(robot) else [(r, objq[0]) for r in robot]
-            stacked = [np.concatenate([r, o]) for r, o in pairs]
-            world.set_grasped({a: grasps[g].link for a, g in contact.items()})
-            for x in _dense(stacked, DENSE_STEP):
-                r, o = x[:14], x[14:]
-                for arm in ARMS:
-                    q = r[:7] if arm == "right" else r[7:]
-                    if not arms[arm].within_limits(q, 1e-6):
-                        return [Violation(i, f"{arm} arm outside its joint limits")]
-                if np.any(o < lo - 1e-6) or np.any(o > hi + 1e-6):
-                    return [Violation(i, "object outside its joint limits")]
-                world.set_robot(r)
-                world.set_object(o)
-                reason = world.collision()
-                if reason:
-                    return [Violation(i, f"collision: {reason}")]
-                for arm, g in kept.items():
-                    target = obj.link_pose(o, grasps[g].link) @ grasps[g].pose()
-                    tool = world.tool_pose(arm)
-                    dp = np.linalg.norm(tool[:3, 3] - target[:3, 3])
-                    dr = _rot_err(tool, target)
-                    if dp > POS_TOL or dr > ROT_TOL:
-                        return [Violation(i, f"{arm} gripper slips off {g}: {dp * 1000:.1f} mm, {math.degrees(dr):.1f} deg")]
-            base = world.chair_link_pose(obj.base_link)
-            if np.abs(base - np.eye(4)).max() > 1e-6:
-                return [Violation(i, "the chair's back frame moved (its front legs must stay on the ground)")]
-            if s["kind"] == "grasp":
-                arm = s["arm"]
-                g = after.get(arm)
-                target = obj.link_pose(objq[-1], grasps[g].link) @ grasps[g].pose()
-                world.set_robot(robot[-1])
-                tool = world.tool_pose(arm)
-                if np.linalg.norm(tool[:3, 3] - target[:3, 3]) > POS_TOL or _rot_err(tool, target) > ROT_TOL:
-                    return [Violation(i, f"{arm} gripper closes away from {g}")]
-            prev_robot, prev_obj = robot[-1], objq[-1]
-        goal = np.array(task.goal)
-        if np.abs(prev_obj - goal).max() > 1e-3:
-            return [Violation(len(doc["steps"]), f"the plan ends at {prev_obj.round(3).tolist()}, not the goal {goal.round(3).tolist()}")]
-        return []
+        _replay(doc["steps"], task, world)
+    except _Broken as broken:
+        return [broken.violation]
     finally:
         if own:
             world.close()
+    return []
+
+
+def _replay(steps: list[dict], task: Task, world: World) -> None:
+    obj = task.scene.articulated
+    grasps = task.scene.grasps
+    import pinocchio as pin
+
+    from foldenv.assets import pr2_urdf
+
+    full = pin.buildModelFromUrdf(str(pr2_urdf()))
+    arms = {arm: ArmKinematics(arm, task.scene.robot, full) for arm in ARMS}
+    lo, hi = obj.lower, obj.upper
+    prev_robot, prev_obj, prev_stance = np.array(HOME["right"] + HOME["left"]), np.array(task.start), {}
+    for i, s in enumerate(steps):
+        def fail(what: str):
+            raise _Broken(i, what)
+
+        kind, arm = s["kind"], s.get("arm")
+        robot = [np.array(q, float) for q in s["robot_waypoints"]]
+        objq = [np.array(q, float) for q in s["object_waypoints"]]
+        before, after = _held(s["stance_before"]), _held(s["stance_after"])
+        for g in list(before.values()) + list(after.values()):
+            if g not in grasps:
+                fail(f"unknown grasp {g!r} (the task's grasps are {sorted(grasps)})")
+
+        # Continuity: where the previous step ended, or the task's start for the first.
+        where = "at the task's start" if i == 0 else "where the previous step ended"
+        if before != prev_stance:
+            fail(f"the stance {_label(before)} is not {_label(prev_stance)}, " + (
+                "the task's start" if i == 0 else "where the previous step ended: grasps change only in grasp and release steps"))
+        if np.abs(robot[0] - prev_robot).max() > CONTINUITY_TOL:
+            start = "at the robot's home pose (reachability.HOME)" if i == 0 else where
+            fail(f"the robot does not start {start}: {_jump(robot[0], prev_robot, ROBOT_JOINTS)}")
+        if np.abs(objq[0] - prev_obj).max() > CONTINUITY_TOL:
+            fail(f"the object does not start {where}: {_jump(objq[0], prev_obj, obj.joint_names)}")
+
+        # What the step may change.
+        if (why := _stance_rule(kind, arm, before, after)) or (why := _gripper_rule(s, before, after)):
+            fail(why)
+        if kind != "fold":
+            other = [a for a in ARMS if a != arm]
+            for a in other:
+                if any(np.abs(q[ARM_SLOT[a]] - robot[0][ARM_SLOT[a]]).max() > CONTINUITY_TOL for q in robot):
+                    fail(f"the {a} arm moves during the {arm} gripper's {kind} step")
+        moving = [j for j in range(len(lo)) if any(abs(q[j] - objq[0][j]) > 1e-9 for q in objq)]
+        if kind != "fold" and moving:
+            fail(f"the object moves ({obj.joint_names[moving[0]]}) during a {kind} step: it moves only in a fold")
+        if kind == "fold":
+            if len(moving) != 1:
+                fail("a fold step must move exactly one object joint, it moves "
+                     f"{[obj.joint_names[j] for j in moving] or 'none'}")
+            joint = obj.joints[moving[0]]
+            if not holds_both_links(before, grasps, joint):
+                held_links = sorted({grasps[g].link for g in before.values()}) or "nothing"
+                fail(f"{joint.name} moves without both {joint.parent} and {joint.child} held (held: {held_links})")
+
+        # Dense replay, in phases of one stance and one finger setting each.
+        states = _dense([np.concatenate([r, o]) for r, o in
+                         (zip(robot, objq) if len(objq) == len(robot) else ((r, objq[0]) for r in robot))],
+                        DENSE_STEP)
+        if kind == "grasp":
+            phases = [(states[:-1], before, s.get("fingers_before")), (states[-1:], after, s.get("fingers_after"))]
+        elif kind == "release":
+            phases = [(states, after, s.get("fingers_after"))]
+        else:
+            phases = [(states, before, s.get("fingers_before"))]
+        for phase_states, held, fingers in phases:
+            _place_grippers(world, grasps, held, fingers)
+            for x in phase_states:
+                r, o = x[:14], x[14:]
+                for a in ARMS:
+                    if not arms[a].within_limits(r[ARM_SLOT[a]], 1e-6):
+                        k = arms[a]
+                        q = r[ARM_SLOT[a]]
+                        j = int(np.argmax(np.maximum(k.lower - q, q - k.upper)))
+                        fail(f"{a} arm outside its joint limits: {arm_joint_names(a)[j]} = {q[j]:.4f} "
+                             f"(limits [{k.lower[j]:.4f}, {k.upper[j]:.4f}])")
+                if np.any(o < lo - 1e-6) or np.any(o > hi + 1e-6):
+                    j = int(np.argmax(np.maximum(lo - o, o - hi)))
+                    fail(f"object outside its joint limits: {obj.joint_names[j]} = {o[j]:.4f} "
+                         f"(limits [{lo[j]:.4f}, {hi[j]:.4f}])")
+                world.set_robot(r)
+                world.set_object(o)
+                if reason := world.collision():
+                    fail(f"collision: {reason}")
+                for a, g in held.items():
+                    target = obj.link_pose(o, grasps[g].link) @ grasps[g].pose()
+                    tool = world.tool_pose(a)
+                    dp = np.linalg.norm(tool[:3, 3] - target[:3, 3])
+                    dr = _rot_err(tool, target)
+                    if dp > POS_TOL or dr > ROT_TOL:
+                        how = "closes away from" if kind == "grasp" and a == arm else "slips off"
+                        fail(f"{a} gripper {how} {g}: {dp * 1000:.1f} mm, {math.degrees(dr):.1f} deg")
+        prev_robot, prev_obj, prev_stance = robot[-1], objq[-1], after
+
+    goal = np.array(task.goal)
+    if np.abs(prev_obj - goal).max() > GOAL_TOL:
+        raise _Broken(len(steps) - 1 if steps else None,
+                      f"the plan ends at {dict(zip(obj.joint_names, prev_obj.round(4).tolist()))}, "
+                      f"not the goal {dict(zip(obj.joint_names, goal.round(4).tolist()))}")

@@ -1,0 +1,342 @@
+"""The validator: a real plan passes; each tampered copy fails with the rule it breaks.
+
+The plan is of the default chair and placement with the seat folded to 1.0 rad and the rear
+legs to 2.0 (seat, back, fold, release, regrasp the legs, fold: every kind of step). Its
+grasps and release are clear of the chair with the grippers open; the default task's full
+seat fold is not yet (its release drives the open fingers into the back frame's tube).
+Malformed files go through `foldenv validate` and must give exit 2 with one line naming the
+file and the field.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from foldenv.cli import main
+from foldenv.config import DEFAULT_TASK, load_task
+from foldenv.plan_io import plan_document
+from foldenv.planning import plan_task
+from foldenv.reachability import HOME
+from foldenv.validate import validate_plan
+
+RIGHT, LEFT = slice(0, 7), slice(7, 14)
+
+
+@pytest.fixture(scope="module")
+def task_file(tmp_path_factory):
+    data = yaml.safe_load(DEFAULT_TASK.read_text())
+    data["goal"] = {"seat_hinge": 1.0, "rear_leg_hinge": 2.0}
+    data["name"] = "fold_seat_halfway"
+    path = tmp_path_factory.mktemp("task") / "task.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+@pytest.fixture(scope="module")
+def plan(task_file):
+    result = plan_task(load_task(task_file), time_limit=120)
+    assert result.solved, result.search.reason
+    doc = json.loads(json.dumps(plan_document(result)))  # as read back from plan.json
+    kinds = [s["kind"] for s in doc["steps"]]
+    # MALFORMED below edits steps by index: 0 a move, 1 the right arm's grasp, 4 a fold.
+    assert kinds[:5] == ["move", "grasp", "move", "grasp", "fold"] and "release" in kinds, kinds
+    assert doc["steps"][1]["arm"] == "right"
+    return doc
+
+
+@pytest.fixture
+def doc(plan):
+    return copy.deepcopy(plan)
+
+
+def first(doc, kind, arm=None, after=0):
+    return next(i for i, s in enumerate(doc["steps"])
+                if s["kind"] == kind and (arm is None or s["arm"] == arm) and i >= after)
+
+
+def broken(doc, world, **kw):
+    v = validate_plan(doc, world=world, **kw)
+    assert v, "the tampered plan passed"
+    return v[0]
+
+
+def test_the_plan_is_valid(plan, world):
+    assert validate_plan(copy.deepcopy(plan), world=world) == []
+
+
+# Numbers and shape -----------------------------------------------------------------
+def test_nan_in_object_waypoints(doc, world):
+    i = first(doc, "fold")
+    doc["steps"][i]["object_waypoints"][5][1] = float("nan")
+    v = broken(doc, world)
+    assert v.step == i and f"steps[{i}].object_waypoints[5][1] is nan" in v.what and "finite" in v.what
+
+
+def test_inf_anywhere_even_in_stats(doc, world):
+    doc["stats"]["wall_s"] = float("inf")
+    assert "stats.wall_s is inf" in broken(doc, world).what
+
+
+def test_grasp_step_without_arm(doc, world):
+    i = first(doc, "grasp")
+    doc["steps"][i]["arm"] = None
+    v = broken(doc, world)
+    assert v.step == i and f"steps[{i}].arm must be one of" in v.what
+
+
+# Start and continuity --------------------------------------------------------------
+def test_first_steps_deleted_starts_holding(doc, world):
+    i = first(doc, "grasp")
+    doc["steps"] = doc["steps"][i + 1:]
+    v = broken(doc, world)
+    assert v.step == 0 and "is not R:free L:free, the task's start" in v.what
+
+
+def test_first_move_deleted_robot_not_home(doc, world):
+    doc["steps"] = doc["steps"][1:]
+    v = broken(doc, world)
+    assert v.step == 0 and "the robot does not start at the robot's home pose" in v.what
+
+
+def test_object_not_at_the_tasks_start(doc, world, task_file):
+    moved = yaml.safe_load(task_file.read_text())
+    moved["start"] = {"seat_hinge": 0.2, "rear_leg_hinge": 0.0}
+    task_file.with_name("start.yaml").write_text(yaml.safe_dump(moved))
+    v = broken(doc, world, task=load_task(task_file.with_name("start.yaml")))
+    assert v.step == 0 and "the object does not start at the task's start: seat_hinge" in v.what
+
+
+def test_robot_discontinuity(doc, world):
+    i = first(doc, "grasp", after=2)
+    doc["steps"][i]["robot_waypoints"][0][9] += 0.01
+    v = broken(doc, world)
+    assert v.step == i and "the robot does not start where the previous step ended: l_upper_arm_roll_joint" in v.what
+
+
+def test_object_discontinuity(doc, world):
+    i = first(doc, "release")
+    for q in doc["steps"][i]["object_waypoints"]:
+        q[1] += 0.01
+    v = broken(doc, world)
+    assert v.step == i and "the object does not start where the previous step ended: seat_hinge" in v.what
+
+
+# Stances -----------------------------------------------------------------------------
+def test_stance_relabelled_free_hides_a_slip(doc, world):
+    """The right gripper, holding the seat, moves 3 cm while its stance is relabelled free."""
+    i = first(doc, "move", "left")
+    assert doc["steps"][i]["stance_before"]["right"] is not None
+    s = doc["steps"][i]
+    s["stance_before"]["right"] = s["stance_after"]["right"] = None
+    s["robot_waypoints"].insert(1, list(s["robot_waypoints"][0]))
+    s["robot_waypoints"][1][1] += 0.05  # right shoulder lift: the gripper leaves the seat
+    v = broken(doc, world)
+    assert v.step == i and "is not R:seat_right_edge_12 L:free, where the previous step ended" in v.what
+
+
+def test_release_relabelled_as_a_move(doc, world):
+    i = first(doc, "release")
+    doc["steps"][i]["kind"] = "move"
+    v = broken(doc, world)
+    assert v.step == i and "the stance changes in a move step" in v.what
+
+
+def test_grasp_step_with_the_wrong_arm(doc, world):
+    i = first(doc, "grasp", "right")
+    doc["steps"][i]["arm"] = "left"
+    v = broken(doc, world)
+    assert v.step == i and "a grasp step of the left gripper must change that gripper's grasp only" in v.what
+
+
+def test_grasp_that_does_not_close_the_gripper(doc, world):
+    i = first(doc, "grasp", "right")
+    doc["steps"][i]["gripper_after"]["right"] = "open"
+    v = broken(doc, world)
+    assert v.step == i and "gripper_after: the right gripper is open while it holds" in v.what
+
+
+def test_all_stances_free(doc, world):
+    for s in doc["steps"]:
+        s["stance_before"] = s["stance_after"] = {"right": None, "left": None}
+    v = broken(doc, world)
+    assert v.step == first(doc, "grasp") and "must change that gripper's grasp only" in v.what
+
+
+def test_move_of_a_holding_arm(doc, world):
+    i = first(doc, "move", "left")
+    doc["steps"][i]["arm"] = "right"
+    v = broken(doc, world)
+    assert v.step == i and "a move step moves the right arm while it holds seat_right_edge_12" in v.what
+
+
+def test_other_arm_moves_during_a_grasp(doc, world):
+    i = first(doc, "grasp", "left")
+    doc["steps"][i]["robot_waypoints"][-1][3] += 0.01  # right elbow
+    v = broken(doc, world)
+    assert v.step == i and "the right arm moves during the left gripper's grasp step" in v.what
+
+
+# Grasp approach and release retreat --------------------------------------------------
+def _pushed(reach, doc, i, depth):
+    """The step's gripper at its grasp point pushed `depth` m on along its approach axis."""
+    s = doc["steps"][i]
+    arm = s["arm"]
+    g = s["stance_after"][arm] or s["stance_before"][arm]
+    push = np.eye(4)
+    push[0, 3] = depth
+    at_grasp = s["robot_waypoints"][-1 if s["kind"] == "grasp" else 0]
+    slot = RIGHT if arm == "right" else LEFT
+    q = reach.ik(arm, reach.grasp_target(g, s["object_waypoints"][0]) @ push, np.array(at_grasp[slot]),
+                 np.random.default_rng(0))
+    assert q is not None
+    pushed = list(at_grasp)
+    pushed[slot] = q.tolist()
+    return pushed
+
+
+@pytest.mark.parametrize("depth", [0.06, 0.10])
+def test_gripper_pushed_through_the_seat_while_approaching(doc, world, reach, depth):
+    i = first(doc, "grasp", "right")
+    doc["steps"][i]["robot_waypoints"].insert(1, _pushed(reach, doc, i, depth))
+    v = broken(doc, world)
+    assert v.step == i and v.what.startswith("collision: robot r_gripper") and "hits chair seat" in v.what
+
+
+def test_gripper_pushed_through_the_seat_while_retreating(doc, world, reach):
+    i = first(doc, "release", "right")
+    doc["steps"][i]["robot_waypoints"].insert(1, _pushed(reach, doc, i, 0.06))
+    v = broken(doc, world)
+    assert v.step == i and v.what.startswith("collision: robot r_gripper") and "hits chair seat" in v.what
+
+
+def test_grasp_closing_away_from_its_grasp_point(doc, world):
+    i = first(doc, "grasp", "right")
+    # The pre-grasp pose is 8 cm short of the grasp point: stop there and close.
+    doc["steps"][i]["robot_waypoints"] = doc["steps"][i]["robot_waypoints"][:1]
+    v = broken(doc, world)
+    assert v.step == i and "right gripper closes away from seat_right_edge_12: 80." in v.what
+
+
+# The object ----------------------------------------------------------------------------
+def test_fold_with_one_link_not_held(doc, world):
+    """The left arm's grasp of the back deleted: the seat folds held by the right gripper only."""
+    i = first(doc, "move", "left")
+    j = first(doc, "fold")
+    steps = doc["steps"]
+    steps[i:j] = []  # the left arm's move and grasp
+    fold = steps[i]
+    fold["stance_before"]["left"] = fold["stance_after"]["left"] = None
+    fold["gripper_before"]["left"] = fold["gripper_after"]["left"] = "open"
+    for q in fold["robot_waypoints"]:
+        q[LEFT] = HOME["left"]
+    v = broken(doc, world)
+    assert v.step == i and "seat_hinge moves without both back_frame and seat held (held: ['seat'])" in v.what
+
+
+def test_object_moves_in_a_move_step(doc, world):
+    s = doc["steps"][0]
+    s["object_waypoints"] = [list(s["object_waypoints"][0]), [0.0, 0.1]]
+    v = broken(doc, world)
+    assert v.step == 0 and "the object moves (seat_hinge) during a move step" in v.what
+
+
+def test_object_beyond_its_joint_limit(doc, world):
+    i = first(doc, "fold", after=first(doc, "release"))  # the rear legs' fold, to their upper limit 2.0
+    doc["steps"][i]["object_waypoints"][-1][0] += 0.01
+    v = broken(doc, world)
+    assert v.step == i and "object outside its joint limits: rear_leg_hinge = 2.0" in v.what
+
+
+def test_arm_beyond_its_joint_limit(doc, world):
+    s = doc["steps"][0]
+    q = list(s["robot_waypoints"][0])
+    q[5] = 0.1  # right wrist flex, upper limit 0
+    s["robot_waypoints"].insert(1, q)
+    v = broken(doc, world)
+    assert v.step == 0 and "right arm outside its joint limits: r_wrist_flex_joint" in v.what
+
+
+# The goal ------------------------------------------------------------------------------
+def test_cut_short_with_its_embedded_goal_rewritten(doc, world, task_file):
+    i = first(doc, "fold")
+    doc["steps"] = doc["steps"][:i + 1]
+    reached = doc["steps"][-1]["object_waypoints"][-1]
+    doc["task"]["goal"] = dict(zip(doc["object_joints"], reached))
+    assert validate_plan(copy.deepcopy(doc), world=world) == []  # self-consistent: the embedded goal
+    v = broken(doc, world, task=load_task(task_file))
+    assert v.step == i and "the plan ends at {'rear_leg_hinge': 0.0, 'seat_hinge': 1.0}, not the goal" in v.what
+
+
+def test_cli_task_flag_catches_the_rewritten_goal(doc, task_file, tmp_path, capsys):
+    i = first(doc, "fold")
+    doc["steps"] = doc["steps"][:i + 1]
+    doc["task"]["goal"] = dict(zip(doc["object_joints"], doc["steps"][-1]["object_waypoints"][-1]))
+    path = tmp_path / "plan.json"
+    path.write_text(json.dumps(doc))
+    assert main(["validate", str(path)]) == 0
+    capsys.readouterr()
+    assert main(["validate", str(path), "--task", str(task_file)]) == 2
+    out = capsys.readouterr().out.strip()
+    assert out.startswith(f"INVALID: {path}: step {i}: the plan ends at") and "\n" not in out
+
+
+# Malformed files through the CLI --------------------------------------------------------
+def _edit(edit):
+    def write(plan, path):
+        doc = copy.deepcopy(plan)
+        edit(doc)
+        path.write_text(json.dumps(doc))
+    return write
+
+
+def _text(text):
+    return lambda plan, path: path.write_text(text)
+
+
+MALFORMED = {
+    "json 5": (_text("5"), "a plan must be a JSON object, got int"),
+    "truncated": (lambda plan, path: path.write_text(json.dumps(plan)[:5000]), "not valid JSON"),
+    "binary": (lambda plan, path: path.write_bytes(bytes(range(256)) * 4), "not a text file"),
+    "missing steps": (_edit(lambda d: d.pop("steps")), "missing 'steps'"),
+    "steps 5": (_edit(lambda d: d.update(steps=5)), "steps must be a list of steps, got int"),
+    "steps [1, 2]": (_edit(lambda d: d.update(steps=[1, 2])), "steps[0] must be a mapping, got int"),
+    "stance as a list": (_edit(lambda d: d["steps"][1].update(stance_after=["seat_right_edge_12", None])),
+                         "steps[1].stance_after must be a mapping with keys ['right', 'left']"),
+    "waypoint an int": (_edit(lambda d: d["steps"][0]["robot_waypoints"].__setitem__(1, 5)),
+                        "steps[0].robot_waypoints[1] must be a list of 14 numbers, got 5"),
+    "waypoint short": (_edit(lambda d: d["steps"][0]["object_waypoints"].__setitem__(0, [0.0])),
+                       "steps[0].object_waypoints[0] must be a list of 2 numbers, got 1 values"),
+    "waypoint inf": (_edit(lambda d: d["steps"][0]["robot_waypoints"][1].__setitem__(0, float("inf"))),
+                     "steps[0].robot_waypoints[1][0] is inf: numbers must be finite"),
+    "waypoint nan": (_edit(lambda d: d["steps"][4]["robot_waypoints"][3].__setitem__(2, float("nan"))),
+                     "steps[4].robot_waypoints[3][2] is nan: numbers must be finite"),
+    "grasp without arm": (_edit(lambda d: d["steps"][1].pop("arm")),
+                          "steps[1].arm must be one of ('right', 'left') in a grasp step, got None"),
+    "no kind": (_edit(lambda d: d["steps"][2].pop("kind")), "steps[2] has no 'kind'"),
+    "wrong arm": (_edit(lambda d: d["steps"][1].update(arm="left")),
+                  "step 1: a grasp step of the left gripper must change that gripper's grasp only"),
+    "all stances free": (_edit(lambda d: [s.update(stance_before={"right": None, "left": None},
+                                                   stance_after={"right": None, "left": None}) for s in d["steps"]]),
+                         "step 1: a grasp step of the right gripper must change that gripper's grasp only"),
+}
+
+
+@pytest.mark.parametrize("case", list(MALFORMED))
+def test_malformed_plan_file(plan, tmp_path, capsys, case):
+    write, message = MALFORMED[case]
+    path = tmp_path / "plan.json"
+    write(plan, path)
+    assert main(["validate", str(path)]) == 2
+    cap = capsys.readouterr()
+    lines = (cap.out + cap.err).strip().splitlines()
+    assert len(lines) == 1 and str(path) in lines[0] and message in lines[0], lines
+
+
+def test_plan_file_is_a_directory(tmp_path, capsys):
+    assert main(["validate", str(tmp_path)]) == 2
+    assert f"plan file not found: {tmp_path} (a directory)" in capsys.readouterr().err
