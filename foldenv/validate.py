@@ -153,7 +153,7 @@ def validate_plan(doc, world: World | None = None, task: Task | None = None,
     try:
         check_plan(doc, source)
     except PlanFileError as exc:
-        return [Violation(exc.step, str(exc))]
+        return [Violation(exc.step, str(exc).removeprefix(f"{source}: "))]
     task = task or task_from_dict(doc["task"], f"{source}: task")
     obj = task.scene.articulated
     if doc["object_joints"] != obj.joint_names:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import copy
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -23,6 +24,7 @@ from foldenv.plan_io import plan_document
 from foldenv.planning import plan_task
 from foldenv.reachability import HOME
 from foldenv.validate import validate_plan
+from foldenv.world import GRIPPER_CLOSED, GRIPPER_OPEN
 
 RIGHT, LEFT = slice(0, 7), slice(7, 14)
 
@@ -160,6 +162,24 @@ def test_grasp_that_does_not_close_the_gripper(doc, world):
     assert v.step == i and "gripper_after: the right gripper is open while it holds" in v.what
 
 
+def _with_finger_angles(doc):
+    """Finger angles per gripper in every step, as World closes and opens them."""
+    angle = {"open": GRIPPER_OPEN, "closed": GRIPPER_CLOSED}
+    for s in doc["steps"]:
+        for which in ("before", "after"):
+            s[f"fingers_{which}"] = {arm: angle[g] for arm, g in s[f"gripper_{which}"].items()}
+    return doc
+
+
+def test_finger_angles_are_replayed_and_checked(doc, world):
+    doc = _with_finger_angles(doc)
+    assert validate_plan(copy.deepcopy(doc), world=world) == []
+    i = first(doc, "grasp", "right")
+    doc["steps"][i]["fingers_after"]["right"] = GRIPPER_OPEN
+    v = broken(doc, world)
+    assert v.step == i and "the right gripper does not close in its grasp step (fingers 0.500 -> 0.500 rad)" in v.what
+
+
 def test_all_stances_free(doc, world):
     for s in doc["steps"]:
         s["stance_before"] = s["stance_after"] = {"right": None, "left": None}
@@ -270,6 +290,19 @@ def test_cut_short_with_its_embedded_goal_rewritten(doc, world, task_file):
     assert validate_plan(copy.deepcopy(doc), world=world) == []  # self-consistent: the embedded goal
     v = broken(doc, world, task=load_task(task_file))
     assert v.step == i and "the plan ends at {'rear_leg_hinge': 0.0, 'seat_hinge': 1.0}, not the goal" in v.what
+
+
+def test_task_replaces_the_embedded_grasp_file(doc, world, task_file, tmp_path):
+    """The grasps checked are the given task's: an edited grasp file in the plan is not trusted."""
+    grasps = yaml.safe_load(Path(doc["task"]["object"]["grasps"]).read_text())
+    entry = next(g for g in grasps["grasps"] if g["id"] == "seat_right_edge_12")
+    entry["xyz"][2] += 0.01  # 1 cm along the seat's edge
+    edited = tmp_path / "grasps.yaml"
+    edited.write_text(yaml.safe_dump(grasps))
+    doc["task"]["object"]["grasps"] = str(edited)
+    v = broken(copy.deepcopy(doc), world)
+    assert v.step == first(doc, "grasp") and "right gripper closes away from seat_right_edge_12: 10.0 mm" in v.what
+    assert validate_plan(doc, world=world, task=load_task(task_file)) == []
 
 
 def test_cli_task_flag_catches_the_rewritten_goal(doc, task_file, tmp_path, capsys):
