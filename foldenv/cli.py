@@ -1,4 +1,4 @@
-"""The `foldenv` console script: plan, validate, observe, play, train, eval."""
+"""The `foldenv` console script: plan, validate, observe, play, train, eval, suite."""
 
 from __future__ import annotations
 
@@ -97,6 +97,7 @@ def _train_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", default="configs/train/default.yaml", help="training config (default: %(default)s)")
     p.add_argument("--resume", default=None, help="a checkpoint (.zip) to continue PPO from")
     p.add_argument("--out", default=None, help="output folder (default: the config's)")
+    _sweep_args(p, "expert solutions")
 
 
 def cmd_train(args) -> int:
@@ -106,22 +107,76 @@ def cmd_train(args) -> int:
     cfg = load_train_config(args.config)
     if args.out:
         cfg = replace(cfg, out=args.out)
-    train(cfg, resume=args.resume)
+    train(cfg, resume=args.resume, workers=args.workers or 1, address=args.address)
     return 0
+
+
+def _positive_int(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
+    return n
+
+
+def _sweep_args(p: argparse.ArgumentParser, what: str) -> None:
+    p.add_argument("--workers", type=_positive_int, default=None,
+                   help=f"{what} at once (1: in-process, no Ray; more: Ray tasks; default: 1, or an eval config's workers)")
+    p.add_argument("--address", default=None,
+                   help="a Ray cluster to run on: auto (the one `ray start` made here) or HOST:PORT")
 
 
 def _eval_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", default="configs/eval/default.yaml", help="evaluation config (default: %(default)s)")
     p.add_argument("--tasks", default=None, help="task suite file (default: the config's)")
+    p.add_argument("--planners", default=None, help="comma-separated planners, e.g. bfs,learned (default: the config's)")
     p.add_argument("--model", default=None, help="learned planner's model (default: the config's)")
     p.add_argument("--out", default=None, help="output folder (default: the config's)")
+    p.add_argument("--resume", default=None, metavar="DIR",
+                   help="continue the evaluation in DIR: its eval.yaml is the config, recorded plans are skipped")
+    _sweep_args(p, "plans")
 
 
 def cmd_eval(args) -> int:
-    from training.evaluate import evaluate, load_eval_config
+    from training.evaluate import check_planners, evaluate, load_eval_config
 
-    summary = evaluate(load_eval_config(args.config), args.tasks, args.model, args.out)
+    config = args.config
+    if args.resume:
+        if args.out and Path(args.out) != Path(args.resume):
+            raise ConfigError("--resume DIR writes to DIR: drop --out or give the same folder")
+        if not Path(args.resume).is_dir():
+            raise ConfigError(f"--resume: no such folder: {args.resume}")
+        if (Path(args.resume) / "eval.yaml").is_file():
+            config = Path(args.resume) / "eval.yaml"
+    cfg = load_eval_config(config)
+    if args.planners is not None:
+        cfg = replace(cfg, planners=check_planners([p.strip() for p in args.planners.split(",")], "--planners"))
+    if args.workers is not None:
+        cfg = replace(cfg, workers=args.workers)
+    summary = evaluate(cfg, args.tasks, args.model, args.resume or args.out, address=args.address,
+                       resume=bool(args.resume))
     return 0 if not summary.get("missed") else EXIT_FAIL
+
+
+def _suite_args(p: argparse.ArgumentParser) -> None:
+    from foldenv.config import DEFAULT_TASK
+
+    p.add_argument("--n", type=_positive_int, required=True, help="number of tasks")
+    p.add_argument("--seed", type=int, required=True, help="seed of the draw (an integer >= 0)")
+    p.add_argument("--objects", default=str(DEFAULT_TASK),
+                   help="comma-separated task files, each giving an object and a robot placement to vary "
+                        "(default: %(default)s)")
+    p.add_argument("--out", required=True, help="suite file to write (YAML)")
+
+
+def cmd_suite(args) -> int:
+    from training.suite import write_drawn_suite
+
+    path = write_drawn_suite(args.n, args.seed, [f.strip() for f in args.objects.split(",")], args.out)
+    print(f"wrote {path}: {args.n} tasks")
+    return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -149,6 +204,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("eval", help="compare BFS and the learned planner on a task suite")
     _eval_args(p)
     p.set_defaults(func=cmd_eval)
+    p = sub.add_parser("suite", help="draw a task suite over objects, placements and start/goal pairs")
+    _suite_args(p)
+    p.set_defaults(func=cmd_suite)
     return parser
 
 

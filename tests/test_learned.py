@@ -87,10 +87,12 @@ def test_one_task_evaluation(tiny_model, tmp_path):
     code = main(["eval", "--tasks", "configs/eval/smoke.yaml", "--model", str(tiny_model), "--out", str(tmp_path)])
     rows = list(csv.DictReader(open(tmp_path / "results.csv")))
     assert [r["planner"] for r in rows] == ["bfs", "learned"]
-    assert list(rows[0]) == ["task", "planner", "solved", "steps", "reachability_checks", "ik_solves",
-                             "collision_checks", "wall_s"]
-    # The learned search is complete: it solves whatever BFS solves, so eval exits 0.
-    assert code == 0 and rows[1]["solved"] == rows[0]["solved"]
+    assert list(rows[0]) == ["task", "planner", "solved", "found", "valid", "steps", "reachability_checks",
+                             "ik_solves", "collision_checks", "wall_s", "status", "reason"]
+    # Both searches find a plan (the learned one is complete too); eval exits 0 when the learned
+    # planner solves (finds a plan that validates) every task BFS solves.
+    assert rows[0]["found"] == rows[1]["found"] == "1"
+    assert code == 0 and int(rows[1]["solved"]) >= int(rows[0]["solved"])
     assert "learned/bfs" in (tmp_path / "summary.md").read_text()
     assert (tmp_path / "checks.png").stat().st_size > 5000
 

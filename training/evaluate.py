@@ -1,14 +1,18 @@
 """Compare planners on a task suite: BFS against the learned frontier, by work done and time.
 
-Each task is planned with a cold reachability cache (a new world per plan). Writes
-results.csv (one row per task and planner), summary.md (medians and learned/BFS ratios)
-and a plot.
+Each (task, planner) plan is one job of `training.sweep.run_jobs`: in-process with one worker,
+a Ray task with more (or on a cluster). A job plans with a cold reachability cache (a new world
+per plan) and validates its plan with `foldenv.validate` before reporting it: only a plan that
+validates counts as solved. Rows stream to results.csv as jobs finish (a resumed run skips the
+rows already there); at the end results.csv is rewritten in task order, and summary.md (medians
+and learned/BFS ratios) and a plot are written. eval.yaml beside them records the settings.
 """
 
 from __future__ import annotations
 
 import csv
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
 import numpy as np
@@ -17,8 +21,10 @@ import yaml
 from foldenv.config import load_tasks
 from foldenv.grasps import ConfigError
 
-COLUMNS = ["task", "planner", "solved", "steps", "reachability_checks", "ik_solves", "collision_checks", "wall_s"]
+COLUMNS = ["task", "planner", "solved", "found", "valid", "steps", "reachability_checks", "ik_solves",
+           "collision_checks", "wall_s", "status", "reason"]
 METRICS = ["reachability_checks", "ik_solves", "collision_checks", "wall_s"]
+ERROR = "error"  # the status of a job that failed on every attempt (its worker died, or it raised)
 
 
 @dataclass(frozen=True)
@@ -29,6 +35,17 @@ class EvalConfig:
     time_limit: float = 120.0
     max_tasks: int | None = None
     out: str = "runs/eval"
+    workers: int = 1  # plans at once; 1 runs in-process without Ray
+
+
+def check_planners(planners, where: str) -> tuple[str, ...]:
+    from foldenv.planning import PLANNERS
+
+    planners = tuple(planners)
+    bad = [p for p in planners if p not in PLANNERS]
+    if bad or not planners:
+        raise ConfigError(f"{where}: unknown planner(s) {bad}; choose from {', '.join(PLANNERS)}")
+    return planners
 
 
 def load_eval_config(path: str | Path) -> EvalConfig:
@@ -41,62 +58,178 @@ def load_eval_config(path: str | Path) -> EvalConfig:
     if unknown:
         raise ConfigError(f"{path}: unknown field(s) {unknown}; known: {sorted(known)}")
     if "planners" in data:
-        data["planners"] = tuple(data["planners"])
-        bad = [p for p in data["planners"] if p not in ("bfs", "learned")]
-        if bad:
-            raise ConfigError(f"{path}: unknown planner(s) {bad}; choose from bfs, learned")
+        data["planners"] = check_planners(data["planners"], f"{path}: planners")
     return EvalConfig(**data)
 
 
-def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None = None,
-             out: str | None = None, log=print) -> dict:
-    from tqdm import tqdm
+@dataclass(frozen=True)
+class PlanJob:
+    """One plan to make: a task (as a task-file mapping, loadable on any node) and a planner."""
 
+    task: dict
+    planner: str
+    model: str | None
+    time_limit: float
+
+
+def plan_and_validate(job: PlanJob) -> dict:
+    """Plan, then validate the plan (here, on the worker): one results.csv row."""
+    from foldenv.config import task_from_dict
+    from foldenv.plan_io import plan_document
     from foldenv.planning import plan_task
+    from foldenv.validate import validate_plan
 
-    tasks = load_tasks(tasks_file or cfg.tasks)
-    if cfg.max_tasks:
-        tasks = tasks[:cfg.max_tasks]
-    out_dir = Path(out or cfg.out)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    rows = []
-    bar = tqdm(total=len(tasks) * len(cfg.planners), desc="evaluating", unit="plan")
-    for task in tasks:
-        for planner in cfg.planners:
-            r = plan_task(task, planner, model=model or cfg.model, time_limit=cfg.time_limit)
-            s = r.stats()
-            rows.append({"task": task.name, "planner": planner, "solved": int(r.solved), "steps": s["steps"],
-                         "reachability_checks": s["reachability_checks"], "ik_solves": s["ik_solves"],
-                         "collision_checks": s["collision_checks"], "wall_s": s["wall_s"]})
-            bar.update(1)
-            bar.set_postfix(task=task.name, planner=planner, checks=s["reachability_checks"])
-    bar.close()
-    with open(out_dir / "results.csv", "w", newline="") as f:
+    task = task_from_dict(job.task, f"task {job.task.get('name')}")
+    r = plan_task(task, job.planner, model=job.model, time_limit=job.time_limit)
+    s = r.stats()
+    violations = validate_plan(plan_document(r)) if r.solved else []
+    valid = r.solved and not violations
+    return {"task": task.name, "planner": job.planner, "solved": int(valid), "found": int(r.solved),
+            "valid": int(valid) if r.solved else None, "steps": s["steps"],
+            **{m: s[m] for m in METRICS},
+            "status": "solved" if valid else "invalid" if r.solved else s["status"],
+            "reason": str(violations[0]) if violations else s["reason"]}
+
+
+def error_row(task: str, planner: str, reason: str) -> dict:
+    return {**{c: None for c in COLUMNS}, "task": task, "planner": planner, "solved": 0, "found": 0,
+            "status": ERROR, "reason": reason}
+
+
+def _typed(row: dict) -> dict:
+    """A row read back from results.csv with its numbers as numbers (empty cells None)."""
+    out = {}
+    for c in COLUMNS:
+        v = row.get(c)
+        if v in (None, ""):
+            out[c] = None
+        elif c in ("task", "planner", "status", "reason"):
+            out[c] = v
+        else:
+            out[c] = float(v) if c == "wall_s" else int(v)
+    return out
+
+
+def read_results(path: Path) -> list[dict]:
+    if not path.is_file():
+        return []
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        if reader.fieldnames != COLUMNS:
+            raise ConfigError(f"{path}: columns {reader.fieldnames} are not foldenv eval's {COLUMNS}")
+        return [_typed(r) for r in reader]
+
+
+def _write_rows(path: Path, rows: list[dict]) -> None:
+    tmp = path.with_suffix(".tmp")
+    with open(tmp, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS)
         w.writeheader()
         w.writerows(rows)
-    summary = summarize(rows, cfg.planners)
+    tmp.replace(path)
+
+
+def _running_medians(rows: list[dict], planners) -> str:
+    parts = []
+    for p in planners:
+        rs = [r for r in rows if r["planner"] == p and r["status"] != ERROR]
+        if rs:
+            parts.append(f"{p}: {sum(r['solved'] for r in rs)}/{len(rs)} solved, median "
+                         f"{np.median([r['wall_s'] for r in rs]):.2g} s "
+                         f"{np.median([r['reachability_checks'] for r in rs]):.4g} checks")
+    return "; ".join(parts)
+
+
+def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None = None,
+             out: str | None = None, log=print, address: str | None = None, resume: bool = False) -> dict:
+    """Plan every (task, planner) pair of the suite; with `resume`, keep the rows `out` has."""
+    from tqdm import tqdm
+
+    from training.sweep import JobFailure, run_jobs
+    from training.tasks import task_document
+
+    if not isinstance(cfg.workers, int) or isinstance(cfg.workers, bool) or cfg.workers < 1:
+        raise ConfigError(f"workers must be an integer >= 1, got {cfg.workers!r}")
+    if not (isinstance(cfg.time_limit, (int, float)) and math.isfinite(cfg.time_limit) and cfg.time_limit > 0):
+        raise ConfigError(f"time_limit must be a positive number of seconds, got {cfg.time_limit!r}")
+    planners = check_planners(cfg.planners, "planners")
+    cfg = replace(cfg, tasks=tasks_file or cfg.tasks, model=model or cfg.model, out=out or cfg.out,
+                  planners=planners)
+    tasks = load_tasks(cfg.tasks)
+    if cfg.max_tasks:
+        tasks = tasks[:cfg.max_tasks]
+    names = [t.name for t in tasks]
+    if len(set(names)) != len(names):
+        raise ConfigError(f"{cfg.tasks}: task names repeat; results are keyed by (task, planner)")
+    if "learned" in planners:  # once here, not as a failed job per task
+        from foldenv.heuristic import DEFAULT_MODEL
+
+        if not Path(cfg.model or DEFAULT_MODEL).is_file():
+            raise ConfigError(f"model not found: {cfg.model or DEFAULT_MODEL}")
+    model_path = str(Path(cfg.model).resolve()) if cfg.model else None  # workers may run elsewhere
+    out_dir = Path(cfg.out)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "eval.yaml").write_text(yaml.safe_dump(
+        {f.name: list(v) if isinstance(v := getattr(cfg, f.name), tuple) else v for f in fields(cfg)},
+        sort_keys=False))
+    results = out_dir / "results.csv"
+    # Rows of jobs that failed on every attempt are not results: a resumed run tries them again.
+    recorded = [r for r in read_results(results) if r["status"] != ERROR] if resume else []
+    _write_rows(results, recorded)
+    done = {(r["task"], r["planner"]) for r in recorded}
+    keys = [(t.name, p) for t in tasks for p in planners]
+    todo = [(t, p) for t in tasks for p in planners if (t.name, p) not in done]
+    if resume:
+        log(f"resuming {out_dir}: {len(keys) - len(todo)} of {len(keys)} plans already recorded")
+    jobs = [PlanJob(task_document(t), p, model_path, cfg.time_limit) for t, p in todo]
+    rows = list(recorded)
+    bar = tqdm(total=len(keys), initial=len(keys) - len(todo), desc="evaluating", unit="plan")
+
+    with open(results, "a", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=COLUMNS)
+
+        def finished(i: int, outcome) -> None:
+            t, p = todo[i]
+            row = error_row(t.name, p, outcome.reason) if isinstance(outcome, JobFailure) else outcome
+            writer.writerow(row)
+            f.flush()  # an interrupted sweep keeps every finished plan
+            rows.append(row)
+            bar.update(1)
+            bar.set_postfix_str(_running_medians(rows, planners))
+
+        run_jobs(plan_and_validate, jobs, workers=cfg.workers, address=address, on_done=finished)
+    bar.close()
+    by_key = {(r["task"], r["planner"]): r for r in rows}
+    ordered = [by_key[k] for k in keys]
+    wanted = set(keys)
+    _write_rows(results, ordered + [r for r in rows if (r["task"], r["planner"]) not in wanted])
+    summary = summarize(ordered, planners)
     (out_dir / "summary.md").write_text(summary["markdown"])
-    plot(rows, cfg.planners, out_dir / "checks.png")
+    plot(ordered, planners, out_dir / "checks.png")
     log(summary["markdown"])
-    log(f"wrote {out_dir / 'results.csv'}, {out_dir / 'summary.md'}, {out_dir / 'checks.png'}")
+    log(f"wrote {results}, {out_dir / 'summary.md'}, {out_dir / 'checks.png'}")
     return summary
 
 
 def summarize(rows: list[dict], planners) -> dict:
+    """Medians over the plans each planner finished (errors aside); solved counts valid plans only."""
     by = {p: [r for r in rows if r["planner"] == p] for p in planners}
+    ran = {p: [r for r in rs if r["status"] != ERROR] for p, rs in by.items()}
     med = {p: {m: float(np.median([r[m] for r in rs])) if rs else float("nan") for m in METRICS}
-           for p, rs in by.items()}
+           for p, rs in ran.items()}
     solved = {p: sum(r["solved"] for r in rs) for p, rs in by.items()}
-    lines = ["| planner | solved | " + " | ".join(f"median {m}" for m in METRICS) + " |",
-             "|---|---|" + "---|" * len(METRICS)]
+    invalid = {p: sum(r["found"] and not r["solved"] for r in rs) for p, rs in by.items()}
+    errors = {p: len(by[p]) - len(ran[p]) for p in planners}
+    lines = ["| planner | solved | found but invalid | errors | " + " | ".join(f"median {m}" for m in METRICS) + " |",
+             "|---|---|---|---|" + "---|" * len(METRICS)]
     n = len(next(iter(by.values()), []))
     for p in planners:
-        lines.append(f"| {p} | {solved[p]}/{n} | " + " | ".join(f"{med[p][m]:.4g}" for m in METRICS) + " |")
-    out = {"medians": med, "solved": solved}
+        lines.append(f"| {p} | {solved[p]}/{n} | {invalid[p]} | {errors[p]} | "
+                     + " | ".join(f"{med[p][m]:.4g}" for m in METRICS) + " |")
+    out = {"medians": med, "solved": solved, "invalid": invalid, "errors": errors}
     if "bfs" in by and "learned" in by:
         ratio = {m: med["learned"][m] / med["bfs"][m] if med["bfs"][m] else float("nan") for m in METRICS}
-        lines.append("| learned/bfs | | " + " | ".join(f"{ratio[m]:.3f}" for m in METRICS) + " |")
+        lines.append("| learned/bfs | | | | " + " | ".join(f"{ratio[m]:.3f}" for m in METRICS) + " |")
         bfs_solved = {r["task"] for r in by["bfs"] if r["solved"]}
         learned_solved = {r["task"] for r in by["learned"] if r["solved"]}
         missed = sorted(bfs_solved - learned_solved)
@@ -110,6 +243,12 @@ def summarize(rows: list[dict], planners) -> dict:
         lines.append("Median per-task ratio learned/BFS over tasks both solve: " +
                      ", ".join(f"{m} {per[m]:.3f}" for m in METRICS) + ".")
         out.update(ratio=ratio, per_task_ratio=per, missed=missed)
+    lines.append("")
+    lines.append("Plans found but rejected by `foldenv validate` (not counted as solved): "
+                 + ", ".join(f"{p} {invalid[p]}" for p in planners) + ".")
+    failed = [f"{r['planner']} on {r['task']}: {r['reason']}" for r in rows if r["status"] == ERROR]
+    if failed:
+        lines.append("Jobs that failed on every attempt: " + "; ".join(failed) + ".")
     out["markdown"] = "\n".join(lines) + "\n"
     return out
 
@@ -126,7 +265,7 @@ def plot(rows: list[dict], planners, path: Path) -> None:
     width = 0.8 / max(1, len(planners))
     for k, p in enumerate(planners):
         for ax, m in zip(axes, ("reachability_checks", "wall_s")):
-            vals = [next((r[m] for r in rows if r["task"] == t and r["planner"] == p), 0) for t in tasks]
+            vals = [next((r[m] or 0 for r in rows if r["task"] == t and r["planner"] == p), 0) for t in tasks]
             ax.bar(x + k * width, vals, width, label=p)
             ax.set_yscale("log")
             ax.set_title(m.replace("_", " ") + " per task (log)")

@@ -92,15 +92,20 @@ def draw_tasks(n: int, seed: int, ranges: TaskRanges = TaskRanges(), base: Task 
     return [draw_task(base, ranges, rng, f"{prefix}_{seed}_{i:03d}") for i in range(n)]
 
 
+def task_document(task: Task) -> dict:
+    """The task as a task-file mapping, its files inside the repository named relative to it
+    (so the same document loads in another checkout, on another machine of a cluster)."""
+    d = task.to_dict()
+    for key in ("grasps", "urdf"):
+        p = d["object"][key]
+        if p and Path(p).is_absolute() and REPO_ROOT in Path(p).parents:
+            d["object"][key] = str(Path(p).relative_to(REPO_ROOT))
+    return d
+
+
 def write_suite(tasks: list[Task], path: Path, comment: str = "") -> None:
     """Write tasks as a suite file; paths inside the repository are written relative to it."""
-    docs = []
-    for t in tasks:
-        d = t.to_dict()
-        grasps = Path(d["object"]["grasps"])
-        if grasps.is_absolute() and REPO_ROOT in grasps.parents:
-            d["object"]["grasps"] = str(grasps.relative_to(REPO_ROOT))
-        docs.append(d)
+    docs = [task_document(t) for t in tasks]
     path.parent.mkdir(parents=True, exist_ok=True)
     head = "".join(f"# {line}\n" for line in comment.splitlines())
     path.write_text(head + yaml.safe_dump({"tasks": docs}, sort_keys=False))

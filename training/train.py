@@ -54,17 +54,33 @@ def expert_pairs(env, result) -> list[tuple[np.ndarray, int, np.ndarray]]:
     return out
 
 
-def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print):
+def expert_plan(job: tuple[dict, float]):
+    """One expert solution: BFS on a task (a task-file mapping), as a job of training.sweep."""
+    from foldenv.config import task_from_dict
+    from foldenv.planning import plan_task
+
+    doc, time_limit = job
+    return plan_task(task_from_dict(doc, f"task {doc.get('name')}"), "bfs", time_limit=time_limit)
+
+
+def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print, workers: int = 1, address: str | None = None):
     from tqdm import tqdm
 
     from foldenv.envs.fold_chair import FoldChairEnv
-    from foldenv.planning import plan_task
+    from training.sweep import JobFailure, run_jobs
+    from training.tasks import task_document
 
+    bar = tqdm(total=len(tasks), desc="expert BFS plans", unit="task")
+    results = run_jobs(expert_plan, [(task_document(t), cfg.expert.time_limit) for t in tasks],
+                       workers=workers, address=address, on_done=lambda i, r: bar.update(1))
+    bar.close()
     env = FoldChairEnv(tasks, mask="legal", cache=False)
     obs, acts, masks, rets = [], [], [], []
     summary = []
-    for task in tqdm(tasks, desc="expert BFS plans", unit="task"):
-        result = plan_task(task, "bfs", time_limit=cfg.expert.time_limit)
+    for task, result in zip(tasks, results):  # in task order, however the jobs finished
+        if isinstance(result, JobFailure):
+            summary.append({"task": task.name, "status": "error", "reason": result.reason})
+            continue
         s = result.stats()
         summary.append({"task": task.name, "status": s["status"], "checks": s["reachability_checks"],
                         "wall_s": s["wall_s"]})
@@ -163,8 +179,13 @@ class _TqdmCallback:
         return Bar()
 
 
-def train(cfg: TrainConfig, resume: str | None = None, log=print) -> Path:
-    """Train per `cfg`; returns the final model's path (a config.yaml is written beside it)."""
+def train(cfg: TrainConfig, resume: str | None = None, log=print, workers: int = 1,
+          address: str | None = None) -> Path:
+    """Train per `cfg`; returns the final model's path (a config.yaml is written beside it).
+
+    The expert solutions are planned `workers` at a time (Ray tasks when more than one, or on
+    the cluster at `address`); the data is assembled in task order, so the model is the same.
+    """
     import torch
     from sb3_contrib import MaskablePPO
     from stable_baselines3.common.callbacks import CheckpointCallback
@@ -189,7 +210,7 @@ def train(cfg: TrainConfig, resume: str | None = None, log=print) -> Path:
         model = MaskablePPO("MlpPolicy", venv, seed=cfg.seed, device="cpu", verbose=0,
                             policy_kwargs=dict(net_arch=list(cfg.net_arch)),
                             tensorboard_log=str(out / "tb"), **ppo_kw)
-        data, summary = collect_expert(cfg, tasks, log)
+        data, summary = collect_expert(cfg, tasks, log, workers, address)
         (out / "expert.json").write_text(json.dumps(summary, indent=1))
         writer = SummaryWriter(str(out / "tb" / "bc"))
         behaviour_clone(model, data, cfg, writer)
