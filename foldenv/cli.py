@@ -97,7 +97,7 @@ def _train_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", default="configs/train/default.yaml", help="training config (default: %(default)s)")
     p.add_argument("--resume", default=None, help="a checkpoint (.zip) to continue PPO from")
     p.add_argument("--out", default=None, help="output folder (default: the config's)")
-    _sweep_args(p, "expert solutions")
+    _sweep_args(p, "expert solutions", "1")
 
 
 def cmd_train(args) -> int:
@@ -121,9 +121,9 @@ def _positive_int(text: str) -> int:
     return n
 
 
-def _sweep_args(p: argparse.ArgumentParser, what: str) -> None:
+def _sweep_args(p: argparse.ArgumentParser, what: str, default: str) -> None:
     p.add_argument("--workers", type=_positive_int, default=None,
-                   help=f"{what} at once (1: in-process, no Ray; more: Ray tasks; default: 1, or an eval config's workers)")
+                   help=f"{what} at once (1: in-process, no Ray; more: Ray tasks; default: {default})")
     p.add_argument("--address", default=None,
                    help="a Ray cluster to run on: auto (the one `ray start` made here) or HOST:PORT")
 
@@ -136,7 +136,7 @@ def _eval_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", default=None, help="output folder (default: the config's)")
     p.add_argument("--resume", default=None, metavar="DIR",
                    help="continue the evaluation in DIR: its eval.yaml is the config, recorded plans are skipped")
-    _sweep_args(p, "plans")
+    _sweep_args(p, "plans", "the config's workers, 1")
 
 
 def cmd_eval(args) -> int:

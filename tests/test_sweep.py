@@ -67,6 +67,21 @@ def test_serial_and_parallel_evaluations_agree(tmp_path, ray_instance):
     assert "found but invalid" in (tmp_path / "parallel" / "summary.md").read_text()
 
 
+def test_expert_solutions_as_ray_tasks_give_the_same_training_data(ray_instance):
+    import numpy as np
+
+    from training.config import TrainConfig
+    from training.train import collect_expert
+
+    tasks = load_tasks(SMOKE)
+    serial, s1 = collect_expert(TrainConfig(), tasks, log=lambda *_: None)
+    parallel, s2 = collect_expert(TrainConfig(), tasks, log=lambda *_: None, workers=2)
+    assert len(serial[1]) > 0 and [s["status"] for s in s1] == ["solved"]
+    assert all(np.array_equal(a, b) for a, b in zip(serial, parallel))
+    assert [{k: v for k, v in s.items() if k != "wall_s"} for s in s1] == \
+        [{k: v for k, v in s.items() if k != "wall_s"} for s in s2]
+
+
 def test_a_dead_worker_is_retried_and_repeated_failures_are_recorded(tmp_path, ray_instance):
     markers = [str(tmp_path / f"m{i}") for i in range(2)]
     finished = []
@@ -121,6 +136,9 @@ def test_eval_flags_are_checked(tmp_path, capsys):
     assert "unknown planner(s) ['hand']" in capsys.readouterr().err
     assert main(["eval", "--resume", str(tmp_path / "nowhere")]) == 2
     assert "no such folder" in capsys.readouterr().err
+    (tmp_path / "file").write_text("")
+    assert main(["eval", "--tasks", SMOKE, "--planners", "bfs", "--out", str(tmp_path / "file" / "eval")]) == 2
+    assert "cannot create the folder" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         main(["eval", "--workers", "0"])
 

@@ -168,7 +168,10 @@ def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None =
             raise ConfigError(f"model not found: {cfg.model or DEFAULT_MODEL}")
     model_path = str(Path(cfg.model).resolve()) if cfg.model else None  # workers may run elsewhere
     out_dir = Path(cfg.out)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    try:  # before any plan, so no result is lost to an unwritable folder
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"out {out_dir}: cannot create the folder ({exc.strerror})") from None
     (out_dir / "eval.yaml").write_text(yaml.safe_dump(
         {f.name: list(v) if isinstance(v := getattr(cfg, f.name), tuple) else v for f in fields(cfg)},
         sort_keys=False))
