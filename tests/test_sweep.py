@@ -13,14 +13,13 @@ from foldenv.config import load_tasks
 from training.evaluate import COLUMNS, ERROR, EvalConfig, evaluate
 from training.sweep import JobFailure, run_jobs
 
-ray = pytest.importorskip("ray")
-
 SMOKE = "configs/eval/smoke.yaml"
 
 
 @pytest.fixture(scope="module")
 def ray_instance():
     """One local Ray instance for the module (start-up costs seconds); run_jobs reuses it."""
+    ray = pytest.importorskip("ray")
     # The jobs below live in this test module, which workers cannot import: send them by value.
     ray.cloudpickle.register_pickle_by_value(sys.modules[__name__])
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)

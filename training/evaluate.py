@@ -176,6 +176,8 @@ def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None =
         {f.name: list(v) if isinstance(v := getattr(cfg, f.name), tuple) else v for f in fields(cfg)},
         sort_keys=False))
     results = out_dir / "results.csv"
+    for stale in ("summary.md", "checks.png"):  # rewritten at the end; an interrupted run has neither
+        (out_dir / stale).unlink(missing_ok=True)
     # Rows of jobs that failed on every attempt are not results: a resumed run tries them again.
     recorded = [r for r in read_results(results) if r["status"] != ERROR] if resume else []
     _write_rows(results, recorded)
