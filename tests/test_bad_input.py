@@ -65,11 +65,11 @@ def test_train_config_errors(tmp_path, text, field, what):
 @pytest.mark.parametrize("text, field, what", [
     ("max_tasks: all\n", "max_tasks", "must be an integer, got 'all'"),
     ("max_tasks: 0\n", "max_tasks", "must be > 0, got 0"),
-    ("planners: [bfs, dfs]\n", "planners[1]", "must be one of 'bfs' or 'learned', got 'dfs'"),
+    ("planners: [bfs, dfs]\n", "planners", "unknown planner(s) ['dfs']; choose from bfs, learned"),
     ("planners: []\n", "planners", "must have at least 1 item(s)"),
     ("time_limit: 0\n", "time_limit", "must be > 0, got 0"),
     ("time_limit: -1\n", "time_limit", "must be > 0, got -1"),
-    ("colour: 1\n", "colour", "unknown field; known: max_tasks, model, out, planners, tasks, time_limit"),
+    ("colour: 1\n", "colour", "unknown field; known: max_tasks, model, out, planners, tasks, time_limit, workers"),
 ])
 def test_eval_config_errors(tmp_path, text, field, what):
     path = write(tmp_path, text)

@@ -136,8 +136,10 @@ def test_eval_flags_are_checked(tmp_path, capsys):
     assert main(["eval", "--resume", str(tmp_path / "nowhere")]) == 2
     assert "no such folder" in capsys.readouterr().err
     (tmp_path / "file").write_text("")
-    assert main(["eval", "--tasks", SMOKE, "--planners", "bfs", "--out", str(tmp_path / "file" / "eval")]) == 2
-    assert "cannot create the folder" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as info:  # refused by the flag's type, before any planning
+        main(["eval", "--tasks", SMOKE, "--planners", "bfs", "--out", str(tmp_path / "file" / "eval")])
+    assert info.value.code == 2
+    assert "is a file, not a folder" in capsys.readouterr().err
     with pytest.raises(SystemExit):
         main(["eval", "--workers", "0"])
 
