@@ -73,15 +73,18 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
     own = world is None
     world = world or World(task.scene)
     try:
-        settings = ReachSettings(arm=ArmMotionSettings(time_limit=task.budget.arm_time_limit))
-        graph = StanceGraph(task, Reachability(world, seed=task.budget.seed, settings=settings))
+        limit = time_limit if time_limit is not None else task.budget.time_limit
+        # The search checks its clock between reachability checks; the deadline stops an arm
+        # query in flight too, so the time limit bounds the whole search.
+        arm = ArmMotionSettings.for_time_limit(task.budget.arm_time_limit, deadline=time.monotonic() + limit)
+        graph = StanceGraph(task, Reachability(world, seed=task.budget.seed, settings=ReachSettings(arm=arm)))
         frontier = make_frontier(planner, graph, model)
-        result = search(graph, frontier, max_expansions=task.budget.max_expansions,
-                        time_limit=time_limit if time_limit is not None else task.budget.time_limit,
+        result = search(graph, frontier, max_expansions=task.budget.max_expansions, time_limit=limit,
                         on_progress=on_progress)
         wall = time.monotonic() - t0  # the search's time; shortening the found plan is not search work
         work = dict(world.work)
         result.plan = [replace(step, path=graph.reach.shorten(step.path)) for step in result.plan]
+        work["shortcuts_rejected"] = world.work["shortcuts_rejected"]  # failed their dense recheck
         return PlanResult(task, planner, result, work, wall)
     finally:
         if own:

@@ -239,7 +239,7 @@ class Reachability:
             return world.collision(margin=PLAN_MARGIN) is None
 
         k = self.arms[arm]
-        return ArmMotionPlanner(k.lower, k.upper, valid, self.settings.arm, is_clear=clear)
+        return ArmMotionPlanner(k.lower, k.upper, valid, self.settings.arm, is_clear=clear, work=self.work)
 
     def _straight(self, arm, q0, q1, other_q, object_q, grasped_links) -> str | None:
         """Check a short joint-space line (approach or retreat); None when it is clear."""

@@ -3,6 +3,12 @@
 The planner knows nothing of the simulator: it takes joint bounds and a state-validity
 function (the world's collision check is plugged in from outside).
 
+A query is bounded by work, not time: RRTConnect stops after `max_checks` validity checks,
+so the same seed gives the same path (or the same failure) and the same counts on a fast or
+a loaded machine. Time is only an outer guard (`time_limit`) and the caller's `deadline`;
+a query they stop says so in its reason and is counted in `work["motion_plan_time_stops"]`
+(non-zero: that run's result depended on the machine's speed).
+
 Edges are checked every `check_step`, so a path can graze an obstacle between two
 checks (here by up to ~0.6 mm beyond the checker's 1 mm tolerance, in 1-3% of paths;
 shortcut paths, which hug obstacles, more often). Give `is_clear`, a stricter check (the
@@ -14,6 +20,8 @@ found nothing, against 2-4 grazes per 140 paths without it.
 
 from __future__ import annotations
 
+import time
+from collections import Counter
 from dataclasses import dataclass
 from typing import Callable
 
@@ -25,9 +33,18 @@ from ompl import util as ou
 ou.setLogLevel(ou.LOG_NONE)  # OMPL logs every query at INFO; failures come back as values
 
 
+# A task's `arm_time_limit` (s per query) buys this many validity checks per second: about
+# half of what the 2-core reference machine does under load (9000/s). Successful queries of the
+# default plan need at most ~1700. The clock only guards, at GUARD_FACTOR times the limit.
+CHECKS_PER_S = 4000
+GUARD_FACTOR = 10
+
+
 @dataclass(frozen=True)
 class ArmMotionSettings:
-    time_limit: float = 1.0  # s per query
+    max_checks: int = CHECKS_PER_S  # validity checks per query: the bound that decides a query
+    time_limit: float = GUARD_FACTOR * 1.0  # s per query: a guard against a machine far slower than expected
+    deadline: float | None = None  # time.monotonic() after which no query runs (the search's budget)
     # Longest joint-space step (rad, Euclidean over the 7 joints) between validity checks
     # along an edge, while planning and simplifying.
     check_step: float = 0.02
@@ -38,26 +55,36 @@ class ArmMotionSettings:
     # Rounds of vertex reduction + partial shortcutting: bounded by steps, not by time,
     # so the same seed gives the same path on any machine.
     simplify_rounds: int = 5
+    # A shortened path replaces the raw one only if it passes the planning checks this densely
+    # (rad, Euclidean: at least as dense per joint as the validator's replay).
+    recheck_step: float = 0.005
     near_end: float = 0.1  # rad: with is_clear, states this close to start or goal need only be valid
     # Joints with more than a turn of range (the continuous rolls, +-2 pi) are searched within
     # pi beyond the start and goal values: every pose and both ways round stay possible, and
     # RRTConnect does not wander through extra turns (paths 25% shorter, plans 25% faster).
     turn_window: bool = True
 
+    @classmethod
+    def for_time_limit(cls, seconds: float, **kw) -> "ArmMotionSettings":
+        """Settings for a task's `arm_time_limit`: its work on the reference machine, time as a guard."""
+        return cls(max_checks=max(1, round(seconds * CHECKS_PER_S)), time_limit=GUARD_FACTOR * seconds, **kw)
+
 
 class ArmMotionPlanner:
     def __init__(self, lower: np.ndarray, upper: np.ndarray, is_valid: Callable[[np.ndarray], bool],
                  settings: ArmMotionSettings = ArmMotionSettings(),
-                 is_clear: Callable[[np.ndarray], bool] | None = None):
+                 is_clear: Callable[[np.ndarray], bool] | None = None, work: Counter | None = None):
         self.lower, self.upper = np.asarray(lower, float), np.asarray(upper, float)
         if self.lower.ndim != 1 or self.upper.shape != self.lower.shape or not np.all(self.upper > self.lower):
             raise ValueError(f"joint bounds: need 1-D lower < upper of one length, got {lower!r}, {upper!r}")
-        if not settings.check_step > 0:
-            raise ValueError(f"ArmMotionSettings.check_step must be > 0, got {settings.check_step}")
+        for name in ("check_step", "recheck_step", "time_limit", "max_checks"):
+            if not getattr(settings, name) > 0:
+                raise ValueError(f"ArmMotionSettings.{name} must be > 0, got {getattr(settings, name)}")
         self.is_valid = is_valid
         self.is_clear = is_clear
         self.settings = settings
         self.dim = len(self.lower)
+        self.work = Counter() if work is None else work
 
     def plan(self, start: np.ndarray, goal: np.ndarray, seed: int) -> tuple[list[np.ndarray] | None, str]:
         """A collision-free path from start to goal (list of waypoints), or None and why."""
@@ -91,18 +118,25 @@ class ArmMotionPlanner:
 
     def shorten(self, path: list[np.ndarray], seed: int, rounds: int | None = None) -> list[np.ndarray]:
         """A shortcut version of a valid path (the search plans unsimplified; the final plan is
-        shortened once). Same checks as planning; returns the path unchanged if nothing helps."""
-        start, goal = np.asarray(path[0], float), np.asarray(path[-1], float)
-        check = self._check(start, goal)
-        ss, space = self._setup(start, goal, seed, check)
+        shortened once), or the path unchanged if nothing helps or the shortcut fails its recheck.
+
+        The shortcut is checked by OMPL every `check_step` and then again, before it replaces
+        the raw path, every `recheck_step` with the same checks: a shortcut is a long straight
+        line close to obstacles, where a missed check would hide a collision."""
+        path = [np.asarray(q, float) for q in path]
+        check = self._check(path[0], path[-1])
+        ss, space = self._setup(path[0], path[-1], seed, check)
         geo = og.PathGeometric(ss.getSpaceInformation())
         for q in path:
-            st = space.allocState()
-            for i in range(self.dim):
-                st[i] = float(q[i])
-            geo.append(st)
+            geo.append(self._state(space, q))
         self._simplify(ss, geo, self.settings.simplify_rounds if rounds is None else rounds)
-        return [np.array([geo.getState(k)[i] for i in range(self.dim)]) for k in range(geo.getStateCount())]
+        short = self._waypoints(geo)
+        if len(short) == len(path) and all(np.array_equal(a, b) for a, b in zip(short, path)):
+            return path
+        if not all(check(q) for q in densify(short, self.settings.recheck_step)):
+            self.work["shortcuts_rejected"] += 1
+            return path
+        return short
 
     def _simplify(self, ss, path, rounds: int) -> None:
         ps = og.PathSimplifier(ss.getSpaceInformation())
@@ -114,20 +148,45 @@ class ArmMotionPlanner:
                 break
 
     def _solve(self, start, goal, seed: int, check) -> tuple[list[np.ndarray] | None, str]:
-        ss, space = self._setup(start, goal, seed, check)
-        s, g = space.allocState(), space.allocState()
-        for i in range(self.dim):
-            s[i] = float(start[i])
-            g[i] = float(goal[i])
-        ss.setStartAndGoalStates(s, g)
+        st = self.settings
+        now = time.monotonic()
+        stop_at = now + st.time_limit if st.deadline is None else min(now + st.time_limit, st.deadline)
+        if now >= stop_at:
+            self.work["motion_plan_time_stops"] += 1
+            return None, "no path: the search's time budget ran out before this query"
+        checks = [0]
+
+        def counted(q) -> bool:
+            checks[0] += 1
+            return check(q)
+
+        ss, space = self._setup(start, goal, seed, counted)
+        ss.setStartAndGoalStates(self._state(space, start), self._state(space, goal))
         ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
-        status = ss.solve(self.settings.time_limit)
+        # The work bound decides; the clock only guards (RRTConnect evaluates this once per
+        # iteration, so a query may overrun max_checks by one extension, the same on every run).
+        stop = ob.PlannerTerminationCondition(lambda: checks[0] >= st.max_checks or time.monotonic() >= stop_at)
+        ss.solve(stop)
         if not ss.haveExactSolutionPath():
-            return None, f"no path in {self.settings.time_limit:g} s ({status})"
+            if checks[0] >= st.max_checks:
+                return None, f"no path in {st.max_checks} validity checks"
+            self.work["motion_plan_time_stops"] += 1
+            if st.deadline is not None and time.monotonic() >= st.deadline:
+                return None, f"no path before the search's time budget ran out ({checks[0]} validity checks)"
+            return None, f"no path in {st.time_limit:g} s (time guard, {checks[0]} of {st.max_checks} validity checks)"
         path = ss.getSolutionPath()
-        if self.settings.simplify:
-            self._simplify(ss, path, self.settings.simplify_rounds)
-        return [np.array([path.getState(k)[i] for i in range(self.dim)]) for k in range(path.getStateCount())], "ok"
+        if st.simplify:
+            self._simplify(ss, path, st.simplify_rounds)
+        return self._waypoints(path), "ok"
+
+    def _state(self, space, q):
+        st = space.allocState()
+        for i in range(self.dim):
+            st[i] = float(q[i])
+        return st
+
+    def _waypoints(self, path) -> list[np.ndarray]:
+        return [np.array([path.getState(k)[i] for i in range(self.dim)]) for k in range(path.getStateCount())]
 
     def _setup(self, start, goal, seed: int, check):
         ou.RNG.setSeed(int(seed) % (2**31 - 1) + 1)  # per query, so the same seed replays the same path
@@ -153,6 +212,10 @@ class ArmMotionPlanner:
         ss.setStateValidityChecker(valid)
         si = ss.getSpaceInformation()
         si.setStateValidityCheckingResolution(self.settings.check_step / space.getMaximumExtent())
+        # Without setup() the motion validator's segment length is unset and checkMotion checks
+        # no state between a motion's ends: a shortcut then passes straight through obstacles
+        # (solve() sets up on its own; shortening a given path does not).
+        si.setup()
         return ss, space
 
 

@@ -133,7 +133,8 @@ def test_arm_plan_gives_up_in_time(boxed):
     """Every state but the two ends invalid: no path, and the planner says so within its time limit."""
     w, k, start, goal, line, valid, clear = boxed
     always_blocked_but_ends = lambda q: bool(np.allclose(q, start) or np.allclose(q, goal))  # noqa: E731
-    planner = ArmMotionPlanner(k.lower, k.upper, always_blocked_but_ends, ArmMotionSettings(time_limit=0.05))
+    settings = ArmMotionSettings(time_limit=0.05, max_checks=10**9)  # the clock, not the work bound, stops it
+    planner = ArmMotionPlanner(k.lower, k.upper, always_blocked_but_ends, settings)
     path, why = planner.plan(start, goal, 3)
     assert path is None and why.startswith("no path in 0.05 s")
 
