@@ -26,16 +26,38 @@ def _plan_args(p: argparse.ArgumentParser) -> None:
                    help="estimate the start state from simulated noisy markers instead of the task file")
 
 
+def _output_dir(out: Path) -> Path:
+    """--out made and proven writable before the search, so no result is lost at the end."""
+    import tempfile
+
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=out):
+            pass
+    except OSError as exc:
+        raise ConfigError(f"--out {out}: not a writable folder ({exc.strerror or exc})") from None
+    return out
+
+
+# What `plan` writes to --out; a run removes them first, so none is left from an older run.
+PLAN_OUTPUTS = ("plan.json", "plan.invalid.json", "plan.gif")
+
+
 def cmd_plan(args) -> int:
     from tqdm import tqdm
 
     from foldenv.config import load_task
-    from foldenv.plan_io import write_plan
+    from foldenv.plan_io import plan_document, write_plan
     from foldenv.planning import plan_task
+    from foldenv.validate import validate_plan
+    from foldenv.world import World
 
     task = load_task(args.task)
     if args.seed is not None:
         task = task.with_seed(args.seed)
+    out = _output_dir(Path(args.out))
+    for name in PLAN_OUTPUTS:
+        (out / name).unlink(missing_ok=True)
     if args.observe:
         from foldenv.perception import estimate_start
 
@@ -61,18 +83,24 @@ def cmd_plan(args) -> int:
     print(summary)
     if not result.solved:
         return EXIT_FAIL
-    out = Path(args.out)
-    doc = write_plan(result, out / "plan.json")
-    for s in doc["steps"]:
-        print(f"  {s['index']:2d}. {s['kind']:7s} {s['label']}")
-    print(f"wrote {out / 'plan.json'}")
-    if not args.no_render:
-        from foldenv.animation import plan_frames, write_gif
-        from foldenv.world import World
+    doc = plan_document(result)
+    with World(task.scene) as world:
+        # The planner's claim is checked by the independent replay before anything is reported:
+        # a planner bug fails loudly here instead of in whoever runs the plan.
+        violations = validate_plan(doc, world)
+        if violations:
+            write_plan(result, out / "plan.invalid.json")
+            print(f"INVALID plan (a planner bug): {violations[0]}; kept as {out / 'plan.invalid.json'}")
+            return EXIT_FAIL
+        write_plan(result, out / "plan.json")
+        for s in doc["steps"]:
+            print(f"  {s['index']:2d}. {s['kind']:7s} {s['label']}")
+        print(f"valid: replayed densely; wrote {out / 'plan.json'}")
+        if not args.no_render:
+            from foldenv.animation import plan_frames, write_gif
 
-        with World(task.scene) as world:
             write_gif(plan_frames(world, doc), out / "plan.gif")
-        print(f"wrote {out / 'plan.gif'}")
+            print(f"wrote {out / 'plan.gif'}")
     return 0
 
 

@@ -1,16 +1,20 @@
-"""The planner solves the default task; its plan passes validation; tampered plans fail."""
+"""The planner solves the default task; its plan passes validation; tampered plans fail;
+`foldenv plan` validates what it writes and leaves no stale output."""
 
 import copy
 import json
 
 import numpy as np
 import pytest
+import yaml
 
+from foldenv.assets import CONFIG_DIR
 from foldenv.cli import main
-from foldenv.config import load_task
+from foldenv.config import load_task, load_tasks
 from foldenv.plan_io import plan_document
 from foldenv.planning import plan_task
 from foldenv.validate import validate_plan
+from planners.arm_motion import ArmMotionPlanner
 
 
 @pytest.fixture(scope="module")
@@ -72,6 +76,9 @@ def test_same_seed_same_plan(solved):
     again = plan_document(plan_task(load_task(), time_limit=240))
     assert [s["robot_waypoints"] for s in again["steps"]] == [s["robot_waypoints"] for s in doc["steps"]]
     assert again["stats"]["reachability_checks"] == doc["stats"]["reachability_checks"]
+    # Every count too: arm queries end by work, so a failing one does not do more checks on a faster run.
+    assert again["stats"]["work"] == doc["stats"]["work"]
+    assert doc["stats"]["work"].get("motion_plan_time_stops", 0) == 0  # no query was decided by the clock
 
 
 def test_bad_task_fails_before_search(tmp_path, capsys):
@@ -82,10 +89,72 @@ def test_bad_task_fails_before_search(tmp_path, capsys):
     assert "no_such_joint" in err and "start" in err
 
 
-def test_exhausted_budget_exits_2_with_stats(tmp_path, capsys):
+def test_exhausted_budget_exits_2_with_stats_and_no_stale_plan(tmp_path, capsys):
+    for name in ("plan.json", "plan.gif"):
+        (tmp_path / name).write_text("from an older run")
     assert main(["plan", "--time-limit", "0.5", "--no-render", "--out", str(tmp_path)]) == 2
     out = capsys.readouterr().out
     assert "budget" in out and "reachability checks" in out
+    assert not (tmp_path / "plan.json").exists() and not (tmp_path / "plan.gif").exists()
+
+
+@pytest.mark.parametrize("where", ["under a file", "/proc/foldenv-plan"])
+def test_unusable_out_fails_before_the_search(tmp_path, capsys, where):
+    if where == "under a file":
+        (tmp_path / "file").write_text("")
+        where = str(tmp_path / "file" / "out")
+    assert main(["plan", "--no-render", "--out", where]) == 2
+    cap = capsys.readouterr()
+    assert cap.err.count("\n") == 1 and f"--out {where}: not a writable folder" in cap.err
+    assert "reachability checks" not in cap.out  # no search ran
+
+
+# Plans that collided: "solved" with a free-arm shortcut that OMPL never checked ----------
+@pytest.fixture(scope="module")
+def heldout():
+    return {t.name: t for t in load_tasks(CONFIG_DIR / "eval" / "heldout.yaml")}
+
+
+def _task_file(tmp_path, task):
+    path = tmp_path / "task.yaml"
+    path.write_text(yaml.safe_dump(task.to_dict()))
+    return str(path)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["heldout_1000_003", "heldout_1000_019"])
+def test_heldout_plans_that_collided_validate(heldout, name):
+    """The two fastest of the nine tasks whose plans went through the chair before the shortcut
+    fix (003: a left fingertip through the back frame in step 2; 019: the right forearm, step 0)."""
+    result = plan_task(heldout[name])
+    assert result.solved, result.search.reason
+    assert validate_plan(plan_document(result)) == []
+
+
+@pytest.mark.slow
+def test_plan_with_a_planner_bug_exits_2_and_keeps_the_invalid_plan(tmp_path, heldout, monkeypatch, capsys):
+    """The original bug put back (every free-arm move shortcut to one unchecked straight line):
+    `plan` must not report success, and keeps the plan under another name for debugging."""
+    monkeypatch.setattr(ArmMotionPlanner, "shorten", lambda self, path, seed, rounds=None: [path[0], path[-1]])
+    (tmp_path / "plan.json").write_text("from an older run")
+    assert main(["plan", "--task", _task_file(tmp_path, heldout["heldout_1000_003"]), "--no-render",
+                 "--out", str(tmp_path)]) == 2
+    out = capsys.readouterr().out
+    assert "INVALID plan" in out and "collision" in out
+    assert not (tmp_path / "plan.json").exists()
+    kept = json.loads((tmp_path / "plan.invalid.json").read_text())
+    assert validate_plan(kept) and kept["stats"]["status"] == "solved"
+
+
+@pytest.mark.slow
+def test_plan_no_render_writes_a_valid_plan_and_removes_an_old_gif(tmp_path, heldout, capsys):
+    for name in ("plan.gif", "plan.invalid.json"):
+        (tmp_path / name).write_text("from an older run")
+    assert main(["plan", "--task", _task_file(tmp_path, heldout["heldout_1000_003"]), "--no-render",
+                 "--out", str(tmp_path)]) == 0
+    assert "valid: replayed densely" in capsys.readouterr().out
+    assert not (tmp_path / "plan.gif").exists() and not (tmp_path / "plan.invalid.json").exists()
+    assert main(["validate", str(tmp_path / "plan.json")]) == 0
 
 
 def test_validate_missing_file(capsys):
