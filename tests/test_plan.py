@@ -3,6 +3,7 @@
 
 import copy
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -79,6 +80,18 @@ def test_same_seed_same_plan(solved):
     # Every count too: arm queries end by work, so a failing one does not do more checks on a faster run.
     assert again["stats"]["work"] == doc["stats"]["work"]
     assert doc["stats"]["work"].get("motion_plan_time_stops", 0) == 0  # no query was decided by the clock
+
+
+@pytest.mark.slow
+def test_time_limit_stops_the_arm_query_in_flight():
+    """60 s allowed per arm query: the default search's one failing query ran a full minute past
+    a 5 s budget; the search's deadline now stops it."""
+    task = load_task()
+    task = replace(task, budget=replace(task.budget, time_limit=5.0, arm_time_limit=60.0))
+    result = plan_task(task)
+    assert result.search.status == "budget"
+    assert result.work["motion_plan_time_stops"] >= 1  # a query was cut by the deadline ...
+    assert result.wall_s < 5.0 + 3.0  # ... so the run ends soon after it (world set-up, one check in flight)
 
 
 def test_bad_task_fails_before_search(tmp_path, capsys):
