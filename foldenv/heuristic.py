@@ -51,16 +51,20 @@ class PolicyHeuristic:
         self.evaluations = 0
 
     def distribution(self, state, depth: int = 0) -> np.ndarray:
-        """Log-probabilities of every env action in `state` (illegal ones -inf); cached per state."""
-        k = state.config.key()
+        """Log-probabilities of every env action in `state` (illegal ones -inf).
+
+        Cached by the observation itself: what the network sees (object values, stance, the
+        robot's joints, the step count) is the key, so no two inputs share an answer.
+        """
+        obs = self.env.observation_of(state, depth)
+        k = obs.tobytes()
         out = self._cache.get(k)
         if out is None:
             import torch
 
-            obs = self.env.observation_of(state, depth)[None]
             mask = self.env.legal_mask_of(state)
             with torch.no_grad():
-                obs_t, _ = self.model.policy.obs_to_tensor(obs)
+                obs_t, _ = self.model.policy.obs_to_tensor(obs[None])
                 dist = self.model.policy.get_distribution(obs_t, action_masks=mask[None])
                 logits = dist.distribution.logits[0].numpy()
             out = logits - np.logaddexp.reduce(logits[mask]) if mask.any() else logits

@@ -42,6 +42,7 @@ class PlanResult:
             "steps": len(self.search.plan),
             "expansions": s["expansions"],
             "nodes_reached": s["nodes_reached"],
+            "relaxations": s["relaxations"],
             "reachability_checks": s["reachability_checks"],
             "checks_by_outcome": s["checks_by_outcome"],
             "ik_solves": int(self.work.get("ik_solves", 0)),
@@ -67,8 +68,12 @@ def make_frontier(planner: str, graph: StanceGraph, model: str | None = None) ->
 
 def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
               on_progress: Callable[[SearchStats], None] | None = None,
-              time_limit: float | None = None, world: World | None = None) -> PlanResult:
-    """Search the task's stance graph; the world is built here unless one is given."""
+              time_limit: float | None = None, world: World | None = None,
+              max_checks: int | None = None) -> PlanResult:
+    """Search the task's stance graph; the world is built here unless one is given.
+
+    `max_checks` bounds the search by reachability checks (work, not time), as training does.
+    """
     t0 = time.monotonic()
     own = world is None
     world = world or World(task.scene)
@@ -76,7 +81,7 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
         settings = ReachSettings(arm=ArmMotionSettings(time_limit=task.budget.arm_time_limit))
         graph = StanceGraph(task, Reachability(world, seed=task.budget.seed, settings=settings))
         frontier = make_frontier(planner, graph, model)
-        result = search(graph, frontier, max_expansions=task.budget.max_expansions,
+        result = search(graph, frontier, max_expansions=task.budget.max_expansions, max_checks=max_checks,
                         time_limit=time_limit if time_limit is not None else task.budget.time_limit,
                         on_progress=on_progress)
         wall = time.monotonic() - t0  # the search's time; shortening the found plan is not search work

@@ -10,12 +10,16 @@ transition logic.
 - Fold motions move one object joint while both grippers hold its two links. Object
   values live on a lattice of `fold_step` from the start that also holds the goal and the
   limits; a fold goes toward a target and stops at the last lattice value it can reach.
+- Sampling is capped (`samples_per_intersection`), so a refused grasp is refused only as
+  far as its samples went: it comes back as a capped Failure, and `relax()` doubles the
+  cap when the search runs out of other edges (`planners.search`). A grasp point beyond
+  the arm's reach is refused outright: no number of samples helps there.
 """
 
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Iterator
 
 import numpy as np
@@ -24,7 +28,7 @@ from foldenv.config import Task
 from foldenv.reachability import HOME, Reachability, Transition
 from foldenv.robot import ARMS
 from foldenv.stance import Configuration, Stance, WorldState
-from planners.search import Failure, Success
+from planners.search import Failure, SearchStats, Success, summarize_failures
 
 
 @dataclass(frozen=True)
@@ -100,6 +104,10 @@ class StanceGraph:
         self.goal = np.array(task.goal)
         self.resolution = Configuration(Stance(), task.start).resolution
         self._lattices = [self._lattice(j) for j in range(len(self.obj.joints))]  # fixed per task
+        # (state key, intersection key) -> (samples tried from that state, last failure): a
+        # re-check after relax() tries only the samples added since (the rest are deterministic).
+        self._tried: dict[tuple, tuple[int, Failure | None]] = {}
+        self._capped = False  # a grasp was refused with its intersection at the cap
 
     # SearchProblem -------------------------------------------------------------------
     def start(self) -> WorldState:
@@ -120,6 +128,23 @@ class StanceGraph:
     def reachable(self, state: WorldState, action: Action, target: WorldState) -> "Success | Failure":
         out = self.transition(state, action, target)
         return out if isinstance(out, Failure) else Success(out, out.end)
+
+    def relax(self) -> bool:
+        """Double the sampling cap if a grasp was refused at it (`planners.search.Relaxable`)."""
+        if not self._capped:
+            return False
+        self.index.limit *= 2
+        self._capped = False
+        return True
+
+    def caps(self) -> str:
+        return f"sampling cap {self.index.limit}"
+
+    def explain(self, stats: SearchStats) -> str:
+        """Why no goal was reached, in the stance graph's words."""
+        if stats.nodes_reached <= 1 and not self.start().stance.held():
+            return f"no grasp reachable from this placement: {summarize_failures(stats)}"
+        return summarize_failures(stats)
 
     # Actions -------------------------------------------------------------------------
     def actions(self, state: WorldState) -> list[Action]:
@@ -153,9 +178,10 @@ class StanceGraph:
         joint = self.obj.joints[j]
         s = self.task.start[j]
         ks = np.arange(np.floor((joint.lower - s) / self.step_size), np.ceil((joint.upper - s) / self.step_size) + 1)
-        vals = np.concatenate([s + ks * self.step_size, [joint.lower, joint.upper, self.goal[j]]])
-        vals = np.clip(vals, joint.lower, joint.upper)
-        return np.unique(np.round(vals / self.resolution) * self.resolution)
+        vals = np.round((s + ks * self.step_size) / self.resolution) * self.resolution
+        # Rounded first, then clipped: a value rounded past a limit (1.711 > 1.7108) is the limit.
+        vals = np.concatenate([vals, [joint.lower, joint.upper, self.goal[j]]])
+        return np.unique(np.clip(vals, joint.lower, joint.upper))
 
     def fold_targets(self, j: int, v: float) -> list[float]:
         """Where a fold of joint j from v heads: toward the goal value, else to a limit."""
@@ -205,8 +231,13 @@ class StanceGraph:
         arm = action.arm
         slot = slice(0, 7) if arm == "right" else slice(7, 14)
         key = (arm, action.grasp, target.config.key()[1])
-        last: Failure | None = None
-        tried = 0
+        kin = self.reach.arms[arm]
+        gap = np.linalg.norm(self.reach.grasp_target(action.grasp, target.object_q)[:3, 3] - kin.shoulder)
+        if gap > kin.reach:  # IK rejects it too: sampling more would never help
+            return Failure(f"out of reach: grasp {action.grasp} is {gap:.2f} m from the {arm} shoulder "
+                           f"(reach {kin.reach:.2f} m)", "ik")
+        memo = (state.key(), key)
+        tried, last = self._tried.get(memo, (0, None))
         while True:
             samples = self.index.samples(key)
             if tried < len(samples):
@@ -225,7 +256,10 @@ class StanceGraph:
             # The first sample starts IK from the arm's current joints; later ones from random ones.
             seed_q = np.array(state.arm_q(arm)) if n == 0 else self.reach.arms[arm].sample(rng)
             self.index.add(key, self.reach.grasp_ik(arm, action.grasp, target.object_q, seed_q, rng))
-        return last or self.index.last_failure.get(key) or Failure(f"no grasp sampled for {action.label()}", "ik")
+        self._tried[memo] = (tried, last)
+        self._capped = True
+        out = last or self.index.last_failure.get(key) or Failure(f"no grasp sampled for {action.label()}", "ik")
+        return replace(out, capped=True)
 
     def _fold(self, state: WorldState, action: Action, target: WorldState) -> "Transition | Failure":
         """Fold toward the target; a chain that cannot get there stops at the last lattice value it passed."""

@@ -18,17 +18,22 @@ whose checksum does not match (a write cut short by a crash, a half-written last
 is skipped on load, so a file that died mid-write still loads everything before it.
 When two processes share a file each sees the other's records at its next start; a
 key recorded twice keeps its first answer.
+
+A checksum only shows a line is whole, not that it is true: an entry loaded from the file
+is checked against the task (`entry_problem`) the first time it is used, and dropped
+(counted in `rejected`, then answered afresh) if it could not come from that task.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import math
 import zlib
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import Hashable
+from typing import Callable, Hashable
 
 from foldenv.assets import PACKAGE_ROOT, REPO_ROOT
 from foldenv.config import Task
@@ -73,6 +78,52 @@ def reach_identity(task: Task) -> str:
         repr(ReachSettings()),
     ]
     return hashlib.sha1("\x00".join(parts).encode()).hexdigest()[:16]
+
+
+def entry_problem(graph, state: WorldState, action: Action, outcome) -> str | None:
+    """Why a cached outcome of `action` from `state` cannot be one of the graph's answers, or None.
+
+    A reachable transition must end in finite values the task allows: the object within
+    its joint limits, moved only by a fold of that joint toward its target, the stance the
+    action leads to (known grasps only), 14 arm joints within the PR2's limits.
+    """
+    from foldenv.envs.fold_chair import arm_limits  # here: the env imports this module
+
+    if isinstance(outcome, Failure):
+        return None if isinstance(outcome.reason, str) and isinstance(outcome.kind, str) else "malformed failure"
+    end = outcome.end
+    expected = graph.target(state, action)
+    if expected is None:
+        return f"{action.label()} is not allowed in stance {state.stance}"
+    if outcome.kind != action.kind:
+        return f"a {outcome.kind} transition recorded for {action.label()}"
+    if end.stance != expected.stance:
+        return f"ends in stance {end.stance}, {action.label()} leads to {expected.stance}"
+    unknown = [g for g in end.stance.held().values() if g not in graph.reach.grasps]
+    if unknown:
+        return f"unknown grasp(s) {unknown}"
+    obj = graph.obj
+    q = end.object_q
+    if len(q) != len(obj.joints) or not all(math.isfinite(v) for v in q):
+        return f"object values {list(q)} are not {len(obj.joints)} finite numbers"
+    eps = graph.resolution / 2
+    for j, joint in enumerate(obj.joints):
+        if not joint.lower - eps <= q[j] <= joint.upper + eps:
+            return f"{joint.name}={q[j]:.4f} is outside its limits [{joint.lower:.4f}, {joint.upper:.4f}]"
+        v = state.object_q[j]
+        if action.kind == "fold" and joint.name == action.joint:
+            if not min(v, action.target) - eps <= q[j] <= max(v, action.target) + eps:
+                return f"a fold of {joint.name} from {v:.4f} toward {action.target:.4f} ends at {q[j]:.4f}"
+        elif abs(q[j] - v) > eps:
+            return f"{joint.name} moves ({v:.4f} -> {q[j]:.4f}) in a {action.kind}"
+    robot = end.robot_q
+    lo, hi = arm_limits()
+    if robot is None or len(robot) != len(lo) or not all(math.isfinite(v) for v in robot):
+        return f"robot joints are not {len(lo)} finite numbers"
+    bad = [k for k, v in enumerate(robot) if not lo[k] - 1e-6 <= v <= hi[k] + 1e-6]
+    if bad:
+        return f"robot joint(s) {bad} outside the arm limits"
+    return None
 
 
 # Serialization -----------------------------------------------------------------------
@@ -122,7 +173,8 @@ def _record(key: tuple, out) -> bytes:
 class TransitionCache:
     """Transitions by (reach identity, state key, action); `path` adds a file that outlives the process.
 
-    `hits` and `misses` count lookups; `skipped` counts damaged lines ignored on load.
+    `hits` and `misses` count lookups; `skipped` counts damaged lines ignored on load;
+    `rejected` counts loaded entries that failed their check in `get`.
     """
 
     def __init__(self, path: str | Path | None = None):
@@ -131,6 +183,8 @@ class TransitionCache:
         self.hits = 0
         self.misses = 0
         self.skipped = 0
+        self.rejected = 0
+        self._unchecked: set = set()  # keys loaded from the file and not yet checked
         self._file = None
         self._needs_newline = False
         if self.path is not None:
@@ -146,9 +200,19 @@ class TransitionCache:
     def __contains__(self, key) -> bool:
         return key in self._mem
 
-    def get(self, key):
-        """The cached outcome (`CachedTransition` or `Failure`), or None."""
+    def get(self, key, check: "Callable[[object], str | None] | None" = None):
+        """The cached outcome (`CachedTransition` or `Failure`), or None.
+
+        `check(outcome)` says why an entry loaded from the file is wrong (None: it is fine);
+        a wrong one is dropped, so the caller answers afresh and records the new answer.
+        """
         out = self._mem.get(key)
+        if out is not None and key in self._unchecked and check is not None:
+            self._unchecked.discard(key)
+            if check(out) is not None:
+                del self._mem[key]
+                self.rejected += 1
+                out = None
         if out is None:
             self.misses += 1
         else:
@@ -184,7 +248,9 @@ class TransitionCache:
             except (ValueError, KeyError, TypeError):
                 self.skipped += 1
                 continue
-            self._mem.setdefault(key, out)
+            if key not in self._mem:
+                self._mem[key] = out
+                self._unchecked.add(key)
 
     def _append(self, record: bytes) -> None:
         if self._file is None:

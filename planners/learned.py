@@ -24,14 +24,14 @@ def policy_frontier(log_prob: Callable[[Any, Any], float], key: Callable[[Any], 
 
     `depth_cost` adds a constant per step (0: pure policy likelihood; larger: more breadth-first).
     """
+    # Path cost of each reached state: the score of the edge that reached it, keyed by the
+    # state actually reached (a fold that stops short reaches another key than it aimed at).
     cost: dict[Hashable, float] = {}
 
     def score(parent, action, nxt, depth: int) -> float:
-        base = cost.get(key(parent), 0.0)
-        c = base - max(MIN_LOG_PROB, float(log_prob(parent, action))) + depth_cost
-        k = key(nxt)
-        if c < cost.get(k, float("inf")):
-            cost[k] = c
-        return c
+        return cost.get(key(parent), 0.0) - max(MIN_LOG_PROB, float(log_prob(parent, action))) + depth_cost
 
-    return PriorityFrontier(score)
+    def reached(state, c: float) -> None:
+        cost[key(state)] = c
+
+    return PriorityFrontier(score, reached)

@@ -10,6 +10,12 @@ checked) rather than verified states, so the order in which the frontier pops
 edges decides which reachability checks are ever made. BFS is a FIFO frontier;
 a learned planner plugs in a ``PriorityFrontier`` to skip checks BFS would do.
 
+Sampling makes a check incomplete: a transition refused with a few samples may be
+accepted with more. Such a refusal is a ``Failure`` with ``capped=True``. When the
+frontier empties while capped refusals exist, a problem that can ``relax()`` (raise
+its caps) does so and the search goes on, re-checking those edges: complete in the
+limit. "No goal state is reachable" is reported only when nothing was capped.
+
 Nothing here knows about a simulator: a problem is anything that satisfies
 ``SearchProblem``.
 """
@@ -35,10 +41,15 @@ OTHER_REASONS = "<other reasons>"
 
 @dataclass(frozen=True)
 class Failure:
-    """A rejected transition: ``reason`` for humans, ``kind`` for counting."""
+    """A rejected transition: ``reason`` for humans, ``kind`` for counting.
+
+    ``capped``: refused only as far as a cap let the check look (a sampling limit); the
+    same check may succeed once the problem is relaxed.
+    """
 
     reason: str
     kind: str = "other"
+    capped: bool = field(default=False, compare=False)
 
 
 @dataclass(frozen=True)
@@ -61,6 +72,22 @@ class SearchProblem(Protocol[S, A]):
     def reachable(self, state: S, action: A, nxt: S) -> Success | Failure: ...
 
 
+class Relaxable(Protocol):
+    """Optional for a SearchProblem whose checks can refuse with ``capped=True``."""
+
+    def relax(self) -> bool:
+        """Raise the caps behind capped refusals; False when there is nothing to raise."""
+
+    def caps(self) -> str:
+        """The current caps, for messages ("sampling cap 4")."""
+
+
+class Explains(Protocol):
+    """Optional: why a search that reached no goal failed, in the problem's words."""
+
+    def explain(self, stats: "SearchStats") -> str: ...
+
+
 @dataclass(frozen=True)
 class Edge:
     """A candidate transition parent --action--> nxt, not yet checked.
@@ -75,6 +102,13 @@ class Edge:
 
 
 class Frontier(Protocol):
+    """Candidate edges in the order to check them.
+
+    A frontier may also define ``reached(edge, state)``: called when the edge last
+    popped passed its check and reached ``state``, which may differ from ``edge.nxt``
+    (a fold that stopped short); the children of ``state`` are pushed next.
+    """
+
     def push(self, edge: Edge, depth: int) -> None: ...
     def pop(self) -> Edge: ...
     def __len__(self) -> int: ...
@@ -97,19 +131,32 @@ class FifoFrontier:
 
 
 class PriorityFrontier:
-    """Lowest ``score(parent, action, nxt, depth)`` first; ties by insertion."""
+    """Lowest ``score(parent, action, nxt, depth)`` first; ties by insertion.
 
-    def __init__(self, score: Callable[[Any, Any, Any, int], float]) -> None:
+    ``on_reached(state, score)`` hears the score of the edge that reached each state
+    (a path-cost score keeps it as the cost of the state's children's parent).
+    """
+
+    def __init__(self, score: Callable[[Any, Any, Any, int], float],
+                 on_reached: Callable[[Any, float], None] | None = None) -> None:
         self._score = score
+        self._on_reached = on_reached
         self._heap: list[tuple[float, int, Edge]] = []
         self._counter = itertools.count()  # tie-break keeps pops deterministic
+        self._popped: tuple[Edge, float] | None = None
 
     def push(self, edge: Edge, depth: int) -> None:
         s = self._score(edge.parent, edge.action, edge.nxt, depth)
         heapq.heappush(self._heap, (s, next(self._counter), edge))
 
     def pop(self) -> Edge:
-        return heapq.heappop(self._heap)[2]
+        s, _, edge = heapq.heappop(self._heap)
+        self._popped = (edge, s)
+        return edge
+
+    def reached(self, edge: Edge, state: Any) -> None:
+        if self._on_reached is not None and self._popped is not None and self._popped[0] is edge:
+            self._on_reached(state, self._popped[1])
 
     def __len__(self) -> int:
         return len(self._heap)
@@ -123,6 +170,7 @@ class SearchStats:
     failure_reasons: Counter = field(default_factory=Counter)
     duplicates_skipped: int = 0  # candidates and popped edges to reached keys
     nodes_reached: int = 0
+    relaxations: int = 0  # times the problem raised its caps (Relaxable.relax)
     wall_s: float = 0.0
 
     def record(self, outcome: Success | Failure) -> None:
@@ -143,6 +191,7 @@ class SearchStats:
             "failure_reasons": dict(self.failure_reasons.most_common()),
             "duplicates_skipped": self.duplicates_skipped,
             "nodes_reached": self.nodes_reached,
+            "relaxations": self.relaxations,
             "wall_s": self.wall_s,
         }
 
@@ -172,24 +221,41 @@ def search(
     frontier: Frontier | None = None,
     *,
     max_expansions: int | None = None,
+    max_checks: int | None = None,
     time_limit: float | None = None,
     on_progress: Callable[[SearchStats], None] | None = None,
 ) -> SearchResult:
     """Run Algorithm 1 lazily; see the module docstring.
 
-    Deterministic given a deterministic problem and frontier: every loop
-    iterates in insertion order and nothing is sampled here.
+    Budgets: ``max_expansions`` (states expanded), ``max_checks`` (reachability checks,
+    the work that bounds a search which only relaxes), ``time_limit`` (s). Deterministic
+    given a deterministic problem and frontier, and given work budgets rather than time:
+    every loop iterates in insertion order and nothing is sampled here.
     """
     t0 = time.monotonic()
     frontier = FifoFrontier() if frontier is None else frontier
     stats = SearchStats()
     # Reached set and back-pointers: key -> (parent key, PlanStep); None for the start.
     parents: dict[Hashable, tuple[Hashable, PlanStep] | None] = {}
+    capped: list[Edge] = []  # edges refused only as far as the problem's caps let them be checked
+    relax = getattr(problem, "relax", None)
+    notify = getattr(frontier, "reached", None)
 
     def finish(status: str, reason: str, plan: list[PlanStep] | None = None) -> SearchResult:
         stats.nodes_reached = len(parents)
         stats.wall_s = time.monotonic() - t0
         return SearchResult(status, reason, plan or [], stats)
+
+    def at_caps() -> str:
+        """" at sampling cap N" while capped refusals are pending, else ""."""
+        return f" at {problem.caps()}" if relax is not None and (capped or stats.relaxations) else ""
+
+    def out_of_budget() -> str | None:
+        if time_limit is not None and time.monotonic() - t0 >= time_limit:
+            return f"time budget exhausted{at_caps()} (time_limit={time_limit}s)"
+        if max_checks is not None and stats.reachability_checks >= max_checks:
+            return f"check budget exhausted{at_caps()} (max_checks={max_checks})"
+        return None
 
     def trace_back(key: Hashable) -> list[PlanStep]:
         plan: list[PlanStep] = []
@@ -214,38 +280,76 @@ def search(
         return finish("budget", f"expansion budget exhausted (max_expansions={max_expansions})")
     expand(start, 0)
 
-    while len(frontier):
-        if time_limit is not None and time.monotonic() - t0 >= time_limit:
-            return finish("budget", f"time budget exhausted (time_limit={time_limit}s)")
-        edge = frontier.pop()
-        nxt_key = problem.key(edge.nxt)
-        if nxt_key in parents:  # reached by another edge since this was pushed
-            stats.duplicates_skipped += 1
-            continue
-        outcome = problem.reachable(edge.parent, edge.action, edge.nxt)
-        stats.record(outcome)
-        reached = edge.nxt
-        if isinstance(outcome, Success):
-            if outcome.state is not None:
-                reached = outcome.state
-                nxt_key = problem.key(reached)
-            if nxt_key in parents:  # the check stopped short, at a state already reached
+    while True:
+        while len(frontier):
+            why = out_of_budget()
+            if why:
+                return finish("budget", why)
+            edge = frontier.pop()
+            nxt_key = problem.key(edge.nxt)
+            if nxt_key in parents:  # reached by another edge since this was pushed
                 stats.duplicates_skipped += 1
-                outcome = None
-            else:
-                step = PlanStep(edge.parent, edge.action, reached, outcome.path)
-                parents[nxt_key] = (problem.key(edge.parent), step)
-        if on_progress is not None:
-            stats.nodes_reached = len(parents)
-            stats.wall_s = time.monotonic() - t0
-            on_progress(stats)
-        if not isinstance(outcome, Success):
-            continue
-        if problem.is_goal(reached):
-            plan = trace_back(nxt_key)
-            return finish("solved", f"goal reached in {len(plan)} steps", plan)
-        if max_expansions is not None and stats.expansions >= max_expansions:
-            return finish("budget", f"expansion budget exhausted (max_expansions={max_expansions})")
-        expand(reached, edge.depth)
+                continue
+            outcome = problem.reachable(edge.parent, edge.action, edge.nxt)
+            stats.record(outcome)
+            reached = edge.nxt
+            if isinstance(outcome, Failure) and outcome.capped:
+                capped.append(edge)
+            if isinstance(outcome, Success):
+                if outcome.state is not None:
+                    reached = outcome.state
+                    nxt_key = problem.key(reached)
+                if nxt_key in parents:  # the check stopped short, at a state already reached
+                    stats.duplicates_skipped += 1
+                    outcome = None
+                else:
+                    step = PlanStep(edge.parent, edge.action, reached, outcome.path)
+                    parents[nxt_key] = (problem.key(edge.parent), step)
+                    if notify is not None:
+                        notify(edge, reached)
+            if on_progress is not None:
+                stats.nodes_reached = len(parents)
+                stats.wall_s = time.monotonic() - t0
+                on_progress(stats)
+            if not isinstance(outcome, Success):
+                continue
+            if problem.is_goal(reached):
+                plan = trace_back(nxt_key)
+                return finish("solved", f"goal reached in {len(plan)} steps", plan)
+            if max_expansions is not None and stats.expansions >= max_expansions:
+                return finish("budget", f"expansion budget exhausted{at_caps()} (max_expansions={max_expansions})")
+            expand(reached, edge.depth)
 
-    return finish("exhausted", "frontier exhausted: no goal state is reachable")
+        # The frontier is empty. Capped refusals may pass with more samples: relax and re-check them.
+        retry = [e for e in capped if problem.key(e.nxt) not in parents]
+        if not retry:
+            break
+        why = out_of_budget()
+        if why:
+            return finish("budget", why)
+        if relax is None or not relax():
+            return finish("exhausted", f"frontier exhausted{at_caps()}: the caps cannot be raised further")
+        stats.relaxations += 1
+        capped = []
+        for e in retry:
+            frontier.push(e, e.depth)
+
+    stats.nodes_reached = len(parents)
+    explain = getattr(problem, "explain", None)
+    detail = explain(stats) if explain is not None else summarize_failures(stats)
+    return finish("exhausted", f"frontier exhausted: no goal state is reachable ({detail})")
+
+
+def summarize_failures(stats: SearchStats) -> str:
+    """What the failed checks were, for a search that found no goal."""
+    if stats.reachability_checks == 0:
+        return "the start state has no candidate transitions"
+    failed = stats.reachability_checks - stats.checks_by_outcome.get("ok", 0)
+    kinds = ", ".join(f"{n} {k}" for k, n in sorted(stats.checks_by_outcome.items(), key=lambda kv: -kv[1])
+                      if k != "ok")
+    out = f"{failed} of {stats.reachability_checks} checks failed"
+    out += f" ({kinds})" if kinds else ""
+    if stats.failure_reasons:
+        reason, n = stats.failure_reasons.most_common(1)[0]
+        out += f"; most often: {reason} ({n}x)" if n > 1 else f"; e.g. {reason}"
+    return out

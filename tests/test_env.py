@@ -187,6 +187,21 @@ def test_scripted_grasps_and_two_fold_steps(shared_cache):
     env.close()
 
 
+def test_fold_lattice_stays_within_the_joint_limits_exactly():
+    # seat_hinge's upper limit is 1.7108: rounding the lattice to the 1 mrad resolution gave 1.711.
+    task = load_task()
+    for start in (task.start, (0.0, 0.2004), (0.0, 1.7104)):
+        env = gym.make(ENV_ID, cache=False)
+        env.reset(options={"task": replace(task, start=start)})
+        graph = env.unwrapped.graph
+        for j, joint in enumerate(graph.obj.joints):
+            lat = graph.lattice(j)
+            assert lat.min() == joint.lower and lat.max() == joint.upper, (joint.name, lat)
+            assert graph.step_value(j, joint.upper, 1) is None
+            assert start[j] in lat or abs(lat - start[j]).min() <= graph.resolution / 2
+        env.close()
+
+
 def test_mask_is_the_reachability_of_each_action_and_is_cached():
     env = gym.make(ENV_ID, grasps=SMALL)
     u = env.unwrapped
@@ -456,6 +471,44 @@ def test_cached_steps_never_touch_pybullet(tmp_path):
         assert info["work"]["reachability_checks"] == 0 and info["work"]["world"] == {}
         assert info["work"]["cache_hits"] == (0 if r[4]["failure_kind"] == "illegal" else 1)
     assert env.unwrapped._world is None
+    env.close()
+
+
+def test_crafted_cache_lines_with_valid_checksums_are_checked_against_the_task(tmp_path):
+    from foldenv.transition_cache import _record, entry_problem
+
+    env = gym.make(ENV_ID, grasps=SMALL, cache=False)
+    env.reset(seed=0)
+    u = env.unwrapped
+    graph, start = u.graph, u.graph.start()
+    identity = u._identity(u.task)
+    grasp = Action("grasp", "right", "seat_right_edge_12")
+    fold = Action("fold", joint="seat_hinge", target=0.5)
+    held = WorldState(Configuration(Stance("seat_right_edge_12", "backrest_top_right"), (0.0, 0.0)), start.robot_q)
+    ok = CachedTransition("grasp", WorldState(Configuration(Stance("seat_right_edge_12", None), (0.0, 0.0)),
+                                              start.robot_q))
+    assert entry_problem(graph, start, grasp, ok) is None
+    bad = {
+        "outside its limits": CachedTransition("grasp", replace(ok.end, config=Configuration(ok.end.stance, (9.0, -9.0)))),
+        "leads to": CachedTransition("grasp", replace(ok.end, config=Configuration(Stance("rear_leg_diag_06", None),
+                                                                                   (0.0, 0.0)))),
+        "arm limits": CachedTransition("grasp", replace(ok.end, robot_q=(9.0,) * 14)),
+        "finite": CachedTransition("grasp", replace(ok.end, robot_q=(float("nan"),) * 14)),
+    }
+    for why, entry in bad.items():
+        assert why in entry_problem(graph, start, grasp, entry)
+    past = CachedTransition("fold", WorldState(Configuration(held.stance, (0.0, 0.9)), start.robot_q))
+    assert "toward 0.5000 ends at 0.9000" in entry_problem(graph, held, fold, past)
+    env.close()
+
+    # A crafted line with a valid checksum puts the chair at (9, -9) after a grasp: dropped, checked afresh.
+    path = tmp_path / "cache.jsonl"
+    path.write_bytes(_record(TransitionCache.key(identity, start, grasp), bad["outside its limits"]))
+    env = gym.make(ENV_ID, grasps=SMALL, cache_file=str(path))
+    env.reset(seed=0)
+    obs, reward, term, trunc, info = env.step(index(env, GRASP_SEAT))
+    assert info["failure"] is None and env.unwrapped.state.object_q == (0.0, 0.0)
+    assert info["work"]["reachability_checks"] == 1 and env.unwrapped.cache.rejected == 1
     env.close()
 
 

@@ -108,3 +108,23 @@ def test_shipped_model_needs_fewer_checks_on_the_default_task():
 def test_missing_model_is_a_clear_error(capsys):
     assert main(["plan", "--planner", "learned", "--model", "/nonexistent.zip", "--no-render"]) == 2
     assert "model not found" in capsys.readouterr().err
+
+
+def test_policy_heuristic_cache_key_is_what_the_network_sees(tmp_path):
+    from sb3_contrib import MaskablePPO
+
+    from foldenv.envs.fold_chair import FoldChairEnv
+    from foldenv.heuristic import PolicyHeuristic
+    from foldenv.stance import WorldState
+
+    task = load_task()
+    env = FoldChairEnv(task, mask="legal", cache=False)
+    MaskablePPO("MlpPolicy", env, seed=0, policy_kwargs={"net_arch": [16]}).save(tmp_path / "m.zip")
+    env.close()
+    h = PolicyHeuristic(task, tmp_path / "m.zip")
+    start = h.env.graph.start()
+    moved = WorldState(start.config, tuple(q + 0.5 for q in start.robot_q))  # same configuration, other arms
+    a, b = h.distribution(start), h.distribution(moved)
+    assert h.evaluations == 2 and not (a == b).all()  # the network sees the arms: two answers
+    assert (h.distribution(start) == a).all() and h.evaluations == 2  # cached
+    h.close()

@@ -322,3 +322,162 @@ def test_failure_reasons_are_bounded_and_stats_json_safe():
     assert len(reasons) == MAX_FAILURE_REASONS + 1 and reasons[OTHER_REASONS] == 20
     assert sum(reasons.values()) == n == result.stats.checks_by_outcome["motion"]
     json.dumps(result.stats.as_dict())
+
+
+# Capped checks and relaxation: complete in the limit ---------------------------------
+class CappedGrid(ToyProblem):
+    """A grid whose edges in `needs` pass only once the sampling cap reaches their value.
+
+    Below it they are refused as capped (more samples might find a way); `relax()`
+    doubles the cap, as the stance graph's IntersectionIndex does.
+    """
+
+    def __init__(self, w, h, goal, needs, walls=(), relaxable=True):
+        base = grid(w, h, goal, walls)
+        super().__init__(base._start, base._succ, base._goal, base._reject)
+        self.needs, self.cap, self.seen_cap = dict(needs), 1, False
+        if relaxable:
+            self.relax = self._relax
+
+    def reachable(self, state, action, nxt):
+        need = self.needs.get((state, nxt), 1)
+        if need > self.cap:
+            self.seen_cap = True
+            out = Failure(f"ik: {state}->{nxt} with {self.cap} samples", "ik", capped=True)
+            self.log.append((state, action, nxt, out))
+            return out
+        return super().reachable(state, action, nxt)
+
+    def _relax(self):
+        if not self.seen_cap:
+            return False
+        self.cap *= 2
+        self.seen_cap = False
+        return True
+
+    def caps(self):
+        return f"sampling cap {self.cap}"
+
+
+# The only way through the wall column x=2 is (1,1)->(2,1), which needs 4 samples.
+CUT = [(2, 0), (2, 2)]
+DOOR = {((1, 1), (2, 1)): 4}
+
+
+def test_capped_refusals_are_retried_after_relaxing_until_solved():
+    problem = CappedGrid(5, 3, (4, 2), DOOR, walls=CUT)
+    result = search(problem)
+    assert_valid_plan(problem, result)
+    assert result.stats.relaxations == 2 and problem.cap == 4
+    door = [o for u, _, v, o in problem.log if (u, v) == ((1, 1), (2, 1))]
+    assert [isinstance(o, Success) for o in door] == [False, False, True]  # checked at caps 1, 2, 4
+    assert ((1, 1), (2, 1)) in {(s.state_before, s.state_after) for s in result.plan}
+    assert result.stats.as_dict()["relaxations"] == 2
+
+
+def test_nothing_capped_is_no_goal_reachable_with_a_summary():
+    problem = CappedGrid(5, 3, (4, 2), {}, walls=[(2, 0), (2, 1), (2, 2)])
+    result = search(problem)
+    assert result.status == "exhausted" and result.stats.relaxations == 0
+    assert result.reason.startswith("frontier exhausted: no goal state is reachable")
+    assert "3 of 8 checks failed (3 collision); e.g. collision: wall at (2, 0)" in result.reason
+
+
+def test_budget_ending_while_capped_says_at_which_cap():
+    # The door never opens: only the check budget stops the relaxing.
+    problem = CappedGrid(5, 3, (4, 2), {((1, 1), (2, 1)): float("inf")}, walls=CUT)
+    result = search(problem, max_checks=40)
+    assert result.status == "budget" and result.stats.reachability_checks == 40
+    assert f"check budget exhausted at sampling cap {problem.cap}" in result.reason and problem.cap > 4
+    assert "no goal state is reachable" not in result.reason
+
+
+def test_capped_refusals_without_relax_are_not_called_unreachable():
+    problem = CappedGrid(5, 3, (4, 2), DOOR, walls=CUT, relaxable=False)
+    result = search(problem)
+    assert result.status == "exhausted" and "cannot be raised" in result.reason
+    assert "no goal state is reachable" not in result.reason
+
+
+def test_check_budget():
+    result = search(line(), max_checks=5)
+    assert result.status == "budget" and "check budget" in result.reason
+    assert result.stats.reachability_checks == 5
+
+
+class StopShort:
+    """S -a-> aims at X but stops short at Y (as a fold that cannot get all the way);
+    S -b-> B. Both Y and B lead to G; the policy likes a, then b, then Y's and B's steps."""
+
+    LOG_P = {"a": -1.0, "b": -2.0, "y": -3.0, "bg": -1.5}
+
+    def __init__(self):
+        self.log = []
+
+    def start(self):
+        return "S"
+
+    def is_goal(self, s):
+        return s == "G"
+
+    def key(self, s):
+        return s
+
+    def candidates(self, s):
+        return {"S": [("a", "X"), ("b", "B")], "Y": [("y", "G")], "B": [("bg", "G")]}.get(s, [])
+
+    def reachable(self, s, a, n):
+        self.log.append((s, n))
+        return Success(path=(s, n), state="Y" if n == "X" else None)
+
+
+def test_learned_frontier_keeps_the_path_cost_of_a_state_reached_short_of_its_target():
+    from planners.learned import policy_frontier
+
+    problem = StopShort()
+    result = search(problem, policy_frontier(lambda s, a: StopShort.LOG_P[a], problem.key))
+    # Y costs 1 (a) + 3 (y) = 4 to G, B costs 2 + 1.5 = 3.5: the goal comes through B.
+    # (Y's children scored from cost 0 would cost 3 and win.)
+    assert [s.state_after for s in result.plan] == ["B", "G"]
+    assert problem.log == [("S", "X"), ("S", "B"), ("B", "G")]
+
+
+# On the chair ------------------------------------------------------------------------
+def test_infeasible_placement_says_why():
+    from dataclasses import replace
+
+    from foldenv.config import load_task
+    from foldenv.planning import plan_task
+
+    task = load_task()
+    far = replace(task, scene=replace(task.scene, robot=replace(task.scene.robot, x=5.0)))
+    result = plan_task(far, "bfs").search
+    n = 2 * len(task.scene.grasps)  # every grasp, by either gripper
+    assert result.status == "exhausted" and result.stats.relaxations == 0
+    assert (f"no goal state is reachable (no grasp reachable from this placement: {n} of {n} checks failed "
+            f"({n} ik); e.g. out of reach: grasp") in result.reason, result.reason
+
+
+def test_a_task_cap_one_cannot_solve_is_solved_by_relaxing(tmp_path):
+    # Robot turned and set back from the chair, four of the shipped grasps, goal: seat up 0.5 rad.
+    # At one sample per intersection the frontier empties (each first IK solution collides or
+    # has no path); the default settings double the cap and solve it.
+    import yaml
+
+    from foldenv.config import DEFAULT_GRASPS, task_from_dict
+    from foldenv.plan_io import plan_document
+    from foldenv.planning import plan_task
+    from foldenv.validate import validate_plan
+
+    keep = ("seat_right_edge_12", "backrest_top_right", "seat_right_edge_38", "back_right_tube_55")
+    data = yaml.safe_load(DEFAULT_GRASPS.read_text())
+    data["grasps"] = [g for g in data["grasps"] if g["id"] in keep]
+    grasps = tmp_path / "grasps.yaml"
+    grasps.write_text(yaml.safe_dump(data))
+    task = task_from_dict({"name": "turned_away", "object": {"grasps": str(grasps)},
+                           "robot": {"base": {"x": 0.05, "y": -0.85, "yaw": 1.8}, "torso": 0.15},
+                           "start": "unfolded", "goal": {"seat_hinge": 0.5}}, "<test>")
+    assert task.budget.samples_per_intersection == 1
+    result = plan_task(task, "bfs")
+    assert result.solved and result.search.stats.relaxations >= 1, result.search.reason
+    assert validate_plan(plan_document(result)) == []

@@ -19,9 +19,16 @@ class TaskSpec:
 
 @dataclass(frozen=True)
 class ExpertSpec:
-    """Planner experience as supervision: BFS solutions of the training tasks."""
+    """Planner experience as supervision: BFS solutions of the training tasks.
 
-    time_limit: float = 60.0  # s per BFS plan
+    Each solve is bounded by work (reachability checks, expansions), so the same seed gives
+    the same solutions, and the same model, on a fast or a slow machine; the time limit is
+    only an outer guard, set well above what the work budget takes.
+    """
+
+    max_checks: int = 4000  # reachability checks per BFS plan
+    max_expansions: int = 5000
+    time_limit: float = 900.0  # s per BFS plan: a guard, not the budget
 
 
 @dataclass(frozen=True)

@@ -54,6 +54,11 @@ def expert_pairs(env, result) -> list[tuple[np.ndarray, int, np.ndarray]]:
     return out
 
 
+def expert_task(cfg: TrainConfig, task: Task) -> Task:
+    """The task as the expert solves it: bounded by the config's work budget, not the task file's time."""
+    return replace(task, budget=replace(task.budget, max_expansions=cfg.expert.max_expansions))
+
+
 def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print):
     from tqdm import tqdm
 
@@ -64,7 +69,8 @@ def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print):
     obs, acts, masks, rets = [], [], [], []
     summary = []
     for task in tqdm(tasks, desc="expert BFS plans", unit="task"):
-        result = plan_task(task, "bfs", time_limit=cfg.expert.time_limit)
+        result = plan_task(expert_task(cfg, task), "bfs", time_limit=cfg.expert.time_limit,
+                           max_checks=cfg.expert.max_checks)
         s = result.stats()
         summary.append({"task": task.name, "status": s["status"], "checks": s["reachability_checks"],
                         "wall_s": s["wall_s"]})
@@ -113,7 +119,7 @@ def behaviour_clone(model, data, cfg: TrainConfig, writer=None) -> float:
 
     obs, acts, masks, rets = data
     if len(acts) == 0:
-        raise RuntimeError("no expert data: BFS solved none of the training tasks (raise expert.time_limit?)")
+        raise RuntimeError("no expert data: BFS solved none of the training tasks (raise expert.max_checks?)")
     policy = model.policy
     opt = torch.optim.Adam(policy.parameters(), lr=cfg.bc.learning_rate)
     rng = np.random.default_rng(cfg.seed)

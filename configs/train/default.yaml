@@ -7,8 +7,10 @@ net_arch: [64, 64]
 tasks:
   n: 40
   ranges: {}          # training/tasks.py TaskRanges defaults
-expert:
-  time_limit: 60      # s per BFS plan
+expert:               # each BFS plan is bounded by work, so any machine trains the same model
+  max_checks: 4000    # reachability checks per plan
+  max_expansions: 5000
+  time_limit: 900     # s per plan: only a guard, far above what the work budget takes
 bc:
   epochs: 300
   batch_size: 256

@@ -28,7 +28,7 @@ from foldenv.reachability import Reachability
 from foldenv.robot import ARMS, CONTINUOUS, CONTINUOUS_RANGE, RobotPose, arm_joint_names
 from foldenv.stance import Stance, WorldState
 from foldenv.stance_graph import Action, StanceGraph
-from foldenv.transition_cache import CachedTransition, TransitionCache, reach_identity
+from foldenv.transition_cache import CachedTransition, TransitionCache, entry_problem, reach_identity
 from foldenv.world import World
 from planners.search import Failure
 
@@ -557,7 +557,7 @@ class FoldChairEnv(gym.Env):
         key = None
         if self.cache is not None:
             key = TransitionCache.key(ctx.identity, state, action)
-            out = self.cache.get(key)
+            out = self.cache.get(key, lambda o: entry_problem(ctx.graph, state, action, o))
             if out is not None:
                 self._pending["cache_hits"] += 1
                 return out
