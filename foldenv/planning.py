@@ -81,9 +81,10 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
         settings = ReachSettings(arm=ArmMotionSettings(time_limit=task.budget.arm_time_limit))
         graph = StanceGraph(task, Reachability(world, seed=task.budget.seed, settings=settings))
         frontier = make_frontier(planner, graph, model)
+        limit = time_limit if time_limit is not None else task.budget.time_limit
+        graph.deadline = None if limit is None else t0 + limit
         result = search(graph, frontier, max_expansions=task.budget.max_expansions, max_checks=max_checks,
-                        time_limit=time_limit if time_limit is not None else task.budget.time_limit,
-                        on_progress=on_progress)
+                        time_limit=limit, on_progress=on_progress)
         wall = time.monotonic() - t0  # the search's time; shortening the found plan is not search work
         work = dict(world.work)
         result.plan = [replace(step, path=graph.reach.shorten(step.path)) for step in result.plan]

@@ -19,6 +19,7 @@ transition logic.
 from __future__ import annotations
 
 import hashlib
+import time
 from dataclasses import dataclass, replace
 from typing import Iterator
 
@@ -108,6 +109,9 @@ class StanceGraph:
         # re-check after relax() tries only the samples added since (the rest are deterministic).
         self._tried: dict[tuple, tuple[int, Failure | None]] = {}
         self._capped = False  # a grasp was refused with its intersection at the cap
+        # time.monotonic() past which a grasp check samples no more (the search's time budget):
+        # at a large cap one check could otherwise sample for many seconds past it.
+        self.deadline: float | None = None
 
     # SearchProblem -------------------------------------------------------------------
     def start(self) -> WorldState:
@@ -249,7 +253,7 @@ class StanceGraph:
                     return out
                 last = out
                 continue
-            if self.index.full(key):
+            if self.index.full(key) or (self.deadline is not None and time.monotonic() >= self.deadline):
                 break
             n = self.index.tries(key)
             rng = np.random.default_rng([self.reach.seed, _seed(key, n) % (2**63)])

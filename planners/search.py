@@ -115,7 +115,8 @@ class Frontier(Protocol):
 
 
 class FifoFrontier:
-    """Breadth-first order: edges are pushed in nondecreasing depth."""
+    """Breadth-first order: edges are pushed in nondecreasing depth (until a relaxation
+    re-pushes capped edges, so a plan found after one is not always a shortest one)."""
 
     def __init__(self) -> None:
         self._queue: deque[Edge] = deque()

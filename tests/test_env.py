@@ -154,8 +154,8 @@ def test_scripted_grasps_and_two_fold_steps(shared_cache):
     # The left gripper cannot take the right tube from the start (its forearm hits the
     # shoulder on the approach): a failed check leaves the state as it was.
     obs1, reward, term, trunc, info = env.step(index(env, "left gripper: grasp back_right_tube_55"))
-    if info["failure"] is not None:
-        assert reward == -2.0 and u.state == u.graph.start() and np.array_equal(obs1[:-1], obs[:-1])
+    assert info["failure"] is not None and "l_forearm_link" in info["failure"], info["failure"]
+    assert reward == -2.0 and u.state == u.graph.start() and np.array_equal(obs1[:-1], obs[:-1])
     obs, _ = env.reset(seed=0)
 
     # Folding with nothing held is not allowed: the state stays, the penalty is paid.
@@ -325,10 +325,14 @@ def test_maskable_ppo_learns_a_few_steps(shared_cache):
     env = gym.make(ENV_ID, grasps=SMALL, cache=shared_cache, max_episode_steps=16, horizon=16)
     model = MaskablePPO("MlpPolicy", env, n_steps=32, batch_size=32, n_epochs=1,
                         policy_kwargs={"net_arch": [16]}, seed=0)
+    before = {k: v.clone() for k, v in model.policy.state_dict().items()}
     model.learn(64)
-    obs, _ = env.reset(seed=0)
-    action, _ = model.predict(obs, action_masks=env.unwrapped.action_masks())
-    assert env.unwrapped.action_masks()[int(action)]
+    # Two rollouts of 32 steps were collected and learned from: episodes of at most 16 steps
+    # ended (the time limit works), each paying -1 or -2 a step, and the weights moved.
+    assert model.num_timesteps == 64
+    episodes = list(model.ep_info_buffer)
+    assert len(episodes) >= 3 and all(1 <= e["l"] <= 16 and -2 * e["l"] <= e["r"] <= 50 - e["l"] for e in episodes)
+    assert any(not (before[k] == v).all() for k, v in model.policy.state_dict().items())
     env.close()
 
 

@@ -1,6 +1,7 @@
 """Learned frontier ordering: the policy-ordered search, training from configs, evaluation."""
 
 import csv
+import json
 import math
 
 import pytest
@@ -74,12 +75,44 @@ def tiny_model(tmp_path_factory):
     return out / "model.zip"
 
 
+def _weights(path):
+    from sb3_contrib import MaskablePPO
+
+    model = MaskablePPO.load(str(path), device="cpu")
+    return model.num_timesteps, {k: v.clone() for k, v in model.policy.state_dict().items()}
+
+
+def _same(a: dict, b: dict) -> bool:
+    import torch
+
+    return a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+
+
 @pytest.mark.slow
 def test_tiny_training_then_resume(tiny_model, tmp_path):
-    assert tiny_model.is_file()
-    ckpt = sorted((tiny_model.parent / "checkpoints").glob("ppo_*.zip"))[-1]
-    assert main(["train", "--config", "configs/train/tiny.yaml", "--resume", str(ckpt), "--out", str(tmp_path)]) == 0
-    assert (tmp_path / "model.zip").is_file()
+    ckpts = sorted((tiny_model.parent / "checkpoints").glob("ppo_*_steps.zip"), key=lambda p: int(p.stem.split("_")[1]))
+    ckpt = ckpts[0]  # the first PPO checkpoint, so resuming continues from a state the final model left
+    start_steps, start_w = _weights(ckpt)
+    cfg = tmp_path / "no_ppo.yaml"
+    cfg.write_text(open("configs/train/tiny.yaml").read().replace("timesteps: 128", "timesteps: 0"))
+    # Resumed with no more training, the model is the checkpoint itself: it was loaded, not re-made.
+    assert main(["train", "--config", str(cfg), "--resume", str(ckpt), "--out", str(tmp_path / "a")]) == 0
+    steps, w = _weights(tmp_path / "a" / "model.zip")
+    assert steps == start_steps > 0 and _same(w, start_w)
+    # Resumed with PPO, it goes on counting from the checkpoint and its weights move on.
+    assert main(["train", "--config", "configs/train/tiny.yaml", "--resume", str(ckpt), "--out", str(tmp_path / "b")]) == 0
+    steps, w = _weights(tmp_path / "b" / "model.zip")
+    assert steps == start_steps + 128 and not _same(w, start_w)
+
+
+@pytest.mark.slow
+def test_tiny_training_is_deterministic(tiny_model, tmp_path):
+    # Expert solves are bounded by work (expert.max_checks), not time: the same seed gives the same model.
+    assert main(["train", "--config", "configs/train/tiny.yaml", "--out", str(tmp_path)]) == 0
+    first, again = _weights(tiny_model), _weights(tmp_path / "model.zip")
+    assert first[0] == again[0] and _same(first[1], again[1])
+    status = lambda d: [(t["task"], t["status"]) for t in json.loads((d / "expert.json").read_text())]
+    assert status(tiny_model.parent) == status(tmp_path) and ("train_1_000", "solved") in status(tmp_path)
 
 
 @pytest.mark.slow
@@ -87,12 +120,20 @@ def test_one_task_evaluation(tiny_model, tmp_path):
     code = main(["eval", "--tasks", "configs/eval/smoke.yaml", "--model", str(tiny_model), "--out", str(tmp_path)])
     rows = list(csv.DictReader(open(tmp_path / "results.csv")))
     assert [r["planner"] for r in rows] == ["bfs", "learned"]
-    assert list(rows[0]) == ["task", "planner", "solved", "steps", "reachability_checks", "ik_solves",
-                             "collision_checks", "wall_s"]
-    # The learned search is complete: it solves whatever BFS solves, so eval exits 0.
-    assert code == 0 and rows[1]["solved"] == rows[0]["solved"]
+    assert {"task", "planner", "solved", "steps", "reachability_checks", "ik_solves", "collision_checks",
+            "wall_s"} <= set(rows[0])
+    # Both planners solve the smoke task (the learned search is complete), so eval exits 0.
+    assert code == 0 and [r["solved"] for r in rows] == ["1", "1"]
+    assert all(int(r["steps"]) > 0 for r in rows)
     assert "learned/bfs" in (tmp_path / "summary.md").read_text()
     assert (tmp_path / "checks.png").stat().st_size > 5000
+    # And the learned planner's plan of it, with this model, passes the validator.
+    from foldenv.config import load_tasks
+    from foldenv.plan_io import plan_document
+    from foldenv.validate import validate_plan
+
+    result = plan_task(load_tasks("configs/eval/smoke.yaml")[0], "learned", model=str(tiny_model))
+    assert result.solved and validate_plan(plan_document(result)) == []
 
 
 @pytest.mark.slow

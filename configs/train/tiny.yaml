@@ -2,7 +2,7 @@
 seed: 1
 net_arch: [16, 16]
 tasks: {n: 2}
-expert: {max_checks: 1500, max_expansions: 2000, time_limit: 600}  # work budget; time only a guard
+expert: {max_checks: 600, max_expansions: 2000, time_limit: 600}  # a work budget; time only a guard
 bc: {epochs: 5, batch_size: 64}
 ppo: {timesteps: 128, n_steps: 32, batch_size: 32, n_epochs: 1}
 checkpoint_every: 64
