@@ -54,13 +54,19 @@ def expert_pairs(env, result) -> list[tuple[np.ndarray, int, np.ndarray]]:
     return out
 
 
-def expert_plan(job: tuple[dict, float]):
+def expert_task(cfg: TrainConfig, task: Task) -> Task:
+    """The task as the expert solves it: bounded by the config's work budget, not the task file's time."""
+    return replace(task, budget=replace(task.budget, max_expansions=cfg.expert.max_expansions))
+
+
+def expert_plan(job: tuple[dict, float, int]):
     """One expert solution: BFS on a task (a task-file mapping), as a job of training.sweep."""
     from foldenv.config import task_from_dict
     from foldenv.planning import plan_task
 
-    doc, time_limit = job
-    return plan_task(task_from_dict(doc, f"task {doc.get('name')}"), "bfs", time_limit=time_limit)
+    doc, time_limit, max_checks = job
+    return plan_task(task_from_dict(doc, f"task {doc.get('name')}"), "bfs", time_limit=time_limit,
+                     max_checks=max_checks)
 
 
 def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print, workers: int = 1, address: str | None = None):
@@ -71,7 +77,8 @@ def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print, workers: int 
     from training.tasks import task_document
 
     bar = tqdm(total=len(tasks), desc="expert BFS plans", unit="task")
-    results = run_jobs(expert_plan, [(task_document(t), cfg.expert.time_limit) for t in tasks],
+    results = run_jobs(expert_plan, [(task_document(expert_task(cfg, t)), cfg.expert.time_limit, cfg.expert.max_checks)
+                                       for t in tasks],
                        workers=workers, address=address, on_done=lambda i, r: bar.update(1))
     bar.close()
     env = FoldChairEnv(tasks, mask="legal", cache=False)
@@ -129,7 +136,7 @@ def behaviour_clone(model, data, cfg: TrainConfig, writer=None) -> float:
 
     obs, acts, masks, rets = data
     if len(acts) == 0:
-        raise RuntimeError("no expert data: BFS solved none of the training tasks (raise expert.time_limit?)")
+        raise RuntimeError("no expert data: BFS solved none of the training tasks (raise expert.max_checks?)")
     policy = model.policy
     opt = torch.optim.Adam(policy.parameters(), lr=cfg.bc.learning_rate)
     rng = np.random.default_rng(cfg.seed)
