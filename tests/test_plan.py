@@ -121,7 +121,12 @@ def test_unusable_out_fails_before_the_search(tmp_path, capsys, where):
     if where == "under a file":
         (tmp_path / "file").write_text("")
         where = str(tmp_path / "file" / "out")
-    assert main(["plan", "--no-render", "--out", where]) == 2
+        with pytest.raises(SystemExit) as info:  # refused by the flag's type, as the command line is parsed
+            main(["plan", "--no-render", "--out", where])
+        assert info.value.code == 2
+        assert "is a file, not a folder" in capsys.readouterr().err.splitlines()[-1]
+        return
+    assert main(["plan", "--no-render", "--out", where]) == 2  # made and test-written before the search
     cap = capsys.readouterr()
     assert cap.err.count("\n") == 1 and f"--out {where}: not a writable folder" in cap.err
     assert "reachability checks" not in cap.out  # no search ran

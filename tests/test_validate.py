@@ -260,7 +260,8 @@ def test_fold_with_one_link_not_held(doc, world):
 
 def test_object_moves_in_a_move_step(doc, world):
     s = doc["steps"][0]
-    s["object_waypoints"] = [list(s["object_waypoints"][0]), [0.0, 0.1]]
+    n = len(s["robot_waypoints"])
+    s["object_waypoints"] = [list(s["object_waypoints"][0])] * (n - 1) + [[0.0, 0.1]]
     v = broken(doc, world)
     assert v.step == 0 and "the object moves (seat_hinge) during a move step" in v.what
 
