@@ -47,6 +47,10 @@ def plan_steps(result: PlanResult) -> list[dict]:
                 "gripper_after": _gripper(seg.grasped_after),
                 "object_waypoints": [list(q) for q in seg.object],
                 "robot_waypoints": [list(q) for q in seg.robot],
+                # Each gripper's finger angle (rad, [right, left]) at each robot waypoint: the
+                # fingers move with the robot between waypoints, open to clear a part before an
+                # approach or retreat and close on its surface.
+                "finger_waypoints": [list(f) for f in seg.finger_waypoints()],
             })
     return steps
 

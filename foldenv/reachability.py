@@ -2,8 +2,9 @@
 
 One call, `Reachability.reachable(a, b)`, answers for the three kinds of transition:
 
-- grasp: a free gripper moves (OMPL, to a pre-grasp pose), approaches and closes;
-- release: a gripper opens and retreats to its pre-grasp pose;
+- grasp: a free gripper moves (OMPL, to a pre-grasp pose, fingers fully open), opens just
+  enough to clear the part, approaches and closes its pads on the part's surface;
+- release: a gripper opens to clear the part, retreats to its pre-grasp pose and opens fully;
 - fold: both grippers hold the two links of one object joint, which moves (closed chain).
 
 Only one stance change happens at a time, and the object moves only in a fold. Every
@@ -26,6 +27,9 @@ from planners.closed_chain import ClosedChainSettings, interpolate_closed_chain
 from planners.ik import IKSettings, solve_ik
 from planners.search import Failure
 
+FINGER_STEP = 0.02  # rad between collision checks as the fingers open or close
+LINE_CHECK_STEP = 0.01  # rad of arm joint between collision checks on an approach or retreat
+
 # Arms raised out to the sides, elbows bent: clear of the floor at every torso height
 # and of the chair in front (arms hanging down would touch the floor with the torso low).
 HOME = {
@@ -37,7 +41,7 @@ HOME = {
 @dataclass(frozen=True)
 class ReachSettings:
     approach: float = 0.08  # m the gripper backs off along its approach axis before grasping
-    approach_step: float = 0.01  # rad between collision checks along approach/retreat
+    approach_step: float = 0.01  # m between IK waypoints on the straight approach/retreat line
     grasp_tol: float = 2e-3  # m: pybullet's tool pose must match the IK target this closely
     ik: IKSettings = IKSettings()
     arm: ArmMotionSettings = ArmMotionSettings()
@@ -54,6 +58,11 @@ class Segment:
     object: list[tuple[float, ...]]
     grasped_before: dict[str, str] = field(default_factory=dict)  # arm -> grasp id
     grasped_after: dict[str, str] = field(default_factory=dict)
+    # (right, left) finger angles, rad: one pair per robot waypoint, or one for the whole segment.
+    fingers: list[tuple[float, float]] = field(default_factory=list)
+
+    def finger_waypoints(self) -> list[tuple[float, float]]:
+        return list(self.fingers) if len(self.fingers) == len(self.robot) else [self.fingers[0]] * len(self.robot)
 
 
 @dataclass(frozen=True)
@@ -100,8 +109,6 @@ class Reachability:
         full = pin.buildModelFromUrdf(str(pr2_urdf()))
         self.arms = {arm: ArmKinematics(arm, world.scene.robot, full) for arm in ARMS}
         self._grasp_pose = {g: gp.pose() for g, gp in self.grasps.items()}
-        self._approach = np.eye(4)
-        self._approach[0, 3] = -settings.approach
 
     # Building blocks ---------------------------------------------------------------
     def grasp_target(self, grasp: str, object_q) -> np.ndarray:
@@ -134,7 +141,7 @@ class Reachability:
         """Put the world in `state` (robot, object, held grasps)."""
         self.world.set_object(state.object_q)
         self.world.set_robot(state.robot_q)
-        self.world.set_grasped({arm: self.grasps[g].link for arm, g in state.stance.held().items()})
+        self.world.set_grasped(state.stance.held())
 
     def state_collision(self, state: WorldState) -> str | None:
         self.place(state)
@@ -175,7 +182,7 @@ class Reachability:
                 if seg.kind == "move" and len(seg.robot) > 2:
                     arm = seg.arm
                     other = np.array(seg.robot[0])[_slot(_other(arm))]
-                    held = {x: self.grasps[y].link for x, y in seg.grasped_before.items()}
+                    held = dict(seg.grasped_before)  # grasp ids: the fingers as planned
                     planner = self._arm_planner(arm, other, seg.object[0], held)
                     path = planner.shorten([np.array(q)[_slot(arm)] for q in seg.robot], _stable_seed(t.start.key()))
                     seg = replace(seg, robot=[_joined(arm, q, other) for q in path])
@@ -222,7 +229,22 @@ class Reachability:
             return self._fold(a, b, moving, rng, stops)
         return Failure("illegal: no change between the two states", "illegal")
 
+    def _fingers(self, held: dict[str, str], **angles: float) -> tuple[float, float]:
+        """(right, left) finger angles: closed on each held grasp, open when free, or as given."""
+        return tuple(angles.get(arm, self.world.holding_angle(held.get(arm))) for arm in ARMS)  # type: ignore[return-value]
+
+    def _sweep_fingers(self, arm: str, a0: float, a1: float) -> str | None:
+        """Check the fingers moving from a0 to a1 where the world stands; None when clear."""
+        n = max(1, int(np.ceil(abs(a1 - a0) / FINGER_STEP)))
+        for k in range(n + 1):
+            self.world.set_fingers(arm, a0 + (a1 - a0) * k / n)
+            reason = self.world.collision()
+            if reason:
+                return reason
+        return None
+
     def _arm_planner(self, arm: str, other_q, object_q, grasped: dict[str, str]) -> ArmMotionPlanner:
+        """Collision checks for `arm` moving freely (fingers fully open); `grasped`: arm -> grasp id."""
         world = self.world
         world.set_object(object_q)
         world.set_arm(_other(arm), other_q)
@@ -241,12 +263,30 @@ class Reachability:
         k = self.arms[arm]
         return ArmMotionPlanner(k.lower, k.upper, valid, self.settings.arm, is_clear=clear)
 
-    def _straight(self, arm, q0, q1, other_q, object_q, grasped_links) -> str | None:
-        """Check a short joint-space line (approach or retreat); None when it is clear."""
+    def _approach_line(self, arm: str, g: str, object_q, q_grasp, rng) -> "list[np.ndarray] | None":
+        """Arm joints from the pre-grasp pose to the grasp, the tool on a straight line along its
+        approach axis (IK every `approach_step`, each seeded by the next), so the open pads keep
+        their clearance; None if IK cannot follow."""
+        target = self.grasp_target(g, object_q)
+        n = max(1, int(np.ceil(self.settings.approach / self.settings.approach_step)))
+        follow = replace(self.settings.ik, restarts=0, max_iters=30)
+        path = [np.asarray(q_grasp, float)]
+        for k in range(1, n + 1):
+            back = np.eye(4)
+            back[0, 3] = -self.settings.approach * k / n
+            q = self.ik(arm, target @ back, path[-1], rng, follow)
+            if q is None or np.abs(q - path[-1]).max() > self.settings.chain.max_joint_step:
+                return None
+            path.append(q)
+        return path[::-1]
+
+    def _straight(self, arm, line, other_q, object_q, grasped, fingers: float) -> str | None:
+        """Check the arm along `line` (approach or retreat waypoints) with its fingers at `fingers`."""
         self.world.set_object(object_q)
         self.world.set_arm(_other(arm), other_q)
-        self.world.set_grasped(grasped_links)
-        for q in densify([np.asarray(q0), np.asarray(q1)], self.settings.approach_step):
+        self.world.set_grasped(grasped)
+        self.world.set_fingers(arm, fingers)
+        for q in densify([np.asarray(q) for q in line], LINE_CHECK_STEP):
             self.world.set_arm(arm, q)
             reason = self.world.collision()
             if reason:
@@ -255,6 +295,8 @@ class Reachability:
 
     def _grasp(self, a: WorldState, b: WorldState, arm: str, rng) -> "Transition | Failure":
         g = b.stance.grasp(arm)
+        if self.world.fits[g].problems:
+            return Failure(f"illegal: grasp {g} cannot be held: {self.world.fits[g].problems[0]}", "illegal")
         obj_q = a.object_q
         other_q = np.array(a.arm_q(_other(arm)))
         start_q = np.array(a.arm_q(arm))
@@ -271,12 +313,20 @@ class Reachability:
             q_grasp = self.grasp_ik(arm, g, obj_q, start_q, rng)
             if isinstance(q_grasp, Failure):
                 return q_grasp
-        q_pre = self.ik(arm, target @ self._approach, q_grasp, rng)
-        if q_pre is None:
-            return Failure(f"IK failed: {arm} gripper, pre-grasp of {g}", "ik")
-        held_before = {x: self.grasps[y].link for x, y in a.stance.held().items()}
-        held_after = dict(held_before, **{arm: self.grasps[g].link})
-        reason = self._straight(arm, q_pre, q_grasp, other_q, obj_q, held_after)
+        line = self._approach_line(arm, g, obj_q, q_grasp, rng)
+        if line is None:
+            return Failure(f"IK failed: {arm} gripper, approach to {g}", "ik")
+        q_pre = line[0]
+        fit = self.world.fits[g]
+        held_before, held_after = a.stance.held(), b.stance.held()
+        opened = self.world.calibration.open
+        # Open fingers narrowed to clear the part at the pre-grasp pose, the approach, then closing.
+        reason = (self._straight(arm, [q_pre], other_q, obj_q, held_before, opened)
+                  or self._sweep_fingers(arm, opened, fit.clear)
+                  or self._straight(arm, line, other_q, obj_q, held_before, fit.clear))
+        if not reason:
+            self.world.set_grasped(held_after)
+            reason = self._sweep_fingers(arm, fit.clear, fit.closed)
         if reason:
             return Failure(f"collision approaching {g} with the {arm} gripper: {reason}", "collision")
         planner = self._arm_planner(arm, other_q, obj_q, held_before)
@@ -286,9 +336,12 @@ class Reachability:
             self.work["motion_plan_failures"] += 1
             return Failure(f"no arm path for the {arm} gripper to {g}: {why}", "motion")
         end = WorldState(b.config, _joined(arm, q_grasp, other_q))
-        before, after = a.stance.held(), b.stance.held()
-        move = Segment("move", arm, [_joined(arm, q, other_q) for q in path], [obj_q], before, before)
-        grasp = Segment("grasp", arm, [_joined(arm, q_pre, other_q), end.robot_q], [obj_q], before, after)
+        robot = [_joined(arm, q, other_q) for q in [q_pre] + line + [q_grasp]]
+        angles = [opened] + [fit.clear] * len(line) + [fit.closed]
+        move = Segment("move", arm, [_joined(arm, q, other_q) for q in path], [obj_q], held_before, held_before,
+                       [self._fingers(held_before)])
+        grasp = Segment("grasp", arm, robot, [obj_q], held_before, held_after,
+                        [self._fingers(held_before, **{arm: v}) for v in angles])
         return Transition("grasp", a, end, [move, grasp])
 
     def _release(self, a: WorldState, b: WorldState, arm: str, rng) -> "Transition | Failure":
@@ -296,15 +349,26 @@ class Reachability:
         obj_q = a.object_q
         other_q = np.array(a.arm_q(_other(arm)))
         q_grasp = np.array(a.arm_q(arm))
-        q_pre = self.ik(arm, self.grasp_target(g, obj_q) @ self._approach, q_grasp, rng)
-        if q_pre is None:
+        line = self._approach_line(arm, g, obj_q, q_grasp, rng)
+        if line is None:
             return Failure(f"IK failed: {arm} gripper, retreat from {g}", "ik")
-        held_after = {x: self.grasps[y].link for x, y in b.stance.held().items()}
-        reason = self._straight(arm, q_grasp, q_pre, other_q, obj_q, dict(held_after, **{arm: self.grasps[g].link}))
+        line = line[::-1]  # from the grasp back out
+        q_pre = line[-1]
+        fit = self.world.fits[g]
+        before, after = a.stance.held(), b.stance.held()
+        opened = self.world.calibration.open
+        # The pads leave the part as the fingers open to clear it; the retreat and the full
+        # opening are checked with the gripper holding nothing.
+        self.place(a)
+        reason = (self._sweep_fingers(arm, fit.closed, fit.clear)
+                  or self._straight(arm, line, other_q, obj_q, after, fit.clear)
+                  or self._sweep_fingers(arm, fit.clear, opened))
         if reason:
             return Failure(f"collision retreating from {g} with the {arm} gripper: {reason}", "collision")
-        before, after = a.stance.held(), b.stance.held()
-        segments = [Segment("release", arm, [a.robot_q, _joined(arm, q_pre, other_q)], [obj_q], before, after)]
+        robot = [a.robot_q] + [_joined(arm, q, other_q) for q in line] + [_joined(arm, q_pre, other_q)]
+        angles = [fit.closed] + [fit.clear] * len(line) + [opened]
+        segments = [Segment("release", arm, robot, [obj_q], before, after,
+                            [self._fingers(after, **{arm: v}) for v in angles])]
         end_q = q_pre
         if b.robot_q is not None and np.abs(np.array(b.arm_q(arm)) - q_pre).max() > 1e-6:
             planner = self._arm_planner(arm, other_q, obj_q, held_after)
@@ -313,7 +377,8 @@ class Reachability:
             if path is None:
                 self.work["motion_plan_failures"] += 1
                 return Failure(f"no arm path for the {arm} gripper after releasing {g}: {why}", "motion")
-            segments.append(Segment("move", arm, [_joined(arm, q, other_q) for q in path], [obj_q], after, after))
+            segments.append(Segment("move", arm, [_joined(arm, q, other_q) for q in path], [obj_q], after, after,
+                                    [self._fingers(after)]))
             end_q = path[-1]
         end = WorldState(b.config, _joined(arm, end_q, other_q))
         return Transition("release", a, end, segments)
@@ -362,5 +427,5 @@ class Reachability:
         if b.robot_q is not None and np.abs(np.array(b.robot_q) - robots[-1]).max() > self.settings.chain.max_joint_step:
             return Failure("fold ends on a different arm solution than the target state", "fold")
         seg = Segment("fold", None, [tuple(map(float, r)) for r in robots], [tuple(map(float, o)) for o in objects],
-                      held, held)
+                      held, held, [self._fingers(held)])
         return Transition("fold", a, end, [seg])

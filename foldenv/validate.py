@@ -91,10 +91,15 @@ def validate_plan(doc: dict, world: World | None = None) -> list[Violation]:
             if len(robot) != len(objq) and len(objq) != 1:
                 return [Violation(i, "robot and object waypoints do not pair up")]
             pairs = list(zip(robot, objq)) if len(objq) == len(robot) else [(r, objq[0]) for r in robot]
-            stacked = [np.concatenate([r, o]) for r, o in pairs]
+            # The fingers as the plan records them, moving with the robot (without a record: closed
+            # on what the stance holds, open otherwise).
+            fingers = s.get("finger_waypoints") or [[world.holding_angle(before.get(a)) for a in ARMS]] * len(robot)
+            stacked = [np.concatenate([r, np.array(f, float), o]) for (r, o), f in zip(pairs, fingers)]
             world.set_grasped({a: grasps[g].link for a, g in contact.items()})
             for x in _dense(stacked, DENSE_STEP):
-                r, o = x[:14], x[14:]
+                r, o = x[:14], x[16:]
+                for arm, angle in zip(ARMS, x[14:16]):
+                    world.set_fingers(arm, angle)
                 for arm in ARMS:
                     q = r[:7] if arm == "right" else r[7:]
                     if not arms[arm].within_limits(q, 1e-6):

@@ -19,8 +19,6 @@ from foldenv.assets import pr2_srdf, pr2_urdf, suppress_stdout
 from foldenv.config import Scene
 from foldenv.robot import ARMS, PREFIX, arm_joint_names
 
-GRIPPER_OPEN = 0.5  # finger joint angle, rad
-GRIPPER_CLOSED = 0.12  # around a 25 mm tube
 PENETRATION_TOL = 1e-3  # m: contacts shallower than this are touching, not colliding
 # For planners that check states a step apart: `collision(margin=PLAN_MARGIN)` counts every
 # robot contact pybullet reports closer than PLAN_MARGIN - PENETRATION_TOL: any penetration
@@ -74,18 +72,17 @@ class World:
         joints = {p.getJointInfo(self.robot, j, physicsClientId=c)[1].decode(): j
                   for j in range(p.getNumJoints(self.robot, physicsClientId=c))}
         self.arm_joints = {arm: [joints[n] for n in arm_joint_names(arm)] for arm in ARMS}
-        self.finger_joints = {
-            arm: [j for n, j in joints.items()
-                  if n.startswith(f"{PREFIX[arm]}_gripper_") and ("finger" in n or "parallel_root" in n)]
-            for arm in ARMS
-        }
+        from foldenv import gripper
+
+        # The finger joints as the linkage drives them: (joint, multiplier, offset) of one angle.
+        self.finger_joints = {arm: [(joints[n], m, o) for n, (a, m, o) in gripper.finger_linkage().items() if a == arm]
+                              for arm in ARMS}
+        self.calibration = gripper.calibration()
+        self.fits = gripper.fit_grasps(scene.grasps, scene.object.urdf_text())  # grasp id -> GraspFit
         cj = {p.getJointInfo(self.chair, j, physicsClientId=c)[1].decode(): j
               for j in range(p.getNumJoints(self.chair, physicsClientId=c))}
         self.chair_joints = [cj[n] for n in self.obj.joint_names]
-        self.gripper_links = {
-            arm: frozenset(i for n, i in self.robot_links.items() if n.startswith(f"{PREFIX[arm]}_gripper"))
-            for arm in ARMS
-        }
+        self.pad_links = {arm: frozenset(self.robot_links[n] for n in gripper.pad_links(arm)) for arm in ARMS}
         arm_prefixes = tuple(f"{PREFIX[a]}_" for a in ARMS)
         self.arm_links = frozenset(i for n, i in self.robot_links.items() if n.startswith(arm_prefixes))
         self._apply_srdf()
@@ -95,11 +92,12 @@ class World:
                 p.setCollisionFilterPair(self.robot, self.floor, i, -1, 0, physicsClientId=c)
         # The object's base link stands on the floor.
         p.setCollisionFilterPair(self.chair, self.floor, -1, -1, 0, physicsClientId=c)
-        self._set(self.robot, [j for a in ARMS for j in self.finger_joints[a]],
-                  [GRIPPER_OPEN] * sum(len(self.finger_joints[a]) for a in ARMS))
         p.resetJointState(self.robot, joints["torso_lift_joint"], scene.robot.torso, physicsClientId=c)
-        self.grasped: dict[str, str] = {}  # arm -> chair link allowed to touch that gripper
-        self._allowed: frozenset = frozenset()  # (gripper link, chair link) index pairs, from set_grasped
+        self.fingers: dict[str, float] = {}
+        for arm in ARMS:
+            self.set_fingers(arm, self.calibration.open)
+        self.grasped: dict[str, str] = {}  # arm -> what it holds (a grasp id or a chair link), from set_grasped
+        self._pads_on: frozenset = frozenset()  # (pad link, held chair link) index pairs that may touch
 
     def _links(self, body: int) -> dict[str, int]:
         c = self.client
@@ -143,23 +141,38 @@ class World:
     def set_object(self, object_q) -> None:
         self._set(self.chair, self.chair_joints, object_q)
 
-    def set_gripper(self, arm: str, closed: bool) -> None:
+    def set_fingers(self, arm: str, angle: float) -> None:
+        """Set a gripper's finger angle (rad: 0 closed, `calibration.open` fully open) through its linkage."""
         js = self.finger_joints[arm]
-        self._set(self.robot, js, [GRIPPER_CLOSED if closed else GRIPPER_OPEN] * len(js))
+        self._set(self.robot, [j for j, _, _ in js], [m * angle + o for _, m, o in js])
+        self.fingers[arm] = float(angle)
+
+    def holding_angle(self, held: str | None) -> float:
+        """The finger angle for what a gripper holds: a grasp's closing angle, fully open when free."""
+        return self.calibration.open if held is None else self.fits[held].closed
 
     def set_grasped(self, grasped: dict[str, str]) -> None:
-        """Which chair link each gripper holds: that contact is allowed, and the gripper is closed."""
-        for arm, link in grasped.items():
+        """What each gripper holds: only its pads may touch that link (no deeper than PENETRATION_TOL).
+
+        A value is a grasp id (the fingers close to that grasp's width) or a chair link (the
+        fingers are left as they are: set them with set_fingers). A free gripper opens fully.
+        """
+        links = {}
+        for arm, held in grasped.items():
             if arm not in ARMS:
                 raise ValueError(f"set_grasped: unknown arm {arm!r}; arms are {ARMS}")
-            if link not in self.chair_links:
-                raise ValueError(f"set_grasped: unknown chair link {link!r}; links are {sorted(self.chair_links)}")
+            if held in self.scene.grasps:
+                links[arm] = self.scene.grasps[held].link
+            elif held in self.chair_links:
+                links[arm] = held
+            else:
+                raise ValueError(f"set_grasped: unknown grasp or chair link {held!r}; links are {sorted(self.chair_links)}")
         for arm in ARMS:
-            if (arm in grasped) != (arm in self.grasped):  # fingers move only when that changes
-                self.set_gripper(arm, arm in grasped)
+            held = grasped.get(arm)
+            if held is None or held in self.scene.grasps:
+                self.set_fingers(arm, self.holding_angle(held))
         self.grasped = dict(grasped)
-        self._allowed = frozenset(
-            (g, self.chair_links[link]) for arm, link in self.grasped.items() for g in self.gripper_links[arm])
+        self._pads_on = frozenset((pad, self.chair_links[link]) for arm, link in links.items() for pad in self.pad_links[arm])
 
     def get_robot(self) -> tuple[float, ...]:
         js = self.arm_joints["right"] + self.arm_joints["left"]
@@ -171,13 +184,15 @@ class World:
     @contextlib.contextmanager
     def saved(self):
         """Try something and leave the world as it was found."""
-        robot, obj, grasped = self.get_robot(), self.get_object(), dict(self.grasped)
+        robot, obj, grasped, fingers = self.get_robot(), self.get_object(), dict(self.grasped), dict(self.fingers)
         try:
             yield self
         finally:
             self.set_robot(robot)
             self.set_object(obj)
             self.set_grasped(grasped)
+            for arm, angle in fingers.items():
+                self.set_fingers(arm, angle)
 
     # Checks ------------------------------------------------------------------------
     def collision(self, margin: float = 0.0) -> str | None:
@@ -186,22 +201,25 @@ class World:
         `margin` (m): the robot's contacts count when closer than margin - PENETRATION_TOL
         (see PLAN_MARGIN; pybullet reports positive distances only up to a few mm, so a
         margin is a buffer of that order, not a clearance guarantee). The chair's own
-        contacts (its links, the floor) are checked without it.
+        contacts (its links, the floor) are checked without it, and so are a holding
+        gripper's pads on the link it holds: they touch it by design, but no deeper than
+        PENETRATION_TOL. Any other contact with the chair (palm, finger links, a pad on
+        another link) is a collision.
         When several contacts penetrate, the name is the same whatever pybullet's order.
         """
         self.work["collision_checks"] += 1
         c = self.client
         p.performCollisionDetection(physicsClientId=c)
         limit = margin - PENETRATION_TOL
-        allowed = self._allowed
+        pads_on = self._pads_on
         hits = []
         for pt in p.getContactPoints(bodyA=self.robot, physicsClientId=c):
-            if pt[8] >= limit:
-                continue
             other, la, lb = pt[2], pt[3], pt[4]
+            if pt[8] >= (-PENETRATION_TOL if other == self.chair and (la, lb) in pads_on else limit):
+                continue
             if other == self.chair:
-                if (la, lb) not in allowed:
-                    hits.append(f"robot {self.robot_link_name[la]} hits chair {self.chair_link_name[lb]}")
+                hits.append(f"robot {self.robot_link_name[la]} hits chair {self.chair_link_name[lb]}"
+                            + (f" ({-pt[8] * 1000:.1f} mm deep)" if (la, lb) in pads_on else ""))
             elif other == self.robot:
                 a, b = sorted((self.robot_link_name[la], self.robot_link_name[lb]))
                 hits.append(f"robot self-collision {a} / {b}")

@@ -95,6 +95,7 @@ class ArmMotionPlanner:
         start, goal = np.asarray(path[0], float), np.asarray(path[-1], float)
         check = self._check(start, goal)
         ss, space = self._setup(start, goal, seed, check)
+        ss.getSpaceInformation().setup()  # without it no shortcut edge is collision-checked
         geo = og.PathGeometric(ss.getSpaceInformation())
         for q in path:
             st = space.allocState()

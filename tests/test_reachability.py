@@ -214,6 +214,47 @@ def test_release_after_grasp(chain, shared_reach, task):
     assert off == pytest.approx(r.settings.approach, abs=0.002)
 
 
+def _tool_line(r, seg, arm):
+    out = []
+    for q in seg.robot:
+        r.world.set_robot(q)
+        out.append(r.world.tool_pose(arm)[:3, 3].copy())
+    return np.array(out)
+
+
+def test_grasp_opens_to_clear_approaches_straight_and_closes_on_the_part(chain, shared_reach, task):
+    s0, t1, t2, t3 = chain
+    r = shared_reach
+    move, grasp = t2.segments
+    fit = r.world.fits[SEAT_EDGE]
+    opened = r.world.calibration.open
+    right = [f[0] for f in grasp.finger_waypoints()]
+    assert right[0] == opened and right[-1] == fit.closed, "open at the pre-grasp pose, closed on the part"
+    assert set(right[1:-1]) == {fit.clear} and fit.closed < fit.clear < opened
+    assert {f[1] for f in grasp.finger_waypoints()} == {r.world.fits[TUBE].closed}, "the left keeps its grip"
+    assert move.finger_waypoints() == [(opened, r.world.fits[TUBE].closed)] * len(move.robot)
+    with r.world.saved():
+        line = _tool_line(r, grasp, "right")
+    axis = r.grasp_target(SEAT_EDGE, task.start)[:3, 0]
+    along = (line - line[-1]) @ axis
+    assert along[0] == pytest.approx(-r.settings.approach, abs=2e-3) and np.all(np.diff(along) >= -1e-4)
+    off = (line - line[-1]) - np.outer(along, axis)
+    assert np.abs(off).max() < 2e-3, "the tool moves on a straight line along its approach axis"
+
+
+def test_release_opens_then_retreats_then_opens_fully(chain, shared_reach, task):
+    s0, t1, t2, t3 = chain
+    r = shared_reach
+    out = r.reachable(t2.end, target(Stance(left=TUBE), task.start))
+    assert isinstance(out, Transition), out
+    rel = out.segments[0]
+    right = [f[0] for f in rel.finger_waypoints()]
+    fit = r.world.fits[SEAT_EDGE]
+    assert right[0] == fit.closed and set(right[1:-1]) == {fit.clear} and right[-1] == r.world.calibration.open
+    assert rel.robot[0] == rel.robot[1], "the fingers open before the gripper moves"
+    assert rel.grasped_before == {"right": SEAT_EDGE, "left": TUBE} and rel.grasped_after == {"left": TUBE}
+
+
 # One stance cannot fold the chair ------------------------------------------------------
 def test_one_stance_cannot_fold_the_chair(chain, shared_reach, task):
     """Holding the back frame and the seat, only seat-only folds are legal, and the seat stops short.
@@ -276,14 +317,15 @@ def test_illegal_transitions(chain, shared_reach, task):
 
 
 def test_collision_failure_of_a_blocked_approach(task):
-    """A small box on the approach line of the seat grasp: the approach is reported as a collision."""
+    """A box across the approach line of the seat grasp: the approach is reported as a collision."""
     with World(task.scene) as w:
         r = Reachability(w)
         s0 = WorldState(Configuration(Stance(), task.start), HOME_Q)
         grasp = r.grasp_target(SEAT_EDGE, task.start)
         back = np.eye(4)
         back[0, 3] = -0.04  # halfway along the 8 cm approach
-        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[0.008] * 3, physicsClientId=w.client)
+        # Taller than the open fingers' gap (they close along world z here): no way past it.
+        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[0.008, 0.008, 0.03], physicsClientId=w.client)
         p.createMultiBody(0, col, -1, list((grasp @ back)[:3, 3]), physicsClientId=w.client)
         w.set_robot(HOME_Q)
         w.set_object(task.start)

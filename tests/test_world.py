@@ -171,40 +171,60 @@ def test_srdf_pairs_are_disabled(world, task):
     assert world.collision() is None
 
 
-def test_grasped_link_contact_allowed_only_when_grasped(world, shared_reach, task):
+def test_only_the_pads_may_touch_and_only_the_held_link(world, shared_reach, task):
     rng = np.random.default_rng(0)
-    q = shared_reach.grasp_ik("left", "back_right_tube_55", task.start, np.array(HOME["left"]), rng)
+    tube = "back_right_tube_55"
+    q = shared_reach.grasp_ik("left", tube, task.start, np.array(HOME["left"]), rng)
     assert isinstance(q, np.ndarray)
     world.set_arm("left", q)
     assert world.collision() is None, "open fingers around the tube do not touch it"
-    world.set_gripper("left", True)  # closed on the tube, not declared held
+    closed = world.fits[tube].closed
+    world.set_fingers("left", closed - 0.02)  # a little past the tube's surface, not declared held
     r = world.collision()
     assert r is not None and r.startswith("robot l_gripper_") and r.endswith("hits chair back_frame"), r
-    world.set_grasped({"left": "back_frame"})
-    assert world.collision() is None
-    world.set_grasped({"left": "seat"})  # the wrong link held: the tube contact counts again
+    world.set_grasped({"left": tube})
+    assert world.fingers["left"] == pytest.approx(closed) and world.collision() is None, "pads on the surface"
+    world.set_fingers("left", closed - 0.02)
+    r = world.collision()
+    assert r is not None and "finger_tip_link hits chair back_frame" in r and "mm deep" in r, r
+    world.set_grasped({"left": "seat_right_edge_12"})  # the wrong link held: the pads may not enter the tube
+    world.set_fingers("left", closed - 0.02)
     assert world.collision() is not None
-    world.set_grasped({"right": "back_frame"})  # the other gripper holding it does not excuse this one
-    world.set_gripper("left", True)
+    world.set_grasped({"right": tube})  # the other gripper holding it does not excuse this one
+    world.set_fingers("left", closed - 0.02)
     assert world.collision() is not None
-    world.set_grasped({"left": "back_frame"})
-    assert world.collision() is None
+    # Held, but pushed 5 cm deeper along the approach: the finger links behind the pads reach the tube.
+    world.set_grasped({"left": tube})
+    push = np.eye(4)
+    push[0, 3] = 0.05
+    deep = solve_ik(shared_reach.arms["left"], shared_reach.grasp_target(tube, task.start) @ push, q, rng)
+    assert deep is not None
+    world.set_arm("left", deep)
+    r = world.collision()
+    assert r is not None and "hits chair back_frame" in r and "finger_tip" not in r, r
 
 
-def test_set_grasped_rejects_unknown_names(world):
-    with pytest.raises(ValueError, match="unknown chair link 'armrest'"):
+def test_set_grasped_takes_grasps_or_links(world):
+    world.set_grasped({"right": "seat_right_edge_12", "left": "back_frame"})
+    assert world.fingers["right"] == pytest.approx(world.fits["seat_right_edge_12"].closed)
+    assert world.fingers["left"] == pytest.approx(world.calibration.open), "a link alone leaves the fingers be"
+    world.set_fingers("left", 0.2)
+    world.set_grasped({"left": "back_frame"})
+    assert world.fingers == {"right": pytest.approx(world.calibration.open), "left": pytest.approx(0.2)}
+    with pytest.raises(ValueError, match="unknown grasp or chair link 'armrest'"):
         world.set_grasped({"left": "armrest"})
     with pytest.raises(ValueError, match="unknown arm 'middle'"):
         world.set_grasped({"middle": "seat"})
 
 
 def test_saved_restores_state(world):
-    before = (world.get_robot(), world.get_object(), dict(world.grasped))
+    before = (world.get_robot(), world.get_object(), dict(world.grasped), dict(world.fingers))
     with world.saved():
         world.set_arm("right", np.zeros(7))
         world.set_object((0.5, 0.5))
-        world.set_grasped({"right": "seat"})
-    assert (world.get_robot(), world.get_object(), dict(world.grasped)) == before
+        world.set_grasped({"right": "seat_right_edge_26"})
+        world.set_fingers("left", 0.1)
+    assert (world.get_robot(), world.get_object(), dict(world.grasped), dict(world.fingers)) == before
 
 
 def test_margin_rejects_shallow_contact(fresh_world):
