@@ -42,6 +42,7 @@ HOME = {
 class ReachSettings:
     approach: float = 0.08  # m the gripper backs off along its approach axis before grasping
     approach_step: float = 0.01  # m between IK waypoints on the straight approach/retreat line
+    min_approach: float = 0.04  # m: the shortest approach accepted where the arm cannot back off further
     grasp_tol: float = 2e-3  # m: pybullet's tool pose must match the IK target this closely
     ik: IKSettings = IKSettings()
     arm: ArmMotionSettings = ArmMotionSettings()
@@ -266,7 +267,8 @@ class Reachability:
     def _approach_line(self, arm: str, g: str, object_q, q_grasp, rng) -> "list[np.ndarray] | None":
         """Arm joints from the pre-grasp pose to the grasp, the tool on a straight line along its
         approach axis (IK every `approach_step`, each seeded by the next), so the open pads keep
-        their clearance; None if IK cannot follow."""
+        their clearance. Where IK cannot follow (a joint limit) the pre-grasp pose is nearer, but
+        at least `min_approach` back; None if not even that."""
         target = self.grasp_target(g, object_q)
         n = max(1, int(np.ceil(self.settings.approach / self.settings.approach_step)))
         follow = replace(self.settings.ik, restarts=0, max_iters=30)
@@ -276,8 +278,10 @@ class Reachability:
             back[0, 3] = -self.settings.approach * k / n
             q = self.ik(arm, target @ back, path[-1], rng, follow)
             if q is None or np.abs(q - path[-1]).max() > self.settings.chain.max_joint_step:
-                return None
+                break
             path.append(q)
+        if (len(path) - 1) * self.settings.approach / n < self.settings.min_approach - 1e-9:
+            return None
         return path[::-1]
 
     def _straight(self, arm, line, other_q, object_q, grasped, fingers: float) -> str | None:

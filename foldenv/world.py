@@ -143,6 +143,8 @@ class World:
 
     def set_fingers(self, arm: str, angle: float) -> None:
         """Set a gripper's finger angle (rad: 0 closed, `calibration.open` fully open) through its linkage."""
+        if self.fingers.get(arm) == angle:  # fingers move only through here, so this is where they are
+            return
         js = self.finger_joints[arm]
         self._set(self.robot, [j for j, _, _ in js], [m * angle + o for _, m, o in js])
         self.fingers[arm] = float(angle)

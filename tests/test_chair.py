@@ -169,3 +169,47 @@ def test_rear_legs_forced_past_limits(world):
     q[legs] = 2.6  # past the stop, into the back frame
     world.set_object(q)
     assert world.collision() == "chair self-collision back_frame / rear_legs"
+
+
+def test_masses_and_centres_of_mass_from_the_geometry(world):
+    """Steel tubes and a plywood panel: a chair of a few kg whose hinges feel gravity."""
+    from foldenv.chair import STEEL_DENSITY, STEEL_WALL, WOOD_DENSITY
+
+    d = ChairDims()
+    c = world.client
+    mass = {n: p.getDynamicsInfo(world.chair, i, physicsClientId=c)[0] for n, i in world.chair_links.items()}
+    seat = WOOD_DENSITY * d.seat_depth * d.seat_width * d.seat_thickness
+    assert mass["seat"] == pytest.approx(seat, rel=1e-4)
+    tube_per_m = STEEL_DENSITY * (d.tube ** 2 - (d.tube - 2 * STEEL_WALL) ** 2)
+    legs = tube_per_m * (2 * d.rear_leg_length + 2 * (d.rear_width - 2 * d.tube))
+    assert mass["rear_legs"] == pytest.approx(legs, rel=1e-4)
+    # pybullet gives a fixed base no mass: read the back frame's inertial from the URDF.
+    import xml.etree.ElementTree as ET
+
+    for link in ET.fromstring(chair_urdf(d)).iter("link"):
+        el = link.find("inertial")
+        m = float(el.find("mass").get("value"))
+        i = {k: float(v) for k, v in el.find("inertia").attrib.items()}
+        tensor = np.array([[i["ixx"], i["ixy"], i["ixz"]], [i["ixy"], i["iyy"], i["iyz"]], [i["ixz"], i["iyz"], i["izz"]]])
+        moments = np.linalg.eigvalsh(tensor)
+        assert np.all(moments > 0) and 2 * moments.max() <= moments.sum() + 1e-9, (link.get("name"), moments)
+        if link.get("name") == "back_frame":
+            mass["back_frame"] = m
+            com = [float(v) for v in el.find("origin").get("xyz").split()]
+            assert com[1] == pytest.approx(0.0, abs=1e-6) and 0.3 < com[2] < 0.6 and com[0] < 0, com
+        else:
+            assert m == pytest.approx(mass[link.get("name")], rel=1e-4)
+    assert 3.0 < sum(mass.values()) < 9.0, mass
+    # Gravity torques at rest (inverse dynamics): each hinge carries its link's weight times the
+    # horizontal lever of its centre of mass, which now lies off the hinge axis.
+    q = [0.0] * len(world.chair_joints)
+    p.setGravity(0, 0, -9.81, physicsClientId=c)
+    try:
+        tau = p.calculateInverseDynamics(world.chair, q, q, q, physicsClientId=c)
+    finally:
+        p.setGravity(0, 0, 0, physicsClientId=c)
+    seat_com_x = d.seat_depth / 2 + 0.01  # the panel's middle, in front of the hinge
+    names = [p.getJointInfo(world.chair, j, physicsClientId=c)[1].decode() for j in sorted(world.chair_joints)]
+    seat_tau = abs(tau[names.index(SEAT_JOINT)])
+    assert seat_tau == pytest.approx(seat * 9.81 * seat_com_x, rel=0.02)
+    assert abs(tau[names.index(REAR_LEG_JOINT)]) > 0.5

@@ -140,5 +140,56 @@ def test_problem_grasp_is_refused_with_its_reason(task, shared_world):
         world.fits.update(fits)
 
 
-def test_penetration_tolerance_is_a_millimetre():
-    assert PENETRATION_TOL == pytest.approx(1e-3)
+def max_penetration(world, doc) -> tuple[float, str, float]:
+    """Replay a plan (every 0.005 rad, fingers as recorded) and measure, straight from pybullet's
+    contacts, the deepest robot-chair penetration that is not a holding pad on its held link,
+    the state it happens in, and the deepest pad contact on a held link."""
+    grasps = world.scene.grasps
+    worst, where, pad_worst = 0.0, "", 0.0
+    for s in doc["steps"]:
+        held = {a: g for a, g in s["stance_before"].items() if g and s["stance_after"].get(a) == g}
+        pads = {(pad, world.chair_links[grasps[g].link]) for a, g in held.items() for pad in world.pad_links[a]}
+        robot, objq, fingers = s["robot_waypoints"], s["object_waypoints"], s["finger_waypoints"]
+        rows = [np.array(r + f + (objq[k] if len(objq) == len(robot) else objq[0]))
+                for k, (r, f) in enumerate(zip(robot, fingers))]
+        for a, b in zip(rows, rows[1:] or rows):
+            n = max(1, int(np.ceil(np.abs(b - a).max() / 0.005)))
+            for k in range(n + 1):
+                x = a + (b - a) * k / n
+                world.set_robot(x[:14])
+                world.set_fingers("right", x[14])
+                world.set_fingers("left", x[15])
+                world.set_object(x[16:])
+                p.performCollisionDetection(physicsClientId=world.client)
+                for pt in p.getContactPoints(world.robot, world.chair, physicsClientId=world.client):
+                    depth = -pt[8]
+                    if (pt[3], pt[4]) in pads:
+                        pad_worst = max(pad_worst, depth)
+                    elif depth > worst:
+                        worst, where = depth, (f"step {s['index']} ({s['kind']}): {world.robot_link_name[pt[3]]} "
+                                               f"in {world.chair_link_name[pt[4]]}")
+    return worst, where, pad_worst
+
+
+@pytest.mark.slow
+def test_default_plan_has_no_penetration_with_real_finger_widths(task, fresh_world):
+    """Acceptance: the default plan, fingers at their real closing widths, every step including
+    releases and retreats: nothing but a holding pad touches the chair deeper than 1 mm, and
+    those pads sit on the surface of what they hold."""
+    from foldenv.plan_io import plan_document
+    from foldenv.planning import plan_task
+    from foldenv.validate import validate_plan
+
+    result = plan_task(task, time_limit=240)
+    assert result.solved, result.search.reason
+    doc = plan_document(result)
+    assert {s["kind"] for s in doc["steps"]} == {"move", "grasp", "release", "fold"}
+    worst, where, pad = max_penetration(fresh_world, doc)
+    assert worst <= PENETRATION_TOL, f"{worst * 1000:.1f} mm at {where}"
+    assert pad <= PENETRATION_TOL
+    assert validate_plan(doc) == []
+    # The same plan with the fingers closed to the old fixed 0.12 rad: the pads sink into the seat.
+    fold = next(s for s in doc["steps"] if s["kind"] == "fold")
+    fold["finger_waypoints"] = [[0.12, 0.12]] * len(fold["robot_waypoints"])
+    _, _, pad = max_penetration(fresh_world, {"steps": [fold]})
+    assert pad > 0.004

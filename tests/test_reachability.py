@@ -253,6 +253,12 @@ def test_release_opens_then_retreats_then_opens_fully(chain, shared_reach, task)
     assert right[0] == fit.closed and set(right[1:-1]) == {fit.clear} and right[-1] == r.world.calibration.open
     assert rel.robot[0] == rel.robot[1], "the fingers open before the gripper moves"
     assert rel.grasped_before == {"right": SEAT_EDGE, "left": TUBE} and rel.grasped_after == {"left": TUBE}
+    with r.world.saved():
+        line = _tool_line(r, rel, "right")
+    axis = r.grasp_target(SEAT_EDGE, task.start)[:3, 0]
+    back = -(line - line[0]) @ axis
+    assert r.settings.min_approach - 1e-3 <= back[-1] <= r.settings.approach + 1e-3
+    assert np.abs((line - line[0]) + np.outer(back, axis)).max() < 2e-3, "straight back along the approach axis"
 
 
 # One stance cannot fold the chair ------------------------------------------------------
