@@ -48,6 +48,10 @@ def plan_steps(result: PlanResult) -> list[dict]:
                 "gripper_after": _gripper(seg.grasped_after),
                 "object_waypoints": [list(q) for q in seg.object],
                 "robot_waypoints": [list(q) for q in seg.robot],
+                # Each gripper's finger angle (rad, [right, left]) at each robot waypoint: the
+                # fingers move with the robot between waypoints, open to clear a part before an
+                # approach or retreat and close on its surface.
+                "finger_waypoints": [list(f) for f in seg.finger_waypoints()],
             })
     return steps
 
@@ -133,7 +137,7 @@ def check_plan(doc, where: str = "plan") -> None:
     """The plan's shape: types, sizes, finite numbers. Raises PlanFileError naming the field.
 
     Only structure is checked here; whether the plan obeys physics is foldenv.validate's job.
-    Finger fields (`gripper_*`, `fingers_*`) are optional; when present they are checked.
+    Finger fields (`gripper_*`, `finger_waypoints`) are optional; when present they are checked.
     """
     if not isinstance(doc, dict):
         raise PlanFileError(f"{where}: a plan must be a JSON object, got {_type(doc)}")
@@ -173,10 +177,10 @@ def check_plan(doc, where: str = "plan") -> None:
         for k in ("gripper_before", "gripper_after"):
             if k in s:
                 _per_arm(s[k], f"{at}.{k}", i, lambda v: v in ("open", "closed"), "'open' or 'closed'")
-        for k in ("fingers_before", "fingers_after"):
-            if k in s:
-                _per_arm(s[k], f"{at}.{k}", i, lambda v: isinstance(v, (int, float)) and not isinstance(v, bool),
-                         "finger angles (rad)")
+        if "finger_waypoints" in s:  # each gripper's finger angle (rad) at each robot waypoint
+            _vectors(s["finger_waypoints"], f"{at}.finger_waypoints", len(ARMS), i)
+            if len(s["finger_waypoints"]) != nr:
+                raise PlanFileError(f"{at}: {len(s['finger_waypoints'])} finger waypoints for {nr} robot waypoints", i)
         if (why := _nonfinite(s, at)) is not None:
             raise PlanFileError(why, i)
     rest = {k: v for k, v in doc.items() if k != "steps"}

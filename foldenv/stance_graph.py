@@ -28,6 +28,7 @@ import numpy as np
 from foldenv.config import Task
 from foldenv.reachability import HOME, Reachability, Transition
 from foldenv.robot import ARMS
+from foldenv.rules import holds_both_links
 from foldenv.stance import Configuration, Stance, WorldState
 from planners.search import Failure, SearchStats, Success, summarize_failures
 
@@ -170,9 +171,7 @@ class StanceGraph:
         return out
 
     def holds_both_links(self, stance: Stance, j: int) -> bool:
-        joint = self.obj.joints[j]
-        links = {self.reach.grasps[g].link for g in stance.held().values()}
-        return len(stance.held()) == 2 and links == {joint.parent, joint.child}
+        return holds_both_links(stance.held(), self.reach.grasps, self.obj.joints[j])
 
     def lattice(self, j: int) -> np.ndarray:
         """The values joint j may take: start + k*step, plus its goal value and limits."""

@@ -43,7 +43,7 @@ from planners.search import Failure
 
 FORMAT = "foldenv-transitions-1"
 # What the answers depend on besides the task: edits to these files change the identity.
-CODE_FILES = ("reachability.py", "stance_graph.py", "world.py", "robot.py", "stance.py")
+CODE_FILES = ("reachability.py", "stance_graph.py", "world.py", "robot.py", "stance.py", "gripper.py", "rules.py")
 
 
 @dataclass(frozen=True)

@@ -88,39 +88,53 @@ def _jump(a: np.ndarray, b: np.ndarray, names: list[str]) -> str:
 
 
 # Fingers ---------------------------------------------------------------------------
-# The one place that sets the grippers of a replayed state. Without finger angles in the
-# step, a gripper is closed (World's closing angle) exactly when its arm holds; a step that
-# carries `fingers_before` / `fingers_after` (arm -> finger joint angle, rad) sets those.
-# Fingers open or close at the grasp pose: a grasp step's approach runs with its "before"
-# fingers and only its last state with its "after" fingers; a release step runs with its
-# "after" fingers (opened, then retreating); move and fold steps with their "before" fingers.
-def _place_grippers(world: World, grasps, held: dict[str, str], fingers: dict[str, float] | None) -> None:
-    world.set_grasped({arm: grasps[g].link for arm, g in held.items()})
-    for arm in ARMS:
-        if fingers is None:
-            world.set_gripper(arm, arm in held)
-        else:  # TODO(fingers): World's own per-angle setter, once it has one
-            world._set(world.robot, world.finger_joints[arm], [fingers[arm]] * len(world.finger_joints[arm]))
+# A step's `finger_waypoints` give each gripper's finger angle (rad, [right, left]) at each
+# robot waypoint; the fingers move with the robot between waypoints. A plan without them
+# is replayed with each gripper at its holding angle (closed on the grasp's part) while it
+# holds and fully open otherwise.
+FINGER_TOL = 0.005  # rad, about 1 mm of pad gap: a held gripper closes on its part's width
 
 
-def _gripper_rule(s: dict, before: dict, after: dict) -> str | None:
-    """The step's gripper fields (optional) agree with its stances; a grasp closes, a release opens."""
+def _finger_waypoints(s: dict, world: World, before: dict[str, str], after: dict[str, str]) -> np.ndarray:
+    if "finger_waypoints" in s:
+        return np.array(s["finger_waypoints"], float)
+    # Without them: a grasp closes at its last waypoint, a release opens after its first.
+    n = len(s["robot_waypoints"])
+    out = np.array([[world.holding_angle(before.get(a)) for a in ARMS]] * n)
+    if s["kind"] in ("grasp", "release") and n > 1:
+        k = ARMS.index(s["arm"])
+        if s["kind"] == "grasp":
+            out[-1, k] = world.holding_angle(after.get(s["arm"]))
+        else:
+            out[1:, k] = world.holding_angle(after.get(s["arm"]))
+    return out
+
+
+def _gripper_rule(s: dict, before: dict, after: dict, fingers: np.ndarray, prev_fingers: np.ndarray,
+                  world: World) -> str | None:
+    """The step's gripper fields agree with its stances: a grasp closes on its part's width, a
+    release opens, other steps keep the fingers still, and a held gripper stays closed on its part."""
     for which, held in (("before", before), ("after", after)):
         g = s.get(f"gripper_{which}")
         for arm in ARMS if g else ():
             if (g[arm] == "closed") != (arm in held):
                 return f"gripper_{which}: the {arm} gripper is {g[arm]} while it {'holds' if arm in held else 'holds nothing'}"
-    fb, fa = s.get("fingers_before"), s.get("fingers_after")
-    if fb and fa:
-        for arm in ARMS:
-            closes = s["kind"] == "grasp" and arm == s["arm"]
-            opens = s["kind"] == "release" and arm == s["arm"]
-            if closes and not fa[arm] < fb[arm]:
-                return f"the {arm} gripper does not close in its grasp step (fingers {fb[arm]:.3f} -> {fa[arm]:.3f} rad)"
-            if opens and not fa[arm] > fb[arm]:
-                return f"the {arm} gripper does not open in its release step (fingers {fb[arm]:.3f} -> {fa[arm]:.3f} rad)"
-            if not (closes or opens) and abs(fa[arm] - fb[arm]) > CONTINUITY_TOL:
-                return f"the {arm} gripper's fingers move in a {s['kind']} step that does not grasp or release with it"
+    if np.abs(fingers[0] - prev_fingers).max() > CONTINUITY_TOL:
+        return "the fingers do not start where the previous step left them: " + _jump(fingers[0], prev_fingers, list(ARMS))
+    for k, arm in enumerate(ARMS):
+        first, last = fingers[0, k], fingers[-1, k]
+        closes = s["kind"] == "grasp" and arm == s["arm"]
+        opens = s["kind"] == "release" and arm == s["arm"]
+        if closes and not last < first:
+            return f"the {arm} gripper does not close in its grasp step (fingers {first:.3f} -> {last:.3f} rad)"
+        if opens and not last > first:
+            return f"the {arm} gripper does not open in its release step (fingers {first:.3f} -> {last:.3f} rad)"
+        if not (closes or opens) and np.abs(fingers[:, k] - first).max() > CONTINUITY_TOL:
+            return f"the {arm} gripper's fingers move in a {s['kind']} step that does not grasp or release with it"
+        for held, angle in ((before, first), (after, last)):
+            if arm in held and abs(angle - world.holding_angle(held[arm])) > FINGER_TOL:
+                return (f"the {arm} gripper holds {held[arm]} with its fingers at {angle:.3f} rad, not closed on "
+                        f"the part ({world.holding_angle(held[arm]):.3f} rad)")
     return None
 
 
@@ -183,6 +197,7 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
     arms = {arm: ArmKinematics(arm, task.scene.robot, full) for arm in ARMS}
     lo, hi = obj.lower, obj.upper
     prev_robot, prev_obj, prev_stance = np.array(HOME["right"] + HOME["left"]), np.array(task.start), {}
+    prev_fingers = np.array([world.holding_angle(None)] * len(ARMS))  # the start: both grippers free and open
     for i, s in enumerate(steps):
         def fail(what: str):
             raise _Broken(i, what)
@@ -207,7 +222,9 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
             fail(f"the object does not start {where}: {_jump(objq[0], prev_obj, obj.joint_names)}")
 
         # What the step may change.
-        if (why := _stance_rule(kind, arm, before, after)) or (why := _gripper_rule(s, before, after)):
+        fingers = _finger_waypoints(s, world, before, after)
+        if (why := _stance_rule(kind, arm, before, after)) or \
+                (why := _gripper_rule(s, before, after, fingers, prev_fingers, world)):
             fail(why)
         if kind != "fold":
             other = [a for a in ARMS if a != arm]
@@ -226,31 +243,38 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
                 held_links = sorted({grasps[g].link for g in before.values()}) or "nothing"
                 fail(f"{joint.name} moves without both {joint.parent} and {joint.child} held (held: {held_links})")
 
-        # Dense replay, in phases of one stance and one finger setting each.
-        states = _dense([np.concatenate([r, o]) for r, o in
-                         (zip(robot, objq) if len(objq) == len(robot) else ((r, objq[0]) for r in robot))],
-                        DENSE_STEP)
+        # Joint limits at the waypoints: the limits are a box, so the lines between them stay inside.
+        for r, f, o in zip(robot, fingers, objq if len(objq) == len(robot) else objq * len(robot)):
+            for a in ARMS:
+                k, q = arms[a], r[ARM_SLOT[a]]
+                if not k.within_limits(q, 1e-6):
+                    j = int(np.argmax(np.maximum(k.lower - q, q - k.upper)))
+                    fail(f"{a} arm outside its joint limits: {arm_joint_names(a)[j]} = {q[j]:.4f} "
+                         f"(limits [{k.lower[j]:.4f}, {k.upper[j]:.4f}])")
+            if np.any(o < lo - 1e-6) or np.any(o > hi + 1e-6):
+                j = int(np.argmax(np.maximum(lo - o, o - hi)))
+                fail(f"object outside its joint limits: {obj.joint_names[j]} = {o[j]:.4f} "
+                     f"(limits [{lo[j]:.4f}, {hi[j]:.4f}])")
+            if np.any(f < -1e-6) or np.any(f > world.calibration.open + 1e-6):
+                fail(f"finger angles {np.round(f, 4).tolist()} outside [0, {world.calibration.open:.3f}] rad")
+
+        # Dense replay, the fingers moving with the robot, in phases of one stance each.
+        nf = len(ARMS)
+        states = _dense([np.concatenate([r, f, o]) for (r, o), f in
+                         zip(zip(robot, objq) if len(objq) == len(robot) else ((r, objq[0]) for r in robot),
+                             fingers)], DENSE_STEP)
         if kind == "grasp":
-            phases = [(states[:-1], before, s.get("fingers_before")), (states[-1:], after, s.get("fingers_after"))]
+            phases = [(states[:-1], before), (states[-1:], after)]
         elif kind == "release":
-            phases = [(states, after, s.get("fingers_after"))]
+            phases = [(states, after)]
         else:
-            phases = [(states, before, s.get("fingers_before"))]
-        for phase_states, held, fingers in phases:
-            _place_grippers(world, grasps, held, fingers)
+            phases = [(states, before)]
+        for phase_states, held in phases:
+            world.set_grasped({a: grasps[g].link for a, g in held.items()})  # only these pads may touch
             for x in phase_states:
-                r, o = x[:14], x[14:]
-                for a in ARMS:
-                    if not arms[a].within_limits(r[ARM_SLOT[a]], 1e-6):
-                        k = arms[a]
-                        q = r[ARM_SLOT[a]]
-                        j = int(np.argmax(np.maximum(k.lower - q, q - k.upper)))
-                        fail(f"{a} arm outside its joint limits: {arm_joint_names(a)[j]} = {q[j]:.4f} "
-                             f"(limits [{k.lower[j]:.4f}, {k.upper[j]:.4f}])")
-                if np.any(o < lo - 1e-6) or np.any(o > hi + 1e-6):
-                    j = int(np.argmax(np.maximum(lo - o, o - hi)))
-                    fail(f"object outside its joint limits: {obj.joint_names[j]} = {o[j]:.4f} "
-                         f"(limits [{lo[j]:.4f}, {hi[j]:.4f}])")
+                r, o = x[:14], x[14 + nf:]
+                for a, angle in zip(ARMS, x[14:14 + nf]):
+                    world.set_fingers(a, float(angle))
                 world.set_robot(r)
                 world.set_object(o)
                 if reason := world.collision():
@@ -263,7 +287,7 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
                     if dp > POS_TOL or dr > ROT_TOL:
                         how = "closes away from" if kind == "grasp" and a == arm else "slips off"
                         fail(f"{a} gripper {how} {g}: {dp * 1000:.1f} mm, {math.degrees(dr):.1f} deg")
-        prev_robot, prev_obj, prev_stance = robot[-1], objq[-1], after
+        prev_robot, prev_obj, prev_stance, prev_fingers = robot[-1], objq[-1], after, fingers[-1]
 
     goal = np.array(task.goal)
     if np.abs(prev_obj - goal).max() > GOAL_TOL:

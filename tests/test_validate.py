@@ -24,7 +24,6 @@ from foldenv.plan_io import plan_document
 from foldenv.planning import plan_task
 from foldenv.reachability import HOME
 from foldenv.validate import validate_plan
-from foldenv.world import GRIPPER_CLOSED, GRIPPER_OPEN
 
 RIGHT, LEFT = slice(0, 7), slice(7, 14)
 
@@ -59,6 +58,12 @@ def doc(plan):
 def first(doc, kind, arm=None, after=0):
     return next(i for i, s in enumerate(doc["steps"])
                 if s["kind"] == kind and (arm is None or s["arm"] == arm) and i >= after)
+
+
+def insert_waypoint(step, k, q):
+    """A robot waypoint inserted at k, the fingers held as they were at k (they move with the robot)."""
+    step["robot_waypoints"].insert(k, q)
+    step["finger_waypoints"].insert(k, list(step["finger_waypoints"][min(k, len(step["finger_waypoints"]) - 1)]))
 
 
 def broken(doc, world, **kw):
@@ -135,7 +140,7 @@ def test_stance_relabelled_free_hides_a_slip(doc, world):
     assert doc["steps"][i]["stance_before"]["right"] is not None
     s = doc["steps"][i]
     s["stance_before"]["right"] = s["stance_after"]["right"] = None
-    s["robot_waypoints"].insert(1, list(s["robot_waypoints"][0]))
+    insert_waypoint(s, 1, list(s["robot_waypoints"][0]))
     s["robot_waypoints"][1][1] += 0.05  # right shoulder lift: the gripper leaves the seat
     v = broken(doc, world)
     assert v.step == i and "is not R:seat_right_edge_12 L:free, where the previous step ended" in v.what
@@ -162,22 +167,43 @@ def test_grasp_that_does_not_close_the_gripper(doc, world):
     assert v.step == i and "gripper_after: the right gripper is open while it holds" in v.what
 
 
-def _with_finger_angles(doc):
-    """Finger angles per gripper in every step, as World closes and opens them."""
-    angle = {"open": GRIPPER_OPEN, "closed": GRIPPER_CLOSED}
-    for s in doc["steps"]:
-        for which in ("before", "after"):
-            s[f"fingers_{which}"] = {arm: angle[g] for arm, g in s[f"gripper_{which}"].items()}
-    return doc
-
-
 def test_finger_angles_are_replayed_and_checked(doc, world):
-    doc = _with_finger_angles(doc)
-    assert validate_plan(copy.deepcopy(doc), world=world) == []
     i = first(doc, "grasp", "right")
-    doc["steps"][i]["fingers_after"]["right"] = GRIPPER_OPEN
+    fingers = doc["steps"][i]["finger_waypoints"]
+    closed = fingers[-1][0]
+    assert fingers[0][0] > closed  # the plan closes the right gripper in its grasp step
+    fingers[-1][0] = fingers[0][0]
+    v = broken(copy.deepcopy(doc), world)
+    assert v.step == i and "the right gripper does not close in its grasp step" in v.what
+    fingers[-1][0] = closed + 0.05  # closes, but not onto the part: the gripper would not hold it
     v = broken(doc, world)
-    assert v.step == i and "the right gripper does not close in its grasp step (fingers 0.500 -> 0.500 rad)" in v.what
+    assert v.step == i and f"the right gripper holds {doc['steps'][i]['stance_after']['right']} with its " \
+                           "fingers at" in v.what and "not closed on the part" in v.what
+
+
+def test_fingers_closed_past_the_part_collide(doc, world):
+    i = first(doc, "fold")
+    for f in doc["steps"][i]["finger_waypoints"]:
+        f[0] -= 0.004  # within the holding tolerance, but the pads are then ~1 mm inside the part
+    for s in doc["steps"][i + 1:]:
+        if "finger_waypoints" in s and s["stance_before"]["right"]:
+            break
+    v = broken(doc, world)
+    assert v.step == i and ("collision" in v.what or "do not start where" in v.what), v
+
+
+def test_fingers_jump_between_steps(doc, world):
+    i = first(doc, "fold")
+    for f in doc["steps"][i]["finger_waypoints"]:
+        f[1] -= 0.002
+    v = broken(doc, world)
+    assert v.step in (i, i + 1), v
+
+
+def test_a_plan_without_finger_angles_replays_closed_on_each_part(doc, world):
+    for s in doc["steps"]:
+        del s["finger_waypoints"]
+    assert validate_plan(doc, world=world) == []
 
 
 def test_all_stances_free(doc, world):
@@ -222,14 +248,14 @@ def _pushed(reach, doc, i, depth):
 @pytest.mark.parametrize("depth", [0.06, 0.10])
 def test_gripper_pushed_through_the_seat_while_approaching(doc, world, reach, depth):
     i = first(doc, "grasp", "right")
-    doc["steps"][i]["robot_waypoints"].insert(1, _pushed(reach, doc, i, depth))
+    insert_waypoint(doc["steps"][i], 1, _pushed(reach, doc, i, depth))
     v = broken(doc, world)
     assert v.step == i and v.what.startswith("collision: robot r_gripper") and "hits chair seat" in v.what
 
 
 def test_gripper_pushed_through_the_seat_while_retreating(doc, world, reach):
     i = first(doc, "release", "right")
-    doc["steps"][i]["robot_waypoints"].insert(1, _pushed(reach, doc, i, 0.06))
+    insert_waypoint(doc["steps"][i], 1, _pushed(reach, doc, i, 0.06))
     v = broken(doc, world)
     assert v.step == i and v.what.startswith("collision: robot r_gripper") and "hits chair seat" in v.what
 
@@ -237,7 +263,9 @@ def test_gripper_pushed_through_the_seat_while_retreating(doc, world, reach):
 def test_grasp_closing_away_from_its_grasp_point(doc, world):
     i = first(doc, "grasp", "right")
     # The pre-grasp pose is 8 cm short of the grasp point: stop there and close.
-    doc["steps"][i]["robot_waypoints"] = doc["steps"][i]["robot_waypoints"][:1]
+    s = doc["steps"][i]
+    s["robot_waypoints"] = s["robot_waypoints"][:1] * 2
+    s["finger_waypoints"] = [s["finger_waypoints"][0], s["finger_waypoints"][-1]]
     v = broken(doc, world)
     assert v.step == i and "right gripper closes away from seat_right_edge_12: 80." in v.what
 
@@ -254,6 +282,8 @@ def test_fold_with_one_link_not_held(doc, world):
     fold["gripper_before"]["left"] = fold["gripper_after"]["left"] = "open"
     for q in fold["robot_waypoints"]:
         q[LEFT] = HOME["left"]
+    for f in fold["finger_waypoints"]:
+        f[1] = world.holding_angle(None)  # the left gripper free and open
     v = broken(doc, world)
     assert v.step == i and "seat_hinge moves without both back_frame and seat held (held: ['seat'])" in v.what
 
@@ -277,7 +307,7 @@ def test_arm_beyond_its_joint_limit(doc, world):
     s = doc["steps"][0]
     q = list(s["robot_waypoints"][0])
     q[5] = 0.1  # right wrist flex, upper limit 0
-    s["robot_waypoints"].insert(1, q)
+    insert_waypoint(s, 1, q)
     v = broken(doc, world)
     assert v.step == 0 and "right arm outside its joint limits: r_wrist_flex_joint" in v.what
 
