@@ -81,12 +81,15 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
         limit = time_limit if time_limit is not None else task.budget.time_limit
         # The search checks its clock between reachability checks; the deadline stops an arm
         # query in flight too, so the time limit bounds the whole search.
-        arm = ArmMotionSettings.for_time_limit(task.budget.arm_time_limit, deadline=time.monotonic() + limit)
+        # One deadline for all three clocks, from the start of this call: grasp sampling or a
+        # query stopped by it must find the search out of time too (not relax and spin on).
+        deadline = t0 + limit
+        arm = ArmMotionSettings.for_time_limit(task.budget.arm_time_limit, deadline=deadline)
         graph = StanceGraph(task, Reachability(world, seed=task.budget.seed, settings=ReachSettings(arm=arm)))
         frontier = make_frontier(planner, graph, model)
-        graph.deadline = None if limit is None else t0 + limit
+        graph.deadline = deadline
         result = search(graph, frontier, max_expansions=task.budget.max_expansions, max_checks=max_checks,
-                        time_limit=limit, on_progress=on_progress)
+                        time_limit=max(0.0, deadline - time.monotonic()), on_progress=on_progress)
         wall = time.monotonic() - t0  # the search's time; shortening the found plan is not search work
         work = dict(world.work)
         result.plan = [replace(step, path=graph.reach.shorten(step.path)) for step in result.plan]

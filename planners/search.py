@@ -253,7 +253,7 @@ def search(
 
     def out_of_budget() -> str | None:
         if time_limit is not None and time.monotonic() - t0 >= time_limit:
-            return f"time budget exhausted{at_caps()} (time_limit={time_limit}s)"
+            return f"time budget exhausted{at_caps()} (time_limit={time_limit:.1f}s)"
         if max_checks is not None and stats.reachability_checks >= max_checks:
             return f"check budget exhausted{at_caps()} (max_checks={max_checks})"
         return None

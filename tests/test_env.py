@@ -153,10 +153,12 @@ def test_scripted_grasps_and_two_fold_steps(shared_cache):
     step = u.task.budget.fold_step
     J, G = len(u.joint_names), len(u.grasp_ids)
 
-    # The left gripper cannot take the right tube from the start (its forearm hits the
-    # shoulder on the approach): a failed check leaves the state as it was.
+    # The left gripper cannot take the right tube from the start (its arm hits the back frame
+    # on the approach): a failed check leaves the state as it was.
     obs1, reward, term, trunc, info = env.step(index(env, "left gripper: grasp back_right_tube_55"))
-    assert info["failure"] is not None and "l_forearm_link" in info["failure"], info["failure"]
+    assert info["failure"] is not None and info["failure"].startswith(
+        "collision approaching back_right_tube_55 with the left gripper: robot l_") and \
+        "hits chair back_frame" in info["failure"], info["failure"]
     assert reward == -2.0 and u.state == u.graph.start() and np.array_equal(obs1[:-1], obs[:-1])
     obs, _ = env.reset(seed=0)
 

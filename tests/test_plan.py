@@ -43,7 +43,6 @@ def test_default_task_needs_a_regrasp_between_two_folds(solved):
 # default plan's release after the full seat fold drives the open fingers into the back
 # frame's tube (issue 9). Strict: once the planner's releases are fixed this passes, and the
 # mark must go.
-@pytest.mark.xfail(strict=True, reason="issue 9: the release after the seat fold retreats through the back frame")
 @pytest.mark.slow
 def test_plan_passes_validation(solved):
     _, doc = solved
@@ -89,15 +88,38 @@ def test_same_seed_same_plan(solved):
 
 
 @pytest.mark.slow
-def test_time_limit_stops_the_arm_query_in_flight():
-    """60 s allowed per arm query: the default search's one failing query ran a full minute past
-    a 5 s budget; the search's deadline now stops it."""
+def test_time_limit_bounds_the_whole_search():
+    """60 s allowed per arm query: the default search once ran a full minute past a 5 s budget
+    (a failing query in flight); the search's deadline now bounds every query too."""
     task = load_task()
-    task = replace(task, budget=replace(task.budget, time_limit=5.0, arm_time_limit=60.0))
+    task = replace(task, budget=replace(task.budget, time_limit=2.0, arm_time_limit=60.0))
     result = plan_task(task)
     assert result.search.status == "budget"
-    assert result.work["motion_plan_time_stops"] >= 1  # a query was cut by the deadline ...
-    assert result.wall_s < 5.0 + 3.0  # ... so the run ends soon after it (world set-up, one check in flight)
+    assert result.wall_s < 2.0 + 3.0  # world set-up, one check in flight
+
+
+def test_an_arm_query_past_the_search_deadline_does_not_run(world):
+    """The deadline reaches the free-arm planner that reachability checks use."""
+    import time
+
+    from foldenv.reachability import Reachability, ReachSettings
+    from foldenv.stance import Configuration, Stance, WorldState
+    from planners.arm_motion import ArmMotionSettings
+
+    task = load_task()
+    late = ReachSettings(arm=ArmMotionSettings.for_time_limit(60.0, deadline=time.monotonic() - 1.0))
+    reach = Reachability(world, seed=0, settings=late)
+    start = WorldState(Configuration(Stance(), task.start), tuple(reach_home()))
+    target = WorldState(Configuration(Stance(right="seat_right_edge_38"), task.start))
+    out = reach.reachable(start, target)
+    assert out.kind == "motion" and "time budget ran out" in out.reason, out
+    assert world.work["motion_plan_time_stops"] >= 1
+
+
+def reach_home():
+    from foldenv.reachability import HOME
+
+    return HOME["right"] + HOME["left"]
 
 
 def test_bad_task_fails_before_search(tmp_path, capsys):

@@ -475,9 +475,32 @@ def test_a_task_cap_one_cannot_solve_is_solved_by_relaxing(tmp_path):
     grasps = tmp_path / "grasps.yaml"
     grasps.write_text(yaml.safe_dump(data))
     task = task_from_dict({"name": "turned_away", "object": {"grasps": str(grasps)},
-                           "robot": {"base": {"x": 0.05, "y": -0.85, "yaw": 1.8}, "torso": 0.15},
+                           "robot": {"base": {"x": -0.1, "y": -0.85, "yaw": 1.8}, "torso": 0.15},
                            "start": "unfolded", "goal": {"seat_hinge": 0.5}}, "<test>")
     assert task.budget.samples_per_intersection == 1
     result = plan_task(task, "bfs")
     assert result.solved and result.search.stats.relaxations >= 1, result.search.reason
     assert validate_plan(plan_document(result)) == []
+
+
+def test_a_search_out_of_time_does_not_spin_on_relaxing(tmp_path):
+    """Grasp sampling stops at the search's deadline: that must end the search, not count as a
+    cap to raise (one clock, from plan_task's start, for sampling, arm queries and the search)."""
+    import yaml
+
+    from foldenv.config import DEFAULT_GRASPS, task_from_dict
+    from foldenv.planning import plan_task
+
+    keep = ("seat_right_edge_12", "backrest_top_right", "seat_right_edge_38", "back_right_tube_55")
+    data = yaml.safe_load(DEFAULT_GRASPS.read_text())
+    data["grasps"] = [g for g in data["grasps"] if g["id"] in keep]
+    grasps = tmp_path / "grasps.yaml"
+    grasps.write_text(yaml.safe_dump(data))
+    task = task_from_dict({"name": "set_back", "object": {"grasps": str(grasps)},
+                           "robot": {"base": {"x": 0.05, "y": -0.95, "yaw": 1.57}, "torso": 0.15},
+                           "start": "unfolded", "goal": {"seat_hinge": 0.5}, "planner": {"time_limit": 3}}, "<test>")
+    result = plan_task(task, "bfs")
+    s = result.search
+    assert s.status == "budget" and "time budget exhausted at sampling cap" in s.reason, s.reason
+    # Each relaxation doubles the sampling; 3 s buys a dozen at most (a spinning search made hundreds).
+    assert 1 <= s.stats.relaxations <= 12, s.stats.relaxations
