@@ -43,7 +43,9 @@ tasks:
       - seat_hinge: 1.0
         rear_leg_hinge: 1.0
 expert:
-  time_limit: 60.0
+  max_checks: 4000
+  max_expansions: 5000
+  time_limit: 900.0
 bc:
   epochs: 300
   batch_size: 256

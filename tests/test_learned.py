@@ -144,9 +144,8 @@ def test_shipped_model_needs_fewer_checks_on_the_default_task():
     bfs = plan_task(task, "bfs")
     learned = plan_task(task, "learned")
     assert bfs.solved and learned.solved
-    # 2x, not 3x, until the shipped model is retrained on the gripper that closes to the part's
-    # real width (the default plan changed under it: 131 learned vs 385 BFS checks).
-    assert learned.stats()["reachability_checks"] * 2 <= bfs.stats()["reachability_checks"]
+    # The model retrained on the honest gripper: 33 learned vs 385 BFS checks when it was shipped.
+    assert learned.stats()["reachability_checks"] * 3 <= bfs.stats()["reachability_checks"]
 
 
 def test_missing_model_is_a_clear_error(capsys):
