@@ -147,18 +147,8 @@ def cmd_train(args) -> int:
     return 0
 
 
-def _positive_int(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
-    return n
-
-
 def _sweep_args(p: argparse.ArgumentParser, what: str, default: str) -> None:
-    p.add_argument("--workers", type=_positive_int, default=None,
+    p.add_argument("--workers", type=flags.positive_int, default=None,
                    help=f"{what} at once (1: in-process, no Ray; more: Ray tasks; default: {default})")
     p.add_argument("--address", default=None,
                    help="a Ray cluster to run on: auto (the one `ray start` made here) or HOST:PORT")
@@ -199,12 +189,13 @@ def cmd_eval(args) -> int:
 def _suite_args(p: argparse.ArgumentParser) -> None:
     from foldenv.config import DEFAULT_TASK
 
-    p.add_argument("--n", type=_positive_int, required=True, help="number of tasks")
-    p.add_argument("--seed", type=int, required=True, help="seed of the draw (an integer >= 0)")
+    p.add_argument("--n", type=flags.positive_int, default=100, help="number of tasks (default: %(default)s)")
+    p.add_argument("--seed", type=flags.seed, default=0, help="seed of the draw (default: %(default)s)")
     p.add_argument("--objects", default=str(DEFAULT_TASK),
                    help="comma-separated task files, each giving an object and a robot placement to vary "
                         "(default: %(default)s)")
-    p.add_argument("--out", required=True, help="suite file to write (YAML)")
+    p.add_argument("--out", type=flags.output_file, default="runs/suite.yaml",
+                   help="suite file to write (YAML; default: %(default)s)")
 
 
 def cmd_suite(args) -> int:

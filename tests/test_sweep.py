@@ -159,5 +159,6 @@ def test_suite_is_drawn_over_objects_and_reproducible(tmp_path, capsys):
     assert [t.scene.object.dims.seat_width for t in tasks] == [0.4, 0.36] * 3  # round the objects in turn
     assert len({t.scene.robot for t in tasks}) == 6 and any(t.start != tasks[0].start for t in tasks)
     capsys.readouterr()
-    assert main(["suite", "--n", "3", "--seed", "-1", "--out", str(tmp_path / "c.yaml")]) == 2
-    assert "--seed must be an integer >= 0" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as info:
+        main(["suite", "--n", "3", "--seed", "-1", "--out", str(tmp_path / "c.yaml")])
+    assert info.value.code == 2 and "argument --seed: must be an integer in [0, " in capsys.readouterr().err
