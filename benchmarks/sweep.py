@@ -5,7 +5,8 @@
       in one run: both wall times, the speedup, and whether the two gave the same results
       (every column but wall_s).
   python benchmarks/sweep.py suite [--n 200] [--seed 3000] [--workers 2]
-      `foldenv suite --n N` then `foldenv eval --workers N` on it: wall time and summary table.
+      `foldenv suite --n N` then `foldenv eval --config configs/eval/sweep.yaml --workers N` on it
+      (30 s per plan): wall time and summary table.
 
 Needs an idle machine for meaningful times. Last line: one JSON object.
 """
@@ -19,9 +20,10 @@ from pathlib import Path
 from foldenv.cli import main as foldenv
 
 
-def timed_eval(tasks: str, planners: str, workers: int, out: Path) -> float:
+def timed_eval(tasks: str, planners: str, workers: int, out: Path, config: str) -> float:
     t = time.monotonic()
-    code = foldenv(["eval", "--tasks", tasks, "--planners", planners, "--workers", str(workers), "--out", str(out)])
+    code = foldenv(["eval", "--config", config, "--tasks", tasks, "--planners", planners, "--workers", str(workers),
+                    "--out", str(out)])
     if code not in (0, 2):
         raise SystemExit(f"foldenv eval exited {code}")
     return time.monotonic() - t
@@ -39,12 +41,15 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--n", type=int, default=200, help="tasks drawn for `suite`")
     ap.add_argument("--seed", type=int, default=3000, help="seed of the draw for `suite`")
+    ap.add_argument("--config", default=None,
+                    help="eval config (default: configs/eval/default.yaml for scaling, configs/eval/sweep.yaml for suite)")
     ap.add_argument("--out", default="runs/bench_sweep")
     args = ap.parse_args()
     out = Path(args.out)
     if args.what == "scaling":
-        serial = timed_eval(args.tasks, args.planners, 1, out / "workers_1")
-        parallel = timed_eval(args.tasks, args.planners, args.workers, out / f"workers_{args.workers}")
+        config = args.config or "configs/eval/default.yaml"
+        serial = timed_eval(args.tasks, args.planners, 1, out / "workers_1", config)
+        parallel = timed_eval(args.tasks, args.planners, args.workers, out / f"workers_{args.workers}", config)
         same = rows(out / "workers_1") == rows(out / f"workers_{args.workers}")
         print(f"{args.tasks}: --workers 1 {serial:.0f} s, --workers {args.workers} {parallel:.0f} s, "
               f"speedup {serial / parallel:.2f}x; same results: {same}")
@@ -55,7 +60,8 @@ def main() -> None:
         suite = out / f"suite_{args.n}.yaml"
         if foldenv(["suite", "--n", str(args.n), "--seed", str(args.seed), "--out", str(suite)]) != 0:
             raise SystemExit("foldenv suite failed")
-        wall = timed_eval(str(suite), args.planners, args.workers, out / f"suite_{args.n}")
+        wall = timed_eval(str(suite), args.planners, args.workers, out / f"suite_{args.n}",
+                          args.config or "configs/eval/sweep.yaml")
         done = len(rows(out / f"suite_{args.n}"))
         print(f"{args.n} tasks x {args.planners}: {done} plans recorded in {wall:.0f} s with --workers {args.workers}")
         print(json.dumps({"tasks": args.n, "plans": done, "workers": args.workers, "wall_s": round(wall, 1)}))
