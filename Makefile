@@ -25,6 +25,7 @@ test: setup
 bench: setup
 	$(BIN)/python benchmarks/reachability.py
 	$(BIN)/python benchmarks/plan.py
+	$(BIN)/python benchmarks/penetration.py
 	$(BIN)/python benchmarks/env.py
 	$(BIN)/python benchmarks/perception.py
 

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from foldenv.bullet import pybullet as p
 from foldenv.config import Task, task_from_dict
 from foldenv.plan_io import PlanFileError, check_plan
 from foldenv.reachability import HOME
@@ -294,3 +295,35 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
         raise _Broken(len(steps) - 1 if steps else None,
                       f"the plan ends at {dict(zip(obj.joint_names, prev_obj.round(4).tolist()))}, "
                       f"not the goal {dict(zip(obj.joint_names, goal.round(4).tolist()))}")
+
+
+# A measure, not a rule: how deep the robot's links go into the object's in a plan.
+def max_penetration(world, doc) -> tuple[float, str, float]:
+    """Replay a plan (every 0.005 rad, fingers as recorded) and measure, straight from pybullet's
+    contacts, the deepest robot-chair penetration that is not a holding pad on its held link,
+    the state it happens in, and the deepest pad contact on a held link."""
+    grasps = world.scene.grasps
+    worst, where, pad_worst = 0.0, "", 0.0
+    for s in doc["steps"]:
+        held = {a: g for a, g in s["stance_before"].items() if g and s["stance_after"].get(a) == g}
+        pads = {(pad, world.chair_links[grasps[g].link]) for a, g in held.items() for pad in world.pad_links[a]}
+        robot, objq, fingers = s["robot_waypoints"], s["object_waypoints"], s["finger_waypoints"]
+        rows = [np.array(r + f + (objq[k] if len(objq) == len(robot) else objq[0]))
+                for k, (r, f) in enumerate(zip(robot, fingers))]
+        for a, b in zip(rows, rows[1:] or rows):
+            n = max(1, int(np.ceil(np.abs(b - a).max() / 0.005)))
+            for k in range(n + 1):
+                x = a + (b - a) * k / n
+                world.set_robot(x[:14])
+                world.set_fingers("right", x[14])
+                world.set_fingers("left", x[15])
+                world.set_object(x[16:])
+                p.performCollisionDetection(physicsClientId=world.client)
+                for pt in p.getContactPoints(world.robot, world.chair, physicsClientId=world.client):
+                    depth = -pt[8]
+                    if (pt[3], pt[4]) in pads:
+                        pad_worst = max(pad_worst, depth)
+                    elif depth > worst:
+                        worst, where = depth, (f"step {s['index']} ({s['kind']}): {world.robot_link_name[pt[3]]} "
+                                               f"in {world.chair_link_name[pt[4]]}")
+    return worst, where, pad_worst

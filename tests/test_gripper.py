@@ -14,6 +14,7 @@ from foldenv.config import load_task
 from foldenv.gripper import fit_grasp, grasp_problems, link_boxes
 from foldenv.grasps import GraspPoint
 from foldenv.reachability import HOME
+from foldenv.validate import max_penetration
 from foldenv.world import PENETRATION_TOL
 
 
@@ -138,37 +139,6 @@ def test_problem_grasp_is_refused_with_its_reason(task, shared_world):
     finally:
         world.fits.clear()
         world.fits.update(fits)
-
-
-def max_penetration(world, doc) -> tuple[float, str, float]:
-    """Replay a plan (every 0.005 rad, fingers as recorded) and measure, straight from pybullet's
-    contacts, the deepest robot-chair penetration that is not a holding pad on its held link,
-    the state it happens in, and the deepest pad contact on a held link."""
-    grasps = world.scene.grasps
-    worst, where, pad_worst = 0.0, "", 0.0
-    for s in doc["steps"]:
-        held = {a: g for a, g in s["stance_before"].items() if g and s["stance_after"].get(a) == g}
-        pads = {(pad, world.chair_links[grasps[g].link]) for a, g in held.items() for pad in world.pad_links[a]}
-        robot, objq, fingers = s["robot_waypoints"], s["object_waypoints"], s["finger_waypoints"]
-        rows = [np.array(r + f + (objq[k] if len(objq) == len(robot) else objq[0]))
-                for k, (r, f) in enumerate(zip(robot, fingers))]
-        for a, b in zip(rows, rows[1:] or rows):
-            n = max(1, int(np.ceil(np.abs(b - a).max() / 0.005)))
-            for k in range(n + 1):
-                x = a + (b - a) * k / n
-                world.set_robot(x[:14])
-                world.set_fingers("right", x[14])
-                world.set_fingers("left", x[15])
-                world.set_object(x[16:])
-                p.performCollisionDetection(physicsClientId=world.client)
-                for pt in p.getContactPoints(world.robot, world.chair, physicsClientId=world.client):
-                    depth = -pt[8]
-                    if (pt[3], pt[4]) in pads:
-                        pad_worst = max(pad_worst, depth)
-                    elif depth > worst:
-                        worst, where = depth, (f"step {s['index']} ({s['kind']}): {world.robot_link_name[pt[3]]} "
-                                               f"in {world.chair_link_name[pt[4]]}")
-    return worst, where, pad_worst
 
 
 @pytest.mark.slow
