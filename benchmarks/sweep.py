@@ -6,7 +6,7 @@
       (every column but wall_s).
   python benchmarks/sweep.py suite [--n 200] [--seed 3000] [--workers 2]
       `foldenv suite --n N` then `foldenv eval --config configs/eval/sweep.yaml --workers N` on it
-      (30 s per plan): wall time and summary table.
+      (20 s per plan): wall time and summary table.
 
 Needs an idle machine for meaningful times. Last line: one JSON object.
 """

@@ -89,7 +89,7 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
         frontier = make_frontier(planner, graph, model)
         graph.deadline = deadline
         result = search(graph, frontier, max_expansions=task.budget.max_expansions, max_checks=max_checks,
-                        time_limit=max(0.0, deadline - time.monotonic()), on_progress=on_progress)
+                        time_limit=limit, started=t0, on_progress=on_progress)
         wall = time.monotonic() - t0  # the search's time; shortening the found plan is not search work
         work = dict(world.work)
         result.plan = [replace(step, path=graph.reach.shorten(step.path)) for step in result.plan]

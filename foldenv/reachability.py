@@ -22,7 +22,7 @@ import numpy as np
 from foldenv.robot import ARMS, ArmKinematics
 from foldenv.rules import holds_both_links
 from foldenv.stance import Configuration, WorldState
-from foldenv.world import PLAN_MARGIN, World
+from foldenv.world import PENETRATION_TOL, PLAN_MARGIN, World
 from planners.arm_motion import ArmMotionPlanner, ArmMotionSettings, densify
 from planners.closed_chain import ClosedChainSettings, interpolate_closed_chain
 from planners.ik import IKSettings, solve_ik
@@ -291,9 +291,11 @@ class Reachability:
         self.world.set_arm(_other(arm), other_q)
         self.world.set_grasped(grasped)
         self.world.set_fingers(arm, fingers)
+        # No penetration at all here (the validator allows PENETRATION_TOL): it replays the line
+        # more densely, and pybullet's reported depth of a graze varies with what it checked before.
         for q in densify([np.asarray(q) for q in line], LINE_CHECK_STEP):
             self.world.set_arm(arm, q)
-            reason = self.world.collision()
+            reason = self.world.collision(margin=PENETRATION_TOL)
             if reason:
                 return reason
         return None

@@ -224,16 +224,18 @@ def search(
     max_expansions: int | None = None,
     max_checks: int | None = None,
     time_limit: float | None = None,
+    started: float | None = None,
     on_progress: Callable[[SearchStats], None] | None = None,
 ) -> SearchResult:
     """Run Algorithm 1 lazily; see the module docstring.
 
     Budgets: ``max_expansions`` (states expanded), ``max_checks`` (reachability checks,
-    the work that bounds a search which only relaxes), ``time_limit`` (s). Deterministic
+    the work that bounds a search which only relaxes), ``time_limit`` (s, counted from
+    ``started``, a ``time.monotonic()`` value; default: now). Deterministic
     given a deterministic problem and frontier, and given work budgets rather than time:
     every loop iterates in insertion order and nothing is sampled here.
     """
-    t0 = time.monotonic()
+    t0 = time.monotonic() if started is None else started
     frontier = FifoFrontier() if frontier is None else frontier
     stats = SearchStats()
     # Reached set and back-pointers: key -> (parent key, PlanStep); None for the start.
@@ -253,7 +255,7 @@ def search(
 
     def out_of_budget() -> str | None:
         if time_limit is not None and time.monotonic() - t0 >= time_limit:
-            return f"time budget exhausted{at_caps()} (time_limit={time_limit:.1f}s)"
+            return f"time budget exhausted{at_caps()} (time_limit={time_limit:g}s)"
         if max_checks is not None and stats.reachability_checks >= max_checks:
             return f"check budget exhausted{at_caps()} (max_checks={max_checks})"
         return None

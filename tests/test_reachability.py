@@ -19,7 +19,7 @@ from planners.ik import solve_ik
 from planners.search import Failure
 
 HOME_Q = HOME["right"] + HOME["left"]
-TUBE, SEAT_EDGE = "back_right_tube_55", "seat_right_edge_12"
+TUBE, SEAT_EDGE = "back_right_tube_55", "seat_right_edge_38"
 BOTH = Stance(right=SEAT_EDGE, left=TUBE)
 
 
@@ -371,7 +371,7 @@ def test_motion_failure_from_a_colliding_start(chain, shared_reach, task):
 
 
 def test_work_counters(task, shared_world):
-    r = Reachability(shared_world, seed=3)
+    r = Reachability(shared_world, seed=0)
     w = shared_world.work
     before = dict(w)
     s0 = WorldState(Configuration(Stance(), task.start), HOME_Q)
@@ -381,6 +381,7 @@ def test_work_counters(task, shared_world):
     assert d["reachability_queries"] == 1 and d["motion_plans"] == 1 and d["reachable_ok"] == 1
     assert d["ik_solves"] >= 2 and d["collision_checks"] > 20
     t2 = r.reachable(t1.end, target(BOTH, task.start))
+    assert isinstance(t2, Transition), t2
     before = dict(w)
     t3 = r.reachable(t2.end, target(BOTH, r.obj.values({SEAT_JOINT: 0.3})))
     assert isinstance(t3, Transition)

@@ -2,6 +2,6 @@
 # both planners, a shorter per-plan budget than the held-out evaluation, two plans at a time on Ray.
 tasks: runs/suite.yaml
 planners: [bfs, learned]
-time_limit: 30        # s per plan
+time_limit: 20        # s per plan
 workers: 2
 out: runs/sweep
