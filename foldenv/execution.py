@@ -1,0 +1,753 @@
+"""Execute a plan in pybullet dynamics, watch the chair through its markers, replan when it differs.
+
+The executor owns its own pybullet client with gravity on:
+
+- the PR2 (fixed base) at the task's base pose, its arms and fingers under POSITION_CONTROL
+  with the URDF's effort limits; the robot's own weight is cancelled each tick (+m g at every
+  link's centre of mass), as the real PR2's spring counterbalance does (its arms need 36-42 Nm
+  at shoulder_lift against a 30 Nm limit);
+- the chair with its URDF masses and inertias (from its geometry), its base link fixed at its
+  *real* pose (the perturbed one), hinge damping, and Coulomb friction as a velocity motor of
+  small force (a real chair's hinges are stiff enough that a part left half-folded stays);
+- grasps as fixed constraints, created when the fingers close and removed when they open.
+  A friction grasp would need pad contact forces tuned against pybullet's soft contacts and
+  would slip at rest; a constraint holds exactly, and its maxForce bounds what it carries, so an
+  overloaded grasp slips and a drop is detected (the held link drifts from the gripper).
+
+Each step's waypoints are time-parameterised within the arm joints' URDF velocity limits and an
+acceleration limit (toppra) and tracked at 240 Hz. Before the first step and after each step the
+chair's base pose and joints are estimated from simulated noisy markers (foldenv.perception's
+marker model, on the links' true poses in this simulation) and compared with the plan. Beyond a
+tolerance, or when a step fails (a grasp that cannot close at its pose, an arm that cannot track),
+the executor recovers and replans: held grippers open and retreat, the arms go HOME (OMPL on the
+kinematic World), and `plan_task` plans from the estimated configuration, with the robot's base
+placed in the *estimated* chair frame. That is the planner's own start (HOME, empty stance).
+"""
+
+from __future__ import annotations
+
+import math
+import tempfile
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from foldenv.assets import pr2_urdf, suppress_stdout
+from foldenv.bullet import pybullet as p
+from foldenv.config import Task
+from foldenv.perception import (default_markers, estimate_joints, joint_frames, links_from_markers, perturb,
+                                wrap_angle)
+from foldenv.reachability import HOME
+from foldenv.robot import ARMS, PREFIX, RobotPose, arm_joint_names, base_transform
+from foldenv.world import bullet_pose
+
+SIM_HZ = 240.0
+GRAVITY = 9.81
+
+
+@dataclass(frozen=True)
+class ExecSettings:
+    """How the executor runs and judges a trial. Angles in degrees where the name says so."""
+
+    accel_limit: float = 1.5  # rad/s^2 for every arm joint (the URDF gives none)
+    velocity_scale: float = 0.5  # share of the URDF velocity limits (a chair in hand: not at full speed)
+    hinge_friction: float = 4.0  # Nm Coulomb friction per chair hinge (above the ~3 Nm gravity torques)
+    hinge_damping: float = 0.5  # Nm s/rad
+    grasp_force: float = 200.0  # N (Nm for torques) a grasp constraint carries before it slips
+    grasp_pos_tol: float = 0.01  # m: the opened pads clear the part by 1 cm each side
+    grasp_rot_tol_deg: float = 10.0  # the pads' face tolerance (foldenv.gripper.FACE_TOL)
+    track_tol: float = 0.1  # rad: an arm joint further than this from its trajectory cannot track
+    slip_tol: float = 0.01  # m: a held link this far from where the gripper took it has been dropped
+    replan_tol_deg: float = 3.0  # joint estimate vs plan (2 deg marker noise: mean 1.3, p95 3.1 per frame)
+    base_tol: float = 0.005  # m: chair base estimate vs plan
+    base_yaw_tol_deg: float = 1.0
+    goal_tol_deg: float = 2.0  # the chair's true final joints vs the goal
+    contact_force: float = 20.0  # N: an unintended contact above this fails the trial
+    frames: int = 10  # marker frames averaged per observation (a camera sees many between steps)
+    max_replans: int = 3
+    settle_s: float = 0.25  # s held at a step's end before the chair is observed
+    finger_speed: float = 0.5  # rad/s of finger angle
+    replan: bool = True
+    plan_time_limit: float | None = None  # s per replan (None: the task's)
+
+
+@dataclass(frozen=True)
+class Perturbation:
+    """Magnitudes a trial draws its perturbations from (each trial with its own seed)."""
+
+    base_offset: float = 0.0  # m, in a random horizontal direction
+    base_yaw: float = 0.0  # deg, random sign
+    joint_offset: float = 0.0  # deg per chair joint, random sign (into the joint's range)
+    noise_deg: float = 0.0  # marker rotation noise
+    noise_mm: float | None = None  # marker position noise (None: the same number as noise_deg)
+    push: float = 0.0  # N on the moving link, for 0.2 s in the middle of the first fold
+    friction: float = 0.0  # Nm extra hinge friction
+
+    @property
+    def marker_mm(self) -> float:
+        return self.noise_deg if self.noise_mm is None else self.noise_mm
+
+    def draw(self, task: Task, rng: np.random.Generator) -> "Drawn":
+        a = rng.uniform(0, 2 * math.pi)
+        yaw = math.radians(self.base_yaw) * rng.choice([-1.0, 1.0])
+        offsets = []
+        for j, q0 in zip(task.scene.articulated.joints, task.start):
+            d = math.radians(self.joint_offset) * rng.choice([-1.0, 1.0])
+            if not j.lower <= q0 + d <= j.upper:
+                d = -d  # into the range: a joint at its limit can only be off one way
+            offsets.append(float(np.clip(q0 + d, j.lower, j.upper) - q0))
+        push_dir = rng.uniform(0, 2 * math.pi)
+        return Drawn(self.base_offset * math.cos(a), self.base_offset * math.sin(a), yaw, tuple(offsets),
+                     self.push, (math.cos(push_dir), math.sin(push_dir), 0.0), self.friction)
+
+
+@dataclass(frozen=True)
+class Drawn:
+    """One trial's perturbations: the chair's real base pose in the planned chair frame, etc."""
+
+    dx: float
+    dy: float
+    dyaw: float  # rad
+    joint_offsets: tuple[float, ...]  # rad
+    push: float  # N
+    push_dir: tuple[float, float, float]
+    friction: float  # Nm extra
+
+
+@dataclass(frozen=True)
+class Observation:
+    joints: tuple[float, ...]  # rad, estimated
+    base: tuple[float, float, float]  # x, y, yaw of the chair base in the world, estimated
+
+
+@dataclass
+class StepOutcome:
+    failure: str | None = None
+    dropped: bool = False
+    duration: float = 0.0  # s of simulated time
+
+
+@dataclass
+class TrialResult:
+    trial: int
+    seed: int
+    success: bool
+    reason: str
+    replans: int
+    wall_s: float
+    sim_s: float  # simulated time
+    plan_s: float  # the original plan's own (time-parameterised) duration
+    final_error_deg: float
+    track_error_deg: float  # max |true chair joint - plan| while executing, deg
+    max_contact_n: float
+    replan_log: list[str] = field(default_factory=list)
+    frames: list = field(default_factory=list, repr=False)
+
+    def row(self) -> dict:
+        return {"trial": self.trial, "seed": self.seed, "success": int(self.success), "replans": self.replans,
+                "wall_s": round(self.wall_s, 2), "sim_s": round(self.sim_s, 2), "plan_s": round(self.plan_s, 2),
+                "final_error_deg": round(self.final_error_deg, 3), "track_error_deg": round(self.track_error_deg, 3),
+                "max_contact_n": round(self.max_contact_n, 1), "reason": self.reason,
+                "replan_reasons": " | ".join(self.replan_log)}
+
+
+# Time parameterisation ----------------------------------------------------------------
+@dataclass
+class Phase:
+    """A piece of a step: the robot moving along a timed path, or the fingers alone moving."""
+
+    duration: float
+    robot: object  # callable t -> (14,) targets, and its derivative
+    robot_d: object
+    fingers: object  # t -> (2,)
+    obj: object  # t -> planned object joints
+    fingers_only: bool = False
+
+
+def _linear(t0_vals: np.ndarray, t1_vals: np.ndarray, duration: float):
+    def f(t):
+        s = 0.0 if duration <= 0 else min(max(t / duration, 0.0), 1.0)
+        return t0_vals + (t1_vals - t0_vals) * s
+    return f
+
+
+def step_phases(step: dict, vlim: np.ndarray, alim: np.ndarray, finger_speed: float) -> list[Phase]:
+    """A plan step cut into timed phases: robot motion (toppra within vlim, alim) and finger-only moves."""
+    robot = np.asarray(step["robot_waypoints"], float)
+    n = len(robot)
+    objq = np.asarray(step["object_waypoints"], float)
+    objq = objq if len(objq) == n else np.repeat(objq[:1], n, axis=0)
+    fingers = np.asarray(step.get("finger_waypoints") or [[0.0, 0.0]] * n, float)
+    phases, k = [], 0
+    while k < n - 1:
+        if np.abs(robot[k + 1] - robot[k]).max() < 1e-6:  # the fingers alone move here
+            d = max(0.2, float(np.abs(fingers[k + 1] - fingers[k]).max()) / finger_speed)
+            q = robot[k]
+            phases.append(Phase(d, lambda t, q=q: q, lambda t: np.zeros(14), _linear(fingers[k], fingers[k + 1], d),
+                                lambda t, o=objq[k]: o, fingers_only=True))
+            k += 1
+            continue
+        e = k
+        while e < n - 1 and np.abs(robot[e + 1] - robot[e]).max() >= 1e-6:
+            e += 1
+        phases.append(_timed_path(robot[k:e + 1], fingers[k:e + 1], objq[k:e + 1], vlim, alim))
+        k = e
+    return phases
+
+
+def _timed_path(robot, fingers, objq, vlim, alim) -> Phase:
+    import toppra as ta
+    import toppra.algorithm as algo
+    import toppra.constraint as constraint
+
+    # Densify so the cubic spline through the waypoints stays within millimetres of the checked
+    # straight segments between them (its overshoot is a fraction of the spacing).
+    rows = [np.hstack([robot[0], fingers[0], objq[0]])]
+    for i in range(1, len(robot)):
+        m = max(1, int(np.ceil(np.abs(robot[i] - robot[i - 1]).max() / 0.03)))
+        a = np.hstack([robot[i - 1], fingers[i - 1], objq[i - 1]])
+        b = np.hstack([robot[i], fingers[i], objq[i]])
+        rows += [a + (b - a) * (j / m) for j in range(1, m + 1)]
+    way = np.array(rows)
+    seg = np.abs(np.diff(way[:, :14], axis=0)).max(axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    s /= s[-1]
+    path = ta.SplineInterpolator(s, way)
+    big = np.full(way.shape[1] - 14, 1e3)  # fingers and the object follow the path, unconstrained
+    v = np.concatenate([vlim, big])
+    a = np.concatenate([alim, big])
+    cons = [constraint.JointVelocityConstraint(np.stack([-v, v], axis=1)),
+            constraint.JointAccelerationConstraint(np.stack([-a, a], axis=1))]
+    gridpoints = np.linspace(0, 1, min(400, max(50, 4 * len(way))))
+    traj = algo.TOPPRA(cons, path, gridpoints=gridpoints, parametrizer="ParametrizeConstAccel").compute_trajectory(0, 0)
+    if traj is None:  # not expected for box limits; fall back to a slow, safe timing
+        d = float(s[-1] * 0 + np.abs(np.diff(way[:, :14], axis=0)).sum(axis=0).max() / (0.5 * vlim.min()))
+        return Phase(d, lambda t: path(min(t / d, 1.0))[:14], lambda t: np.zeros(14),
+                     lambda t: path(min(t / d, 1.0))[14:16], lambda t: path(min(t / d, 1.0))[16:])
+    d = float(traj.duration)
+    return Phase(d, lambda t: traj(min(t, d))[:14], lambda t: traj(min(t, d), 1)[:14],
+                 lambda t: traj(min(t, d))[14:16], lambda t: traj(min(t, d))[16:])
+
+
+def plan_duration(doc: dict, settings: ExecSettings = ExecSettings()) -> float:
+    """The plan's own duration (s) when time-parameterised as the executor runs it, settling included."""
+    vlim, alim = _arm_limits(settings)
+    return sum(sum(ph.duration for ph in step_phases(s, vlim, alim, settings.finger_speed)) + settings.settle_s
+               for s in doc["steps"])
+
+
+def _arm_limits(settings: ExecSettings) -> tuple[np.ndarray, np.ndarray]:
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(pr2_urdf()).getroot()
+    vel = {j.get("name"): float(j.find("limit").get("velocity")) for j in root.iter("joint") if j.find("limit") is not None}
+    names = arm_joint_names("right") + arm_joint_names("left")
+    return (np.array([vel[n] for n in names]) * settings.velocity_scale, np.full(14, settings.accel_limit))
+
+
+# The physics world ----------------------------------------------------------------------
+def _planar(T: np.ndarray) -> tuple[float, float, float]:
+    return float(T[0, 3]), float(T[1, 3]), math.atan2(T[1, 0], T[0, 0])
+
+
+class PhysicsExecutor:
+    """The robot and the chair in a pybullet dynamics client this object owns."""
+
+    def __init__(self, task: Task, drawn: Drawn, settings: ExecSettings = ExecSettings()):
+        self.task, self.drawn, self.settings = task, drawn, settings
+        scene = task.scene
+        self.obj = scene.articulated
+        self.client = c = p.connect(p.DIRECT)
+        p.setGravity(0, 0, -GRAVITY, physicsClientId=c)
+        p.setTimeStep(1.0 / SIM_HZ, physicsClientId=c)
+        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[3, 3, 0.05], physicsClientId=c)
+        vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[3, 3, 0.05], rgbaColor=[0.85, 0.85, 0.8, 1], physicsClientId=c)
+        self.floor = p.createMultiBody(0, col, vis, [0, 0, -0.05], physicsClientId=c)
+        # The chair's real pose in the world (the planned chair frame is the world frame).
+        self.chair_T = base_transform(drawn.dx, drawn.dy, drawn.dyaw)
+        with suppress_stdout():
+            self.robot = p.loadURDF(str(pr2_urdf()), scene.robot_base_position(), scene.robot_base_orientation(),
+                                    useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c)
+            with tempfile.TemporaryDirectory() as tmp:
+                path = Path(tmp) / "object.urdf"
+                path.write_text(scene.object.urdf_text())
+                self.chair = p.loadURDF(str(path), [drawn.dx, drawn.dy, 0.0],
+                                        p.getQuaternionFromEuler([0, 0, drawn.dyaw]), useFixedBase=True,
+                                        flags=p.URDF_USE_INERTIA_FROM_FILE | p.URDF_USE_SELF_COLLISION
+                                        | p.URDF_USE_SELF_COLLISION_INCLUDE_PARENT, physicsClientId=c)
+        self.links = {p.getBodyInfo(self.robot, physicsClientId=c)[0].decode(): -1}
+        joints, self.efforts, self.movable = {}, {}, []
+        for j in range(p.getNumJoints(self.robot, physicsClientId=c)):
+            info = p.getJointInfo(self.robot, j, physicsClientId=c)
+            self.links[info[12].decode()] = j
+            joints[info[1].decode()] = j
+            if info[2] != p.JOINT_FIXED:
+                self.movable.append(j)
+                self.efforts[j] = max(float(info[10]), 1.0)
+        self.arm_joints = [joints[n] for n in arm_joint_names("right") + arm_joint_names("left")]
+        from foldenv import gripper
+
+        self.finger_joints = {arm: [(joints[n], m, o) for n, (a, m, o) in gripper.finger_linkage().items() if a == arm]
+                              for arm in ARMS}
+        self.pad_links = {arm: [self.links[n] for n in gripper.pad_links(arm)] for arm in ARMS}
+        self.palm = {arm: self.links[f"{PREFIX[arm]}_gripper_palm_link"] for arm in ARMS}
+        self.tool = {arm: self.links[f"{PREFIX[arm]}_gripper_tool_frame"] for arm in ARMS}
+        self.calibration = gripper.calibration()
+        self.fits = gripper.fit_grasps(scene.grasps, scene.object.urdf_text())
+        self.chair_links = {p.getBodyInfo(self.chair, physicsClientId=c)[0].decode(): -1}
+        cj = {}
+        for j in range(p.getNumJoints(self.chair, physicsClientId=c)):
+            info = p.getJointInfo(self.chair, j, physicsClientId=c)
+            self.chair_links[info[12].decode()] = j
+            cj[info[1].decode()] = j
+        self.chair_joints = [cj[n] for n in self.obj.joint_names]
+        # The base and torso rest on the floor by design; the chair's base stands on it.
+        arm_links = {i for n, i in self.links.items() if n.startswith(("r_", "l_"))}
+        for i in self.links.values():
+            if i not in arm_links:
+                p.setCollisionFilterPair(self.robot, self.floor, i, -1, 0, physicsClientId=c)
+        p.setCollisionFilterPair(self.chair, self.floor, -1, -1, 0, physicsClientId=c)
+        # Start: the robot at HOME with open fingers, the chair at its (perturbed) start.
+        p.resetJointState(self.robot, joints["torso_lift_joint"], scene.robot.torso, physicsClientId=c)
+        self._reset(self.arm_joints, list(HOME["right"]) + list(HOME["left"]))
+        self.fingers = {arm: self.calibration.open for arm in ARMS}
+        for arm in ARMS:
+            self._reset([j for j, _, _ in self.finger_joints[arm]],
+                        [m * self.calibration.open + o for _, m, o in self.finger_joints[arm]])
+        start = np.asarray(task.start) + np.asarray(drawn.joint_offsets)
+        self._reset_chair(start)
+        friction = settings.hinge_friction + drawn.friction
+        for j in self.chair_joints:
+            p.changeDynamics(self.chair, j, jointDamping=settings.hinge_damping, physicsClientId=c)
+            p.setJointMotorControl2(self.chair, j, p.VELOCITY_CONTROL, targetVelocity=0, force=friction,
+                                    physicsClientId=c)
+        # Everything not commanded holds its reset value (torso, head, casters).
+        self.hold = {j: p.getJointState(self.robot, j, physicsClientId=c)[0] for j in self.movable}
+        # Every link but the (fixed) base, links on fixed joints too (the upper arm, the forearm).
+        self.masses = [(j, p.getDynamicsInfo(self.robot, j, physicsClientId=c)[0])
+                       for j in range(p.getNumJoints(self.robot, physicsClientId=c))]
+        self.masses = [(j, m) for j, m in self.masses if m > 0]
+        self.grasps: dict[str, tuple[int, str, np.ndarray]] = {}  # arm -> (constraint, chair link, T_palm_link)
+        self.t = 0.0
+        self.max_contact = 0.0
+        self.contact_what = ""
+        self.frame_every: int | None = None
+        self.frames: list = []
+        self.caption = ""
+        self.push_until = -1.0
+        self.push_link = -1
+
+    def close(self) -> None:
+        if self.client is not None and p.isConnected(self.client):
+            p.disconnect(self.client)
+        self.client = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def _reset(self, joints, values) -> None:
+        p.resetJointStatesMultiDof(self.robot, joints, [[float(v)] for v in values], physicsClientId=self.client)
+
+    def _reset_chair(self, q) -> None:
+        p.resetJointStatesMultiDof(self.chair, self.chair_joints, [[float(v)] for v in q], physicsClientId=self.client)
+
+    # State ---------------------------------------------------------------------------
+    def robot_q(self) -> np.ndarray:
+        return np.array([s[0] for s in p.getJointStates(self.robot, self.arm_joints, physicsClientId=self.client)])
+
+    def chair_q(self) -> np.ndarray:
+        return np.array([s[0] for s in p.getJointStates(self.chair, self.chair_joints, physicsClientId=self.client)])
+
+    def _link_T(self, body: int, i: int, com: bool = False) -> np.ndarray:
+        c = self.client
+        if i == -1:
+            pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=c)
+            if not com:
+                lpos, lorn = p.getDynamicsInfo(body, -1, physicsClientId=c)[3:5]
+                pos, orn = p.multiplyTransforms(pos, orn, *p.invertTransform(lpos, lorn))
+            return bullet_pose(pos, orn)
+        s = p.getLinkState(body, i, computeForwardKinematics=True, physicsClientId=c)
+        return bullet_pose(s[0], s[1]) if com else bullet_pose(s[4], s[5])
+
+    def tool_pose(self, arm: str) -> np.ndarray:
+        return self._link_T(self.robot, self.tool[arm])
+
+    def grasp_pose(self, grasp: str) -> np.ndarray:
+        """Where grasp point `grasp` really is (the chair's true link pose in this simulation)."""
+        g = self.task.scene.grasps[grasp]
+        return self._link_T(self.chair, self.chair_links[g.link]) @ g.pose()
+
+    # Perception ----------------------------------------------------------------------
+    def observe(self, rng: np.random.Generator, noise_deg: float, noise_mm: float) -> Observation:
+        """The chair's joints and base pose from `frames` noisy marker frames, averaged.
+
+        The markers are read off the links' true poses here; the estimate is
+        foldenv.perception's. The base stands on the floor, so its pose is planar: yaw from the
+        marker's rotation, position from the marker's position, each averaged over the frames.
+        """
+        markers = default_markers(self.obj)
+        frames = joint_frames(self.obj)
+        base = self.obj.model.names[1] if False else None  # noqa: the base link name comes from the chair
+        base = next(n for n, i in self.chair_links.items() if i == -1)
+        est, xs, ys, yaws = [], [], [], []
+        truth = {link: self._link_T(self.chair, i) for link, i in self.chair_links.items() if link in markers}
+        for _ in range(self.settings.frames):
+            seen = {link: perturb(T @ markers[link].pose(), noise_deg, noise_mm, rng) for link, T in truth.items()}
+            links = links_from_markers(markers, seen)
+            e = estimate_joints(self.obj, links, frames)
+            est.append([e[n].clipped for n in self.obj.joint_names])
+            # Planar base: yaw of the link's x axis; origin from the marker's position and that yaw
+            # (a marker 0.6 m up turns its tilt noise into centimetres if the full pose were used).
+            Tb = links[base]
+            yaw = math.atan2(Tb[1, 0], Tb[0, 0])
+            Tm = seen[base]
+            off = markers[base].pose()[:3, 3]
+            cz, sz = math.cos(yaw), math.sin(yaw)
+            xs.append(Tm[0, 3] - (cz * off[0] - sz * off[1]))
+            ys.append(Tm[1, 3] - (sz * off[0] + cz * off[1]))
+            yaws.append(yaw)
+        yaw = math.atan2(np.mean(np.sin(yaws)), np.mean(np.cos(yaws)))
+        return Observation(tuple(float(v) for v in np.mean(est, axis=0)), (float(np.mean(xs)), float(np.mean(ys)), yaw))
+
+    # Control -------------------------------------------------------------------------
+    def _tick(self, q_des, qd_des, finger_des) -> None:
+        c = self.client
+        forces = [self.efforts[j] for j in self.arm_joints]
+        p.setJointMotorControlArray(self.robot, self.arm_joints, p.POSITION_CONTROL, targetPositions=list(q_des),
+                                    targetVelocities=list(qd_des), forces=forces, physicsClientId=c)
+        js, ts = [], []
+        for arm, angle in zip(ARMS, finger_des):
+            for j, m, o in self.finger_joints[arm]:
+                js.append(j)
+                ts.append(m * angle + o)
+        p.setJointMotorControlArray(self.robot, js, p.POSITION_CONTROL, targetPositions=ts,
+                                    forces=[self.efforts[j] for j in js], physicsClientId=c)
+        # The counterbalance: the robot's weight cancelled at each link's centre of mass.
+        states = p.getLinkStates(self.robot, [j for j, _ in self.masses], physicsClientId=c)
+        for (j, m), s in zip(self.masses, states):
+            p.applyExternalForce(self.robot, j, [0, 0, m * GRAVITY], s[0], p.WORLD_FRAME, physicsClientId=c)
+        if self.t < self.push_until:
+            pos = p.getLinkState(self.chair, self.push_link, physicsClientId=c)[0]
+            f = [self.drawn.push * d for d in self.drawn.push_dir]
+            p.applyExternalForce(self.chair, self.push_link, f, pos, p.WORLD_FRAME, physicsClientId=c)
+        p.stepSimulation(physicsClientId=c)
+        self.t += 1.0 / SIM_HZ
+        self._tick_count = getattr(self, "_tick_count", 0) + 1
+        if self._tick_count % 8 == 0:
+            self._check_contacts()
+        if self.frame_every and self._tick_count % self.frame_every == 0:
+            self.frames.append(self.render())
+
+    def _check_contacts(self) -> None:
+        """The largest contact force the robot makes with anything but the part a gripper holds."""
+        c = self.client
+        held = {(pad, self.chair_links[link]) for arm, (_, link, _) in self.grasps.items() for pad in self.pad_links[arm]}
+        for pt in p.getContactPoints(bodyA=self.robot, physicsClientId=c):
+            if pt[2] == self.chair and (pt[3], pt[4]) in held:
+                continue
+            if pt[9] > self.max_contact:
+                self.max_contact = pt[9]
+                other = "chair" if pt[2] == self.chair else "floor" if pt[2] == self.floor else "robot"
+                self.contact_what = f"robot link {pt[3]} on {other} link {pt[4]}"
+
+    def held_slip(self) -> float:
+        """How far (m) a held link has moved from where its gripper took it (the worst arm)."""
+        worst = 0.0
+        for arm, (_, link, T_rel) in self.grasps.items():
+            T = np.linalg.inv(self._link_T(self.robot, self.palm[arm], com=True)) @ \
+                self._link_T(self.chair, self.chair_links[link], com=True)
+            worst = max(worst, float(np.linalg.norm(T[:3, 3] - T_rel[:3, 3])))
+        return worst
+
+    def close_grasp(self, arm: str, grasp: str) -> str | None:
+        """Make the grasp if the gripper is at its grasp point (a constraint from here on), else why not."""
+        s = self.settings
+        T_tool, T_g = self.tool_pose(arm), self.grasp_pose(grasp)
+        err = float(np.linalg.norm(T_tool[:3, 3] - T_g[:3, 3]))
+        rot = math.degrees(math.acos(np.clip((np.trace(T_tool[:3, :3].T @ T_g[:3, :3]) - 1) / 2, -1, 1)))
+        if err > s.grasp_pos_tol or rot > s.grasp_rot_tol_deg:
+            return (f"the {arm} gripper cannot close on {grasp}: {err * 1000:.0f} mm, {rot:.1f} deg off its grasp point")
+        link = self.task.scene.grasps[grasp].link
+        c = self.client
+        li = self.chair_links[link]
+        Tp = self._link_T(self.robot, self.palm[arm], com=True)
+        Tc = self._link_T(self.chair, li, com=True)
+        T_rel = np.linalg.inv(Tp) @ Tc
+        from foldenv.perception import quaternion_from_rotation
+
+        w, x, y, z = quaternion_from_rotation(T_rel[:3, :3])
+        cid = p.createConstraint(self.robot, self.palm[arm], self.chair, li, p.JOINT_FIXED, [0, 0, 0],
+                                 parentFramePosition=list(T_rel[:3, 3]), childFramePosition=[0, 0, 0],
+                                 parentFrameOrientation=[x, y, z, w], childFrameOrientation=[0, 0, 0, 1],
+                                 physicsClientId=c)
+        p.changeConstraint(cid, maxForce=s.grasp_force, physicsClientId=c)
+        # The pads sit on the part's faces; with the constraint holding it, their contact would
+        # only fight the constraint.
+        for pad in self.pad_links[arm]:
+            p.setCollisionFilterPair(self.robot, self.chair, pad, li, 0, physicsClientId=c)
+        self.grasps[arm] = (cid, link, T_rel)
+        return None
+
+    def open_grasp(self, arm: str) -> None:
+        if arm not in self.grasps:
+            return
+        cid, link, _ = self.grasps.pop(arm)
+        p.removeConstraint(cid, physicsClientId=self.client)
+        self._pads_released = getattr(self, "_pads_released", []) + [(arm, link)]
+
+    def _restore_pads(self) -> None:
+        for arm, link in getattr(self, "_pads_released", []):
+            for pad in self.pad_links[arm]:
+                p.setCollisionFilterPair(self.robot, self.chair, pad, self.chair_links[link], 1,
+                                         physicsClientId=self.client)
+        self._pads_released = []
+
+    def follow(self, phases: list[Phase], on_phase=None) -> tuple[StepOutcome, float]:
+        """Track timed phases; returns the outcome and the largest |chair - plan| (rad) seen."""
+        s = self.settings
+        t0 = self.t
+        worst_chair = 0.0
+        for k, ph in enumerate(phases):
+            if on_phase is not None and (why := on_phase(k, ph)):
+                return StepOutcome(why, duration=self.t - t0), worst_chair
+            n = max(1, int(math.ceil(ph.duration * SIM_HZ)))
+            for i in range(1, n + 1):
+                tt = min(i / SIM_HZ, ph.duration)
+                q_des = ph.robot(tt)
+                self._tick(q_des, ph.robot_d(tt), ph.fingers(tt))
+                if i % 4 == 0:
+                    q = self.robot_q()
+                    err = np.abs(q - q_des)
+                    if err.max() > s.track_tol:
+                        j = int(np.argmax(err))
+                        name = (arm_joint_names("right") + arm_joint_names("left"))[j]
+                        return StepOutcome(f"the arm cannot track: {name} {err[j]:.2f} rad off", duration=self.t - t0), worst_chair
+                    worst_chair = max(worst_chair, float(np.abs(self.chair_q() - ph.obj(tt)).max()))
+                    if self.grasps and self.held_slip() > s.slip_tol:
+                        return StepOutcome("dropped: a held part slipped out of the gripper", dropped=True,
+                                           duration=self.t - t0), worst_chair
+        last = phases[-1] if phases else None
+        if last is not None:
+            q_end, f_end = last.robot(last.duration), last.fingers(last.duration)
+            for _ in range(int(s.settle_s * SIM_HZ)):
+                self._tick(q_end, np.zeros(14), f_end)
+            if self.grasps and self.held_slip() > s.slip_tol:
+                return StepOutcome("dropped: a held part slipped out of the gripper", dropped=True,
+                                   duration=self.t - t0), worst_chair
+            worst_chair = max(worst_chair, float(np.abs(self.chair_q() - last.obj(last.duration)).max()))
+        return StepOutcome(duration=self.t - t0), worst_chair
+
+    def hold_still(self, seconds: float) -> None:
+        q, f = self.robot_q(), [self.fingers[a] for a in ARMS]
+        for _ in range(int(seconds * SIM_HZ)):
+            self._tick(q, np.zeros(14), f)
+
+    # Rendering -----------------------------------------------------------------------
+    def render(self, width: int = 320, height: int = 240) -> np.ndarray:
+        c = self.client
+        view = p.computeViewMatrixFromYawPitchRoll((0.0, -0.3, 0.5), 2.0, 135.0, -22.0, 0, 2, physicsClientId=c)
+        proj = p.computeProjectionMatrixFOV(50, width / height, 0.05, 10, physicsClientId=c)
+        img = p.getCameraImage(width, height, view, proj, renderer=p.ER_TINY_RENDERER, lightDirection=[1, -1, 2],
+                               shadow=0, physicsClientId=c)
+        rgb = np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3].copy()
+        if self.caption:
+            from PIL import Image, ImageDraw
+
+            im = Image.fromarray(rgb)
+            ImageDraw.Draw(im).text((4, 4), self.caption, fill=(200, 0, 0))
+            rgb = np.asarray(im)
+        return rgb
+
+
+# Trials ---------------------------------------------------------------------------------
+def _deviation(obs: Observation, planned_q, plan_T: np.ndarray, s: ExecSettings, names) -> str | None:
+    """Why what is seen differs from the plan beyond the tolerances, or None."""
+    x, y, yaw = _planar(np.linalg.inv(plan_T) @ base_transform(*obs.base))
+    d = math.hypot(x, y)
+    if d > s.base_tol or abs(math.degrees(yaw)) > s.base_yaw_tol_deg:
+        return f"chair base {d * 1000:.0f} mm, {math.degrees(yaw):+.1f} deg off the plan's"
+    err = np.degrees(np.abs(np.asarray(obs.joints) - np.asarray(planned_q)))
+    if err.max() > s.replan_tol_deg:
+        j = int(np.argmax(err))
+        return f"{names[j]} seen {err[j]:.1f} deg off the plan"
+    return None
+
+
+def _joined(arm: str, q_arm, other) -> list[float]:
+    return list(q_arm) + list(other) if arm == "right" else list(other) + list(q_arm)
+
+
+def estimated_task(task: Task, obs: Observation) -> Task:
+    """The task as perceived: start at the estimated joints, the robot's base in the estimated chair frame."""
+    r = task.scene.robot
+    T = np.linalg.inv(base_transform(*obs.base)) @ r.transform()
+    x, y, yaw = _planar(T)
+    scene = replace(task.scene, robot=RobotPose(x, y, yaw, r.torso))
+    start = tuple(min(max(v, j.lower), j.upper) for v, j in zip(obs.joints, task.scene.articulated.joints))
+    return replace(task, scene=scene, start=start, name=f"{task.name}-replan")
+
+
+def recover(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator) -> str | None:
+    """Held grippers open and retreat along their approach, then both arms go HOME (OMPL). None or why not."""
+    from foldenv.reachability import Reachability
+    from foldenv.world import World
+
+    vlim, alim = _arm_limits(ex.settings)
+    fs = ex.settings.finger_speed
+    with World(task_est.scene) as world:
+        reach = Reachability(world, seed=int(rng.integers(0, 2**31 - 1)))
+        obj_q = task_est.start
+        for arm in [a for a in ARMS if a in ex.grasps]:
+            g = ex.held[arm]
+            fit = world.fits[g]
+            q = ex.robot_q()
+            k = ARMS.index(arm)
+            mine, other = (q[:7], q[7:]) if arm == "right" else (q[7:], q[:7])
+            ex.open_grasp(arm)
+            f0 = [ex.fingers[a] for a in ARMS]
+            f1 = list(f0)
+            f1[k] = fit.clear
+            line = reach._approach_line(arm, g, obj_q, mine, rng)
+            if line is None:
+                return f"cannot retreat the {arm} gripper from {g}"
+            robot = [_joined(arm, mine, other)] * 2 + [_joined(arm, qa, other) for qa in line[::-1]]
+            f2 = list(f1)
+            f2[k] = ex.calibration.open
+            fingers = [f0, f1] + [f1] * (len(line) - 1) + [f2]
+            robot.append(robot[-1])
+            out, _ = ex.follow(step_phases({"robot_waypoints": robot, "object_waypoints": [list(obj_q)],
+                                            "finger_waypoints": fingers}, vlim, alim, fs))
+            ex.fingers = dict(zip(ARMS, f2))
+            if out.failure:
+                return out.failure
+        ex._restore_pads()
+        for arm in ARMS:
+            q = ex.robot_q()
+            mine, other = (q[:7], q[7:]) if arm == "right" else (q[7:], q[:7])
+            if np.abs(mine - np.asarray(HOME[arm])).max() < 1e-3:
+                continue
+            planner = reach._arm_planner(arm, other, obj_q, {})
+            path, why = planner.plan(mine, np.asarray(HOME[arm]), int(rng.integers(1, 2**31 - 1)))
+            if path is None:
+                return f"no path home for the {arm} arm: {why}"
+            robot = [_joined(arm, qa, other) for qa in path]
+            out, _ = ex.follow(step_phases({"robot_waypoints": robot, "object_waypoints": [list(obj_q)],
+                                            "finger_waypoints": [[ex.fingers[a] for a in ARMS]] * len(robot)},
+                                           vlim, alim, fs))
+            if out.failure:
+                return out.failure
+    return None
+
+
+def run_step(ex: PhysicsExecutor, step: dict, vlim, alim) -> tuple[StepOutcome, float]:
+    """One plan step in physics: grasps close (a constraint) at the end of a grasp, open at a release's start."""
+    phases = step_phases(step, vlim, alim, ex.settings.finger_speed)
+    kind, arm = step["kind"], step.get("arm")
+    objq = np.asarray(step["object_waypoints"])
+    moving = np.flatnonzero(np.abs(objq[-1] - objq[0]) > 1e-6)
+
+    def on_phase(k: int, ph: Phase) -> str | None:
+        if kind == "grasp" and ph.fingers_only and k == len(phases) - 1:
+            g = step["stance_after"][arm]
+            why = ex.close_grasp(arm, g)
+            if why is None:
+                ex.held[arm] = g
+            return why
+        if kind == "release" and k == 0:
+            ex.open_grasp(arm)
+            ex.held.pop(arm, None)
+        if kind == "fold" and not ph.fingers_only and len(moving) and ex.drawn.push > 0 and not ex.pushed:
+            # The push: in the middle of the first fold, on the link that folds.
+            child = ex.obj.joints[int(moving[0])].child
+            ex.push_link = ex.chair_links[child]
+            ex.push_from, ex.push_until = ex.t + ph.duration / 2, ex.t + ph.duration / 2 + 0.2
+            ex.pushed = True
+        return None
+
+    out, worst = ex.follow(phases, on_phase)
+    if step.get("finger_waypoints"):
+        ex.fingers = dict(zip(ARMS, step["finger_waypoints"][-1]))
+    if kind == "release":
+        ex._restore_pads()
+    return out, worst
+
+
+def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, settings: ExecSettings = ExecSettings(),
+              trial: int = 0, record: bool = False, log=None) -> TrialResult:
+    """Execute `doc` (planned for `task`) once in physics under perturbations drawn with `seed`."""
+    from foldenv.planning import plan_task
+    from foldenv.plan_io import plan_document
+    from foldenv.config import start_is_goal
+
+    wall0 = time.monotonic()
+    rng = np.random.default_rng(seed)
+    drawn = perturbation.draw(task, rng)
+    s = settings
+    vlim, alim = _arm_limits(s)
+    plan_s = plan_duration(doc, s)
+    names = task.scene.articulated.joint_names
+    noise = (perturbation.noise_deg, perturbation.marker_mm)
+    replan_log: list[str] = []
+    track = 0.0
+    reason, dropped = "", False
+    with PhysicsExecutor(task, drawn, s) as ex:
+        ex.held, ex.pushed, ex.push_from = {}, False, -1.0
+        if record:
+            ex.frame_every = int(SIM_HZ / 6)
+        ex.hold_still(s.settle_s)  # the chair settles on its hinges under gravity
+        steps, plan_T, i = doc["steps"], np.eye(4), 0
+        obs = ex.observe(rng, *noise)
+        why = _deviation(obs, steps[0]["object_waypoints"][0], plan_T, s, names)
+        while True:
+            if why and s.replan:
+                if len(replan_log) >= s.max_replans:
+                    reason = f"gave up after {s.max_replans} replans: {why}"
+                    break
+                task_est = estimated_task(task, obs)
+                ex.caption = f"replan: {why}"
+                replan_log.append(f"after step {i}: {why}")
+                if log:
+                    log(f"  trial {trial}: replan after step {i}: {why}")
+                if (fail := recover(ex, task_est, rng)) is not None:
+                    reason = f"recovery failed: {fail}"
+                    break
+                if start_is_goal(task_est.start, task_est.goal):
+                    break
+                result = plan_task(task_est.with_seed(int(rng.integers(0, 2**31 - 1))), time_limit=s.plan_time_limit)
+                if not result.solved:
+                    reason = f"replanning failed: {result.search.reason}"
+                    break
+                steps, plan_T, i = plan_document(result)["steps"], base_transform(*obs.base), 0
+                obs = ex.observe(rng, *noise)
+                ex.caption = ""
+            if i == len(steps):
+                break
+            out, worst = run_step(ex, steps[i], vlim, alim)
+            track = max(track, worst)
+            if out.failure:
+                if out.dropped or not s.replan:
+                    reason, dropped = out.failure, out.dropped
+                    break
+                obs = ex.observe(rng, *noise)
+                why = out.failure
+                continue
+            obs = ex.observe(rng, *noise)
+            why = _deviation(obs, steps[i]["object_waypoints"][-1], plan_T, s, names)
+            i += 1
+        final = ex.chair_q()
+        final_err = float(np.degrees(np.abs(final - np.asarray(task.goal)).max()))
+        contact, sim_s, frames = ex.max_contact, ex.t, ex.frames
+        contact_what = ex.contact_what
+    if not reason:
+        if final_err > s.goal_tol_deg:
+            reason = f"goal missed by {final_err:.1f} deg"
+        elif contact > s.contact_force:
+            reason = f"unintended contact of {contact:.0f} N ({contact_what})"
+    success = not reason
+    return TrialResult(trial, seed, success, reason or "goal reached", len(replan_log), time.monotonic() - wall0,
+                       sim_s, plan_s, final_err, math.degrees(track), contact, replan_log, frames)
