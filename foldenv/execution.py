@@ -62,14 +62,15 @@ class ExecSettings:
     slip_tol: float = 0.01  # m: a held link this far from where the gripper took it has been dropped
     replan_tol_deg: float = 3.0  # joint estimate vs plan (2 deg marker noise: mean 1.3, p95 3.1 per frame)
     base_tol: float = 0.005  # m: chair base estimate vs plan
-    base_yaw_tol_deg: float = 1.0
+    base_yaw_tol_deg: float = 1.5
     goal_tol_deg: float = 2.0  # the chair's true final joints vs the goal
     contact_force: float = 20.0  # N: an unintended contact above this fails the trial
-    frames: int = 10  # marker frames averaged per observation (a camera sees many between steps)
+    frames: int = 30  # marker frames averaged per observation (a camera sees many between steps)
     max_replans: int = 3
     settle_s: float = 0.25  # s held at a step's end before the chair is observed
     finger_speed: float = 0.5  # rad/s of finger angle
     replan: bool = True
+    position_gain: float = 0.1  # pybullet's default; 0.5 let a wrist run away after a release
     plan_time_limit: float | None = None  # s per replan (None: the task's)
 
 
@@ -324,7 +325,11 @@ class PhysicsExecutor:
             p.setJointMotorControl2(self.chair, j, p.VELOCITY_CONTROL, targetVelocity=0, force=friction,
                                     physicsClientId=c)
         # Everything not commanded holds its reset value (torso, head, casters).
-        self.hold = {j: p.getJointState(self.robot, j, physicsClientId=c)[0] for j in self.movable}
+        arm_fingers = set(self.arm_joints) | {j for arm in ARMS for j, _, _ in self.finger_joints[arm]}
+        hold = [j for j in self.movable if j not in arm_fingers]
+        p.setJointMotorControlArray(self.robot, hold, p.POSITION_CONTROL,
+                                    targetPositions=[p.getJointState(self.robot, j, physicsClientId=c)[0] for j in hold],
+                                    forces=[self.efforts[j] for j in hold], physicsClientId=c)
         # Every link but the (fixed) base, links on fixed joints too (the upper arm, the forearm).
         self.masses = [(j, p.getDynamicsInfo(self.robot, j, physicsClientId=c)[0])
                        for j in range(p.getNumJoints(self.robot, physicsClientId=c))]
@@ -336,8 +341,9 @@ class PhysicsExecutor:
         self.frame_every: int | None = None
         self.frames: list = []
         self.caption = ""
-        self.push_until = -1.0
+        self.push_from = self.push_until = -1.0
         self.push_link = -1
+        self.base_frames: list[tuple[float, float, float]] = []
 
     def close(self) -> None:
         if self.client is not None and p.isConnected(self.client):
@@ -392,7 +398,6 @@ class PhysicsExecutor:
         """
         markers = default_markers(self.obj)
         frames = joint_frames(self.obj)
-        base = self.obj.model.names[1] if False else None  # noqa: the base link name comes from the chair
         base = next(n for n, i in self.chair_links.items() if i == -1)
         est, xs, ys, yaws = [], [], [], []
         truth = {link: self._link_T(self.chair, i) for link, i in self.chair_links.items() if link in markers}
@@ -411,6 +416,10 @@ class PhysicsExecutor:
             xs.append(Tm[0, 3] - (cz * off[0] - sz * off[1]))
             ys.append(Tm[1, 3] - (sz * off[0] + cz * off[1]))
             yaws.append(yaw)
+        # The chair's base is fixed on the floor (nothing here moves it), so every frame of it seen
+        # this trial counts; the joints move, so only this observation's frames do.
+        self.base_frames += list(zip(xs, ys, yaws))
+        xs, ys, yaws = (np.array(v) for v in zip(*self.base_frames))
         yaw = math.atan2(np.mean(np.sin(yaws)), np.mean(np.cos(yaws)))
         return Observation(tuple(float(v) for v in np.mean(est, axis=0)), (float(np.mean(xs)), float(np.mean(ys)), yaw))
 
@@ -419,7 +428,9 @@ class PhysicsExecutor:
         c = self.client
         forces = [self.efforts[j] for j in self.arm_joints]
         p.setJointMotorControlArray(self.robot, self.arm_joints, p.POSITION_CONTROL, targetPositions=list(q_des),
-                                    targetVelocities=list(qd_des), forces=forces, physicsClientId=c)
+                                    targetVelocities=list(qd_des), forces=forces,
+                                    positionGains=[self.settings.position_gain] * 14, velocityGains=[1.0] * 14,
+                                    physicsClientId=c)
         js, ts = [], []
         for arm, angle in zip(ARMS, finger_des):
             for j, m, o in self.finger_joints[arm]:
@@ -431,7 +442,7 @@ class PhysicsExecutor:
         states = p.getLinkStates(self.robot, [j for j, _ in self.masses], physicsClientId=c)
         for (j, m), s in zip(self.masses, states):
             p.applyExternalForce(self.robot, j, [0, 0, m * GRAVITY], s[0], p.WORLD_FRAME, physicsClientId=c)
-        if self.t < self.push_until:
+        if self.push_from <= self.t < self.push_until:
             pos = p.getLinkState(self.chair, self.push_link, physicsClientId=c)[0]
             f = [self.drawn.push * d for d in self.drawn.push_dir]
             p.applyExternalForce(self.chair, self.push_link, f, pos, p.WORLD_FRAME, physicsClientId=c)
@@ -452,8 +463,10 @@ class PhysicsExecutor:
                 continue
             if pt[9] > self.max_contact:
                 self.max_contact = pt[9]
-                other = "chair" if pt[2] == self.chair else "floor" if pt[2] == self.floor else "robot"
-                self.contact_what = f"robot link {pt[3]} on {other} link {pt[4]}"
+                rn = {i: n for n, i in self.links.items()}
+                other = ({i: n for n, i in self.chair_links.items()}.get(pt[4], "?") if pt[2] == self.chair
+                         else "the floor" if pt[2] == self.floor else "robot")
+                self.contact_what = f"{rn.get(pt[3], '?')} on {other} at t={self.t:.1f} s"
 
     def held_slip(self) -> float:
         """How far (m) a held link has moved from where its gripper took it (the worst arm)."""
@@ -526,7 +539,8 @@ class PhysicsExecutor:
                     if err.max() > s.track_tol:
                         j = int(np.argmax(err))
                         name = (arm_joint_names("right") + arm_joint_names("left"))[j]
-                        return StepOutcome(f"the arm cannot track: {name} {err[j]:.2f} rad off", duration=self.t - t0), worst_chair
+                        return StepOutcome(f"the arm cannot track: {name} {err[j]:.2f} rad off (at {q[j]:.3f}, "
+                                           f"wanted {q_des[j]:.3f})", duration=self.t - t0), worst_chair
                     worst_chair = max(worst_chair, float(np.abs(self.chair_q() - ph.obj(tt)).max()))
                     if self.grasps and self.held_slip() > s.slip_tol:
                         return StepOutcome("dropped: a held part slipped out of the gripper", dropped=True,
@@ -615,11 +629,12 @@ def recover(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator) -> st
             line = reach._approach_line(arm, g, obj_q, mine, rng)
             if line is None:
                 return f"cannot retreat the {arm} gripper from {g}"
-            robot = [_joined(arm, mine, other)] * 2 + [_joined(arm, qa, other) for qa in line[::-1]]
+            # The line starts at the grasp (these joints): open to clear there, retreat, open fully.
+            robot = [_joined(arm, mine, other)] + [_joined(arm, qa, other) for qa in line[::-1]]
+            robot.append(robot[-1])
             f2 = list(f1)
             f2[k] = ex.calibration.open
-            fingers = [f0, f1] + [f1] * (len(line) - 1) + [f2]
-            robot.append(robot[-1])
+            fingers = [f0] + [f1] * len(line) + [f2]
             out, _ = ex.follow(step_phases({"robot_waypoints": robot, "object_waypoints": [list(obj_q)],
                                             "finger_waypoints": fingers}, vlim, alim, fs))
             ex.fingers = dict(zip(ARMS, f2))
