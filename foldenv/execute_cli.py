@@ -1,0 +1,128 @@
+"""`foldenv execute`: run a plan in pybullet dynamics under perturbations, replanning from what is seen."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+from dataclasses import replace
+from pathlib import Path
+
+from foldenv import flags
+
+OUTPUTS = ("results.csv", "summary.md", "run.json")
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    from foldenv.config import DEFAULT_TASK
+
+    p.add_argument("--task", default=None, help=f"task file (default: the plan's embedded task, else {DEFAULT_TASK})")
+    p.add_argument("--plan", default=None, help="plan.json to execute (default: plan the task first)")
+    p.add_argument("--seed", type=flags.seed, default=0, help="seed of trial 0; trial k uses seed+k (default: 0)")
+    p.add_argument("--trials", type=flags.positive_int, default=1, help="number of trials (default: 1)")
+    p.add_argument("--base-offset", type=flags.nonnegative, default=0.0, metavar="M",
+                   help="the chair's real base this many metres off the planned one, in a random direction")
+    p.add_argument("--base-yaw", type=flags.nonnegative, default=0.0, metavar="DEG",
+                   help="the chair's real base turned this many degrees off the planned one (random sign)")
+    p.add_argument("--joint-offset", type=flags.nonnegative, default=0.0, metavar="DEG",
+                   help="each chair joint starts this many degrees off its planned start (into its range)")
+    p.add_argument("--noise-deg", type=flags.nonnegative, default=0.0, metavar="D",
+                   help="marker noise: D degrees of rotation and D mm of position per marker frame")
+    p.add_argument("--push", type=flags.nonnegative, default=0.0, metavar="N",
+                   help="push the folding link with N newtons (random horizontal direction, 0.2 s) mid first fold")
+    p.add_argument("--friction", type=flags.nonnegative, default=0.0, metavar="NM",
+                   help="extra hinge friction in Nm (on top of the chair's 4 Nm)")
+    p.add_argument("--tol-deg", type=flags.nonnegative, default=None,
+                   help="replan when a joint estimate is this far off the plan (default: 3, the p95 perception error "
+                        "at 2 deg marker noise)")
+    p.add_argument("--no-replan", action="store_true", help="execute blind: never replan; a failed step ends the trial")
+    p.add_argument("--out", type=flags.output_dir, default="runs/execute", help="output folder (default: %(default)s)")
+    p.add_argument("--record", type=flags.output_file, default=None, metavar="GIF",
+                   help="record a GIF of the first trial that replans (else trial 0)")
+
+
+def _load(args):
+    from foldenv.config import load_task, task_from_dict
+    from foldenv.loader import ConfigError
+    from foldenv.plan_io import read_plan
+
+    if args.plan is None:
+        return (load_task(args.task) if args.task else load_task()), None
+    doc = read_plan(args.plan)
+    if args.task:
+        return load_task(args.task), doc
+    try:
+        return task_from_dict(doc["task"], f"{args.plan}: task"), doc
+    except ConfigError:
+        raise
+    except (KeyError, TypeError) as exc:
+        raise ConfigError(f"{args.plan}: task: {exc}") from None
+
+
+def run(args) -> int:
+    from foldenv.animation import write_gif
+    from foldenv.cli import EXIT_FAIL, _output_dir
+    from foldenv.execution import ExecSettings, Perturbation, plan_duration, run_trial
+    from foldenv.plan_io import plan_document
+    from foldenv.planning import plan_task
+    from foldenv.validate import validate_plan
+
+    task, doc = _load(args)
+    out = _output_dir(Path(args.out))
+    for name in OUTPUTS:
+        (out / name).unlink(missing_ok=True)
+    if doc is None:
+        result = plan_task(task)
+        if not result.solved:
+            print(f"planning failed: {result.search.reason}")
+            return EXIT_FAIL
+        doc = plan_document(result)
+        print(f"planned: {len(doc['steps'])} steps in {result.wall_s:.1f} s")
+    violations = validate_plan(doc, task=task)
+    if violations:
+        print(f"INVALID plan: {violations[0]}")
+        return EXIT_FAIL
+    settings = ExecSettings(replan=not args.no_replan)
+    if args.tol_deg is not None:
+        settings = replace(settings, replan_tol_deg=args.tol_deg)
+    pert = Perturbation(args.base_offset, args.base_yaw, args.joint_offset, args.noise_deg, None, args.push,
+                        args.friction)
+    rows, recorded = [], None
+    for k in range(args.trials):
+        r = run_trial(task, doc, pert, args.seed + k, settings, trial=k, record=bool(args.record) and recorded is None,
+                      log=print)
+        if r.frames and (r.replans or k == args.trials - 1 or not settings.replan):
+            recorded = r
+        rows.append(r.row())
+        print(f"trial {k}: {'ok  ' if r.success else 'FAIL'} {r.reason}; replans {r.replans}, final error "
+              f"{r.final_error_deg:.2f} deg, tracking {r.track_error_deg:.2f} deg, {r.wall_s:.1f} s wall for "
+              f"{r.sim_s:.1f} s simulated")
+    with open(out / "results.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    ok = sum(r["success"] for r in rows)
+    plan_s = plan_duration(doc, settings)
+    med_wall = sorted(r["wall_s"] for r in rows)[len(rows) // 2]
+    summary = [
+        f"# foldenv execute: {task.name}", "",
+        f"- perturbations: base {pert.base_offset} m, {pert.base_yaw} deg; joints {pert.joint_offset} deg; "
+        f"marker noise {pert.noise_deg} deg / {pert.marker_mm} mm; push {pert.push} N; extra friction {pert.friction} Nm",
+        f"- replanning: {'on' if settings.replan else 'off'} (joint tolerance {settings.replan_tol_deg} deg, base "
+        f"{settings.base_tol * 1000:.0f} mm / {settings.base_yaw_tol_deg} deg)",
+        f"- **{ok} of {len(rows)} trials succeed**; replans {sum(r['replans'] for r in rows)} in all",
+        f"- plan duration {plan_s:.1f} s; median trial wall time {med_wall:.1f} s "
+        f"({med_wall / plan_s:.2f}x the plan's duration)",
+        f"- worst tracking error {max(r['track_error_deg'] for r in rows):.2f} deg; worst final error "
+        f"{max(r['final_error_deg'] for r in rows):.2f} deg", "",
+        "| trial | success | replans | wall_s | final_error_deg | reason |", "|---|---|---|---|---|---|",
+        *[f"| {r['trial']} | {r['success']} | {r['replans']} | {r['wall_s']} | {r['final_error_deg']} | {r['reason']} |"
+          for r in rows],
+    ]
+    (out / "summary.md").write_text("\n".join(summary) + "\n")
+    (out / "run.json").write_text(json.dumps({"successes": ok, "trials": len(rows), "plan_s": plan_s}, indent=1))
+    print(f"{ok}/{len(rows)} trials succeed; wrote {out / 'results.csv'}, {out / 'summary.md'}")
+    if args.record and recorded is not None:
+        write_gif(recorded.frames, Path(args.record), fps=6.0)
+        print(f"wrote {args.record} (trial {recorded.trial}, {recorded.replans} replans)")
+    return 0 if ok == len(rows) else EXIT_FAIL

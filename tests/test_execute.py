@@ -1,0 +1,42 @@
+"""foldenv.execution: a plan run in pybullet dynamics, the chair watched through markers, replans."""
+
+import pytest
+
+from foldenv.config import task_from_dict
+from foldenv.execution import ExecSettings, Perturbation, run_trial
+from foldenv.plan_io import plan_document
+from foldenv.planning import plan_task
+
+
+@pytest.fixture(scope="module")
+def short():
+    """Fold the seat part way: a grasp on each side and one fold."""
+    task = task_from_dict({"name": "seat_part_way", "goal": {"seat_hinge": 0.5, "rear_leg_hinge": 0.0},
+                           "planner": {"time_limit": 60}})
+    result = plan_task(task)
+    assert result.solved, result.search.reason
+    return task, plan_document(result)
+
+
+@pytest.mark.slow
+def test_unperturbed_execution_tracks_the_plan(short):
+    task, doc = short
+    r = run_trial(task, doc, Perturbation(), seed=0)
+    assert r.success, r.reason
+    assert r.replans == 0
+    assert r.track_error_deg < 1.0  # the chair follows the plan's object waypoints in physics
+    assert r.final_error_deg < 1.0
+    assert r.sim_s >= r.plan_s  # every step ran to its end
+
+
+@pytest.mark.slow
+def test_joint_offset_beyond_tolerance_replans_and_succeeds(short):
+    task, doc = short
+    r = run_trial(task, doc, Perturbation(joint_offset=6.0, noise_deg=1.0), seed=3)
+    assert r.replans >= 1
+    assert "deg off the plan" in r.replan_log[0] and "after step 0" in r.replan_log[0]  # seen at the start
+    assert r.success, r.reason
+    # Blind, the same offset leaves the seat grasp 4 cm off its edge: the grasp cannot close.
+    blind = run_trial(task, doc, Perturbation(joint_offset=6.0, noise_deg=1.0), seed=3,
+                      settings=ExecSettings(replan=False))
+    assert not blind.success and blind.replans == 0
