@@ -51,9 +51,13 @@ GRAVITY = 9.81
 class ExecSettings:
     """How the executor runs and judges a trial. Angles in degrees where the name says so."""
 
-    accel_limit: float = 1.5  # rad/s^2 for every arm joint (the URDF gives none)
-    velocity_scale: float = 0.5  # share of the URDF velocity limits (a chair in hand: not at full speed)
-    hinge_friction: float = 4.0  # Nm Coulomb friction per chair hinge (above the ~3 Nm gravity torques)
+    accel_limit: float = 1.0  # rad/s^2 for every arm joint (the URDF gives none)
+    # Share of the URDF velocity limits: at 0.5, one of six plans had a sweeping move whose dynamic
+    # torques held wrist_flex at its 10 Nm limit until it lagged 0.4 rad; at 0.3 none did.
+    velocity_scale: float = 0.3
+    # Nm Coulomb friction per chair hinge: above the seat's gravity torque (2.9 kg at 0.21 m: 5.9 Nm level),
+    # so a part stays where it is left, as the planner (quasi-static, no notion of falling) assumes.
+    hinge_friction: float = 8.0
     hinge_damping: float = 0.5  # Nm s/rad
     grasp_force: float = 200.0  # N (Nm for torques) a grasp constraint carries before it slips
     grasp_pos_tol: float = 0.01  # m: the opened pads clear the part by 1 cm each side

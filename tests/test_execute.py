@@ -30,8 +30,6 @@ def test_unperturbed_execution_tracks_the_plan(short):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="known: after a replan an arm joint (wrist flex / forearm roll) drifts "
-                   "away from its trajectory under position control and the trial fails (issue 12, open)")
 def test_joint_offset_beyond_tolerance_replans_and_succeeds(short):
     task, doc = short
     r = run_trial(task, doc, Perturbation(joint_offset=6.0, noise_deg=1.0), seed=3)
