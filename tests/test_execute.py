@@ -40,3 +40,30 @@ def test_joint_offset_beyond_tolerance_replans_and_succeeds(short):
     blind = run_trial(task, doc, Perturbation(joint_offset=6.0, noise_deg=1.0), seed=3,
                       settings=ExecSettings(replan=False))
     assert not blind.success and blind.replans == 0
+
+
+@pytest.mark.parametrize("argv, flag, what", [
+    (["--push", "-1"], "--push", "must be a finite number >= 0, got '-1'"),
+    (["--base-offset", "nan"], "--base-offset", "must be a finite number >= 0, got 'nan'"),
+    (["--noise-deg", "two"], "--noise-deg", "must be a number >= 0, got 'two'"),
+    (["--trials", "0"], "--trials", "must be an integer > 0, got '0'"),
+    (["--record", "{file}/run.gif"], "--record", "is a file, not a folder"),
+])
+def test_bad_execute_flags_are_usage_errors(tmp_path, capsys, argv, flag, what):
+    from foldenv.cli import main
+
+    file = tmp_path / "a_file"
+    file.write_text("x")
+    with pytest.raises(SystemExit) as info:
+        main(["execute", *[a.format(file=file) for a in argv]])
+    assert info.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert f"argument {flag}: " in err and what in err, err
+
+
+def test_missing_plan_file_is_one_line(tmp_path, capsys):
+    from foldenv.cli import main
+
+    assert main(["execute", "--plan", str(tmp_path / "nope.json"), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == f"foldenv execute: error: plan file not found: {tmp_path / 'nope.json'}", err

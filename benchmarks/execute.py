@@ -1,0 +1,73 @@
+"""Success of executed plans against the size of the chair's base perturbation, with and without replanning.
+
+Plans the task once, then for each scale s in --scales runs --trials physics trials with the base
+s * 1 cm and s * 1.5 deg off (and --noise-deg marker noise), once replanning and once blind.
+Writes execute_sweep.png (success rate against base offset) and execute_sweep.csv to --out.
+Last line: one JSON object {"replan": {offset_cm: successes}, "blind": {...}, "trials": n}.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+from pathlib import Path
+
+from foldenv.config import DEFAULT_TASK, load_task
+from foldenv.execution import ExecSettings, Perturbation, run_trial
+from foldenv.plan_io import plan_document
+from foldenv.planning import plan_task
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--task", default=str(DEFAULT_TASK))
+    ap.add_argument("--scales", default="0,1,2,3")
+    ap.add_argument("--trials", type=int, default=5)
+    ap.add_argument("--noise-deg", type=float, default=2.0)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out", default="runs/execute_sweep")
+    args = ap.parse_args(argv)
+    task = load_task(args.task)
+    result = plan_task(task)
+    if not result.solved:
+        raise SystemExit(f"planning failed: {result.search.reason}")
+    doc = plan_document(result)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows, summary = [], {"replan": {}, "blind": {}, "trials": args.trials}
+    for s in (float(x) for x in args.scales.split(",")):
+        pert = Perturbation(base_offset=0.01 * s, base_yaw=1.5 * s, noise_deg=args.noise_deg)
+        for mode, replan in (("replan", True), ("blind", False)):
+            ok = 0
+            for k in range(args.trials):
+                r = run_trial(task, doc, pert, args.seed + k, ExecSettings(replan=replan), trial=k)
+                ok += r.success
+                rows.append({"mode": mode, "offset_cm": s, "yaw_deg": 1.5 * s, **r.row()})
+                print(f"{mode} {s:.0f} cm: trial {k} {'ok' if r.success else 'FAIL ' + r.reason}", flush=True)
+            summary[mode][f"{s:g}"] = ok
+    with open(out / "execute_sweep.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    for mode in ("replan", "blind"):
+        xs = [float(k) for k in summary[mode]]
+        ax.plot(xs, [v / args.trials for v in summary[mode].values()], "o-", label=mode)
+    ax.set_xlabel(f"chair base offset (cm; yaw 1.5 deg per cm; marker noise {args.noise_deg} deg)")
+    ax.set_ylabel(f"success rate ({args.trials} trials)")
+    ax.set_ylim(-0.05, 1.05)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(out / "execute_sweep.png", dpi=120)
+    print(json.dumps(summary))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
