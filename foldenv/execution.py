@@ -743,7 +743,7 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
                     break
                 steps, plan_T, i = plan_document(result)["steps"], base_transform(*obs.base), 0
                 obs = ex.observe(rng, *noise)
-                ex.caption = ""
+                ex.caption = f"replanned ({len(replan_log)}): {why}"  # stays on the recording from here
             if i == len(steps):
                 break
             out, worst = run_step(ex, steps[i], vlim, alim)
