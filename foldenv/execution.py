@@ -630,7 +630,7 @@ def recover(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator) -> st
             f0 = [ex.fingers[a] for a in ARMS]
             f1 = list(f0)
             f1[k] = fit.clear
-            line = reach._approach_line(arm, g, obj_q, mine, rng)
+            line = reach.approach_line(arm, g, obj_q, mine, rng)
             if line is None:
                 return f"cannot retreat the {arm} gripper from {g}"
             # The line starts at the grasp (these joints): open to clear there, retreat, open fully.
@@ -650,7 +650,7 @@ def recover(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator) -> st
             mine, other = (q[:7], q[7:]) if arm == "right" else (q[7:], q[:7])
             if np.abs(mine - np.asarray(HOME[arm])).max() < 1e-3:
                 continue
-            planner = reach._arm_planner(arm, other, obj_q, {})
+            planner = reach.arm_planner(arm, other, obj_q, {})
             path, why = planner.plan(mine, np.asarray(HOME[arm]), int(rng.integers(1, 2**31 - 1)))
             if path is None:
                 return f"no path home for the {arm} arm: {why}"

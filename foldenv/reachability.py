@@ -185,7 +185,7 @@ class Reachability:
                     arm = seg.arm
                     other = np.array(seg.robot[0])[_slot(_other(arm))]
                     held = dict(seg.grasped_before)  # grasp ids: the fingers as planned
-                    planner = self._arm_planner(arm, other, seg.object[0], held)
+                    planner = self.arm_planner(arm, other, seg.object[0], held)
                     path = planner.shorten([np.array(q)[_slot(arm)] for q in seg.robot], _stable_seed(t.start.key()))
                     seg = replace(seg, robot=[_joined(arm, q, other) for q in path])
                 segments.append(seg)
@@ -245,7 +245,7 @@ class Reachability:
                 return reason
         return None
 
-    def _arm_planner(self, arm: str, other_q, object_q, grasped: dict[str, str]) -> ArmMotionPlanner:
+    def arm_planner(self, arm: str, other_q, object_q, grasped: dict[str, str]) -> ArmMotionPlanner:
         """Collision checks for `arm` moving freely (fingers fully open); `grasped`: arm -> grasp id."""
         world = self.world
         world.set_object(object_q)
@@ -265,7 +265,7 @@ class Reachability:
         k = self.arms[arm]
         return ArmMotionPlanner(k.lower, k.upper, valid, self.settings.arm, is_clear=clear, work=self.work)
 
-    def _approach_line(self, arm: str, g: str, object_q, q_grasp, rng) -> "list[np.ndarray] | None":
+    def approach_line(self, arm: str, g: str, object_q, q_grasp, rng) -> "list[np.ndarray] | None":
         """Arm joints from the pre-grasp pose to the grasp, the tool on a straight line along its
         approach axis (IK every `approach_step`, each seeded by the next), so the open pads keep
         their clearance. Where IK cannot follow (a joint limit) the pre-grasp pose is nearer, but
@@ -320,7 +320,7 @@ class Reachability:
             q_grasp = self.grasp_ik(arm, g, obj_q, start_q, rng)
             if isinstance(q_grasp, Failure):
                 return q_grasp
-        line = self._approach_line(arm, g, obj_q, q_grasp, rng)
+        line = self.approach_line(arm, g, obj_q, q_grasp, rng)
         if line is None:
             return Failure(f"IK failed: {arm} gripper, approach to {g}", "ik")
         q_pre = line[0]
@@ -336,7 +336,7 @@ class Reachability:
             reason = self._sweep_fingers(arm, fit.clear, fit.closed)
         if reason:
             return Failure(f"collision approaching {g} with the {arm} gripper: {reason}", "collision")
-        planner = self._arm_planner(arm, other_q, obj_q, held_before)
+        planner = self.arm_planner(arm, other_q, obj_q, held_before)
         self.work["motion_plans"] += 1
         path, why = planner.plan(start_q, q_pre, rng.integers(1, 2**31 - 1))
         if path is None:
@@ -356,7 +356,7 @@ class Reachability:
         obj_q = a.object_q
         other_q = np.array(a.arm_q(_other(arm)))
         q_grasp = np.array(a.arm_q(arm))
-        line = self._approach_line(arm, g, obj_q, q_grasp, rng)
+        line = self.approach_line(arm, g, obj_q, q_grasp, rng)
         if line is None:
             return Failure(f"IK failed: {arm} gripper, retreat from {g}", "ik")
         line = line[::-1]  # from the grasp back out
@@ -378,7 +378,7 @@ class Reachability:
                             [self._fingers(after, **{arm: v}) for v in angles])]
         end_q = q_pre
         if b.robot_q is not None and np.abs(np.array(b.arm_q(arm)) - q_pre).max() > 1e-6:
-            planner = self._arm_planner(arm, other_q, obj_q, held_after)
+            planner = self.arm_planner(arm, other_q, obj_q, held_after)
             self.work["motion_plans"] += 1
             path, why = planner.plan(q_pre, np.array(b.arm_q(arm)), rng.integers(1, 2**31 - 1))
             if path is None:
