@@ -11,4 +11,21 @@ from foldenv.assets import suppress_stdout
 with suppress_stdout(stderr=True):
     import pybullet
 
-__all__ = ["pybullet"]
+__all__ = ["BulletClient", "pybullet"]
+
+
+class BulletClient:
+    """Owns one pybullet client (`self.client`, set by the subclass): closed by `close()` or `with`."""
+
+    client: int | None = None
+
+    def close(self) -> None:
+        if self.client is not None and pybullet.isConnected(self.client):
+            pybullet.disconnect(self.client)
+        self.client = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()

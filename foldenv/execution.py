@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from foldenv.assets import pr2_urdf, suppress_stdout
-from foldenv.bullet import pybullet as p
+from foldenv.bullet import BulletClient, pybullet as p
 from foldenv.config import Task
 from foldenv.perception import (default_markers, estimate_joints, joint_frames, links_from_markers, perturb,
                                 wrap_angle)
@@ -257,7 +257,7 @@ def _planar(T: np.ndarray) -> tuple[float, float, float]:
     return float(T[0, 3]), float(T[1, 3]), math.atan2(T[1, 0], T[0, 0])
 
 
-class PhysicsExecutor:
+class PhysicsExecutor(BulletClient):
     """The robot and the chair in a pybullet dynamics client this object owns."""
 
     def __init__(self, task: Task, drawn: Drawn, settings: ExecSettings = ExecSettings()):
@@ -348,17 +348,6 @@ class PhysicsExecutor:
         self.push_from = self.push_until = -1.0
         self.push_link = -1
         self.base_frames: list[tuple[float, float, float]] = []
-
-    def close(self) -> None:
-        if self.client is not None and p.isConnected(self.client):
-            p.disconnect(self.client)
-        self.client = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
     def _reset(self, joints, values) -> None:
         p.resetJointStatesMultiDof(self.robot, joints, [[float(v)] for v in values], physicsClientId=self.client)

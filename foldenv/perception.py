@@ -31,7 +31,7 @@ import pinocchio as pin
 
 from foldenv.articulated import ArticulatedObject
 from foldenv.assets import suppress_stdout
-from foldenv.bullet import pybullet as p
+from foldenv.bullet import BulletClient, pybullet as p
 from foldenv.grasps import pose_matrix
 from foldenv.world import bullet_pose
 
@@ -375,7 +375,7 @@ def _check_noise(noise_deg: float, noise_mm: float) -> None:
             raise PerceptionError(f"{name} must be a finite number >= 0, got {v!r}")
 
 
-class MarkerSimulator:
+class MarkerSimulator(BulletClient):
     """The object alone in its own pybullet client; reads marker poses for a given state."""
 
     def __init__(self, obj: ArticulatedObject, urdf_text: str, markers: Mapping[str, Marker] | None = None):
@@ -402,17 +402,6 @@ class MarkerSimulator:
         # pybullet reports the base's inertial frame; the URDF link frame is offset from it.
         pos, orn = p.getDynamicsInfo(self.body, -1, physicsClientId=c)[3:5]
         self._base_inertial = bullet_pose(pos, orn)
-
-    def close(self) -> None:
-        if self.client is not None and p.isConnected(self.client):
-            p.disconnect(self.client)
-        self.client = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
     def set_state(self, q) -> None:
         p.resetJointStatesMultiDof(self.body, self.joints, [[float(v)] for v in q], physicsClientId=self.client)

@@ -15,7 +15,7 @@ import tempfile
 import numpy as np
 
 from foldenv.assets import pr2_srdf, pr2_urdf, suppress_stdout
-from foldenv.bullet import pybullet as p
+from foldenv.bullet import BulletClient, pybullet as p
 from foldenv.config import Scene
 from foldenv.robot import ARMS, PREFIX, arm_joint_names
 
@@ -36,7 +36,7 @@ def bullet_pose(pos, orn_xyzw) -> np.ndarray:
     return T
 
 
-class World:
+class World(BulletClient):
     """Owns one pybullet client holding the robot, the object and the floor.
 
     `work` counts the expensive calls made through this world (collision checks here;
@@ -116,17 +116,6 @@ class World:
                 p.setCollisionFilterPair(self.robot, self.robot, a, b, 0, physicsClientId=self.client)
                 pairs.add(frozenset((d.get("link1"), d.get("link2"))))
         self.disabled_pairs: frozenset[frozenset[str]] = frozenset(pairs)
-
-    def close(self) -> None:
-        if self.client is not None and p.isConnected(self.client):
-            p.disconnect(self.client)
-        self.client = None
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
 
     # State -------------------------------------------------------------------------
     def _set(self, body: int, joints: list[int], values) -> None:
