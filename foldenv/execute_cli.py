@@ -31,7 +31,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--push", type=flags.nonnegative, default=0.0, metavar="N",
                    help="push the folding link with N newtons (random horizontal direction, 0.2 s) mid first fold")
     p.add_argument("--friction", type=flags.nonnegative, default=0.0, metavar="NM",
-                   help="extra hinge friction in Nm (on top of the chair's 4 Nm)")
+                   help="extra hinge friction in Nm, on top of the chair's own (foldenv.execution.ExecSettings.hinge_friction, 8 Nm)")
     p.add_argument("--tol-deg", type=flags.nonnegative, default=None,
                    help="replan when a joint estimate is this far off the plan (default: 3, the p95 perception error "
                         "at 2 deg marker noise)")

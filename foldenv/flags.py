@@ -14,36 +14,37 @@ from pathlib import Path
 from foldenv.loader import SEED_MAX
 
 
+def _parse(text: str, cast, ok, unparsable: str, out_of_range: str):
+    """`cast(text)` when `ok` of it holds; otherwise an ArgumentTypeError saying what was expected."""
+    try:
+        value = cast(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{unparsable}, got {text!r}") from None
+    if not ok(value):
+        raise argparse.ArgumentTypeError(f"{out_of_range}, got {text!r}")
+    return value
+
+
 def seed(text: str) -> int:
     """A seed: an integer in [0, SEED_MAX], as in a task file's planner.seed."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be an integer >= 0, got {text!r}") from None
-    if not 0 <= value <= SEED_MAX:
-        raise argparse.ArgumentTypeError(f"must be an integer in [0, {SEED_MAX}], got {text!r}")
-    return value
+    return _parse(text, int, lambda v: 0 <= v <= SEED_MAX, "must be an integer >= 0",
+                  f"must be an integer in [0, {SEED_MAX}]")
 
 
 def seconds(text: str) -> float:
     """A time budget: a finite number of seconds > 0."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number of seconds, got {text!r}") from None
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"must be a finite number of seconds > 0, got {text!r}")
-    return value
+    return _parse(text, float, lambda v: math.isfinite(v) and v > 0, "must be a number of seconds",
+                  "must be a finite number of seconds > 0")
 
 
 def positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be an integer > 0, got {text!r}") from None
-    if value <= 0:
-        raise argparse.ArgumentTypeError(f"must be an integer > 0, got {text!r}")
-    return value
+    return _parse(text, int, lambda v: v > 0, "must be an integer > 0", "must be an integer > 0")
+
+
+def nonnegative(text: str) -> float:
+    """A perturbation magnitude: a finite number >= 0."""
+    return _parse(text, float, lambda v: math.isfinite(v) and v >= 0, "must be a number >= 0",
+                  "must be a finite number >= 0")
 
 
 def _under_a_file(path: Path) -> Path | None:
@@ -79,14 +80,3 @@ def _check_writable(folder: Path, text: str) -> None:
     existing = next((p for p in (folder, *folder.parents) if p.exists()), None)
     if existing is not None and not os.access(existing, os.W_OK | os.X_OK):
         raise argparse.ArgumentTypeError(f"{text}: cannot be written: no write permission in {existing}")
-
-
-def nonnegative(text: str) -> float:
-    """A perturbation magnitude: a finite number >= 0."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number >= 0, got {text!r}") from None
-    if not (math.isfinite(value) and value >= 0):
-        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text!r}")
-    return value

@@ -79,10 +79,9 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
     world = world or World(task.scene)
     try:
         limit = time_limit if time_limit is not None else task.budget.time_limit
-        # The search checks its clock between reachability checks; the deadline stops an arm
-        # query in flight too, so the time limit bounds the whole search.
-        # One deadline for all three clocks, from the start of this call: grasp sampling or a
-        # query stopped by it must find the search out of time too (not relax and spin on).
+        # One deadline, from the start of this call, for the search, grasp sampling and arm
+        # queries in flight: the time limit bounds the whole search, and sampling stopped by
+        # the clock finds the search out of time too (rather than relaxing its cap and spinning).
         deadline = t0 + limit
         arm = ArmMotionSettings.for_time_limit(task.budget.arm_time_limit, deadline=deadline)
         graph = StanceGraph(task, Reachability(world, seed=task.budget.seed, settings=ReachSettings(arm=arm)))

@@ -458,22 +458,30 @@ def test_infeasible_placement_says_why():
             f"({n} ik); e.g. out of reach: grasp") in result.reason, result.reason
 
 
-def test_a_task_cap_one_cannot_solve_is_solved_by_relaxing(tmp_path):
-    # Robot turned and set back from the chair, four of the shipped grasps, goal: seat up 0.5 rad.
-    # At one sample per intersection the frontier empties (each first IK solution collides or
-    # has no path); the default settings double the cap and solve it.
+def _four_shipped_grasps(tmp_path):
+    """A grasp file with four of the shipped grasps: fewer ways round a capped intersection."""
     import yaml
 
-    from foldenv.config import DEFAULT_GRASPS, task_from_dict
-    from foldenv.plan_io import plan_document
-    from foldenv.planning import plan_task
-    from foldenv.validate import validate_plan
+    from foldenv.config import DEFAULT_GRASPS
 
     keep = ("seat_right_edge_12", "backrest_top_right", "seat_right_edge_38", "back_right_tube_55")
     data = yaml.safe_load(DEFAULT_GRASPS.read_text())
     data["grasps"] = [g for g in data["grasps"] if g["id"] in keep]
     grasps = tmp_path / "grasps.yaml"
     grasps.write_text(yaml.safe_dump(data))
+    return grasps
+
+
+def test_a_task_cap_one_cannot_solve_is_solved_by_relaxing(tmp_path):
+    # Robot turned and set back from the chair, four of the shipped grasps, goal: seat up 0.5 rad.
+    # At one sample per intersection the frontier empties (each first IK solution collides or
+    # has no path); the default settings double the cap and solve it.
+    from foldenv.config import task_from_dict
+    from foldenv.plan_io import plan_document
+    from foldenv.planning import plan_task
+    from foldenv.validate import validate_plan
+
+    grasps = _four_shipped_grasps(tmp_path)
     task = task_from_dict({"name": "turned_away", "object": {"grasps": str(grasps)},
                            "robot": {"base": {"x": -0.1, "y": -0.85, "yaw": 1.8}, "torso": 0.15},
                            "start": "unfolded", "goal": {"seat_hinge": 0.5}}, "<test>")
@@ -486,16 +494,10 @@ def test_a_task_cap_one_cannot_solve_is_solved_by_relaxing(tmp_path):
 def test_a_search_out_of_time_does_not_spin_on_relaxing(tmp_path):
     """Grasp sampling stops at the search's deadline: that must end the search, not count as a
     cap to raise (one clock, from plan_task's start, for sampling, arm queries and the search)."""
-    import yaml
-
-    from foldenv.config import DEFAULT_GRASPS, task_from_dict
+    from foldenv.config import task_from_dict
     from foldenv.planning import plan_task
 
-    keep = ("seat_right_edge_12", "backrest_top_right", "seat_right_edge_38", "back_right_tube_55")
-    data = yaml.safe_load(DEFAULT_GRASPS.read_text())
-    data["grasps"] = [g for g in data["grasps"] if g["id"] in keep]
-    grasps = tmp_path / "grasps.yaml"
-    grasps.write_text(yaml.safe_dump(data))
+    grasps = _four_shipped_grasps(tmp_path)
     task = task_from_dict({"name": "set_back", "object": {"grasps": str(grasps)},
                            "robot": {"base": {"x": 0.05, "y": -0.95, "yaw": 1.57}, "torso": 0.15},
                            "start": "unfolded", "goal": {"seat_hinge": 0.5}, "planner": {"time_limit": 3}}, "<test>")
