@@ -6,7 +6,6 @@ from pathlib import Path
 
 import numpy as np
 
-from foldenv.robot import ARMS
 from foldenv.world import World
 
 
@@ -24,7 +23,7 @@ def plan_frames(world: World, doc: dict, frames_per_step: int = 6, size=(400, 30
             world.set_robot(robot[k])
             world.set_object(objq[k] if len(objq) == n else objq[0])
             if fingers:
-                for arm, angle in zip(ARMS, fingers[k]):
+                for arm, angle in zip(world.arms, fingers[k]):
                     world.set_fingers(arm, angle)
             frames.append(world.render(*size))
     return frames

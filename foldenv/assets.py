@@ -1,4 +1,4 @@
-"""Where the robot's model files live: the real PR2 from example-robot-data."""
+"""Where files live: the repository, its configs, example-robot-data's share folder (robot models)."""
 
 from __future__ import annotations
 
@@ -21,14 +21,6 @@ def erd_share() -> Path:
             f"example-robot-data is not installed (looked in {share}); run `make setup`"
         )
     return share
-
-
-def pr2_urdf() -> Path:
-    return erd_share() / "example-robot-data/robots/pr2_description/urdf/pr2.urdf"
-
-
-def pr2_srdf() -> Path:
-    return erd_share() / "example-robot-data/robots/pr2_description/srdf/pr2.srdf"
 
 
 @lru_cache(maxsize=1)

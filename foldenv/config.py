@@ -23,6 +23,7 @@ from foldenv.grasps import GraspPoint, load_grasps
 from foldenv.loader import (FORBID, ConfigError, Name, PositiveFloat, PositiveInt, Seed, Str, field_path,
                             read_yaml, validate)
 from foldenv.robot import RobotPose
+from foldenv.robots import DEFAULT_ROBOT, load_robot
 from foldenv.stance import RESOLUTION
 
 __all__ = ["ConfigError", "DEFAULT_GRASPS", "DEFAULT_TASK", "ObjectSpec", "PlannerBudget", "Scene", "Task",
@@ -63,6 +64,11 @@ class Scene:
     object: ObjectSpec
     robot: RobotPose = RobotPose()
 
+    @property
+    def robot_model(self):
+        """The robot (foldenv.robots.RobotModel) its file describes."""
+        return self.robot.model
+
     def robot_base_position(self) -> list[float]:
         return [self.robot.x, self.robot.y, 0.0]
 
@@ -102,8 +108,9 @@ class Task:
                 "urdf": None if spec.urdf_file is None else str(spec.urdf_file),
                 "dims": spec.dims.to_dict(),
             },
-            "robot": {"base": {"x": self.scene.robot.x, "y": self.scene.robot.y, "yaw": self.scene.robot.yaw},
-                      "torso": self.scene.robot.torso},
+            "robot": {"file": str(self.scene.robot.file),
+                      "base": {"x": self.scene.robot.x, "y": self.scene.robot.y, "yaw": self.scene.robot.yaw},
+                      "joints": self.scene.robot_model.locked_values(self.scene.robot)},
             "start": obj.as_dict(self.start),
             "goal": obj.as_dict(self.goal),
             "planner": self.budget.__dict__.copy(),
@@ -154,15 +161,18 @@ class _File(BaseModel):
     model_config = FORBID
 
 
-class _Base(_File):
-    x: Placement = RobotPose.x
-    y: Placement = RobotPose.y
-    yaw: Annotated[float, Strict(), Field(ge=-2 * math.pi, le=2 * math.pi, allow_inf_nan=False)] = RobotPose.yaw
+class _Base(_File):  # a missing value is the robot file's `placement`
+    x: Placement | None = None
+    y: Placement | None = None
+    yaw: Annotated[float, Strict(), Field(ge=-2 * math.pi, le=2 * math.pi, allow_inf_nan=False)] | None = None
 
 
 class _Robot(_File):
+    file: Str | None = None  # a robot file (configs/robots/*.yaml); default: the PR2
     base: _Base = _Base()
-    torso: Annotated[float, Strict(), Field(ge=0.0, le=0.31, allow_inf_nan=False)] = RobotPose.torso  # the PR2's lift
+    joints: JointMap = {}  # locked joints' values (within their URDF limits)
+    # Today's schema: the locked joint the robot file names as its `torso`.
+    torso: Annotated[float, Strict(), Field(allow_inf_nan=False)] | None = None
 
 
 class _Object(_File):
@@ -217,8 +227,7 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc
     if not grasps.is_file():
         raise ConfigError(f"{at}: object.grasps: file not found: {grasps}")
     dims = chair_dims(f.object.dims.model_dump(), where, loc + ("object", "dims"))
-    scene = Scene(ObjectSpec(grasps, dims, urdf, f.object.named),
-                  RobotPose(f.robot.base.x, f.robot.base.y, f.robot.base.yaw, f.robot.torso))
+    scene = Scene(ObjectSpec(grasps, dims, urdf, f.object.named), robot_pose(f.robot, at, base, loc))
     try:
         obj = scene.articulated
     except ValueError as exc:
@@ -232,6 +241,32 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc
     if start_is_goal(start, goal):
         raise ConfigError(f"{at}: start equals goal ({obj.as_dict(start)}): there is nothing to plan")
     return Task(f.name or Path(at).stem, scene, start, goal, f.planner, at)
+
+
+def robot_pose(r: _Robot, at: str, base: Path, loc: tuple = ()) -> RobotPose:
+    """The task's robot: its file loaded and checked, the placement, every locked joint's value."""
+    field = f"{field_path(loc)}.robot" if loc else "robot"
+    if r.file is None:
+        file = DEFAULT_ROBOT
+    else:
+        file = _resolve(r.file, base)
+        if not file.is_file():
+            raise ConfigError(f"{at}: {field}.file: file not found: {file}")
+    model = load_robot(file)
+    joints = dict(model.locked)
+    for name, value in r.joints.items():
+        if name not in model.locked:
+            raise ConfigError(f"{at}: {field}.joints.{name}: not a locked joint of {model.name} "
+                              f"(its locked joints: {sorted(model.locked)})")
+        joints[name] = model.check_joint_value(name, value, f"{field}.joints.{name}", at)
+    if r.torso is not None:
+        if model.torso_joint is None:
+            raise ConfigError(f"{at}: {field}.torso: {model.file} names no torso joint; set robot.joints instead")
+        joints[model.torso_joint] = model.check_joint_value(model.torso_joint, r.torso, f"{field}.torso", at)
+    x, y, yaw = model.placement
+    b = r.base
+    return RobotPose(x if b.x is None else b.x, y if b.y is None else b.y, yaw if b.yaw is None else b.yaw,
+                     tuple(sorted(joints.items())), model.file)
 
 
 def load_task(path: str | Path = DEFAULT_TASK) -> Task:

@@ -34,13 +34,13 @@ from pathlib import Path
 
 import numpy as np
 
-from foldenv.assets import pr2_urdf, suppress_stdout
+from foldenv.assets import suppress_stdout
 from foldenv.bullet import BulletClient, pybullet as p
 from foldenv.config import Task
 from foldenv.perception import (default_markers, estimate_joints, joint_frames, links_from_markers, perturb,
                                 wrap_angle)
-from foldenv.reachability import HOME
-from foldenv.robot import ARMS, PREFIX, RobotPose, arm_joint_names, base_transform
+from foldenv.robot import base_transform
+from foldenv.robots import load_robot
 from foldenv.world import bullet_pose
 
 SIM_HZ = 240.0
@@ -164,9 +164,9 @@ class Phase:
     """A piece of a step: the robot moving along a timed path, or the fingers alone moving."""
 
     duration: float
-    robot: object  # callable t -> (14,) targets, and its derivative
+    robot: object  # callable t -> (robot dof,) targets, and its derivative
     robot_d: object
-    fingers: object  # t -> (2,)
+    fingers: object  # t -> (arms,)
     obj: object  # t -> planned object joints
     fingers_only: bool = False
 
@@ -184,13 +184,13 @@ def step_phases(step: dict, vlim: np.ndarray, alim: np.ndarray, finger_speed: fl
     n = len(robot)
     objq = np.asarray(step["object_waypoints"], float)
     objq = objq if len(objq) == n else np.repeat(objq[:1], n, axis=0)
-    fingers = np.asarray(step.get("finger_waypoints") or [[0.0, 0.0]] * n, float)
+    fingers = np.asarray(step.get("finger_waypoints") or [[0.0] * len(step.get("stance_before") or (0, 0))] * n, float)
     phases, k = [], 0
     while k < n - 1:
         if np.abs(robot[k + 1] - robot[k]).max() < 1e-6:  # the fingers alone move here
             d = max(0.2, float(np.abs(fingers[k + 1] - fingers[k]).max()) / finger_speed)
             q = robot[k]
-            phases.append(Phase(d, lambda t, q=q: q, lambda t: np.zeros(14), _linear(fingers[k], fingers[k + 1], d),
+            phases.append(Phase(d, lambda t, q=q: q, lambda t, z=np.zeros(len(q)): z, _linear(fingers[k], fingers[k + 1], d),
                                 lambda t, o=objq[k]: o, fingers_only=True))
             k += 1
             continue
@@ -216,11 +216,12 @@ def _timed_path(robot, fingers, objq, vlim, alim) -> Phase:
         b = np.hstack([robot[i], fingers[i], objq[i]])
         rows += [a + (b - a) * (j / m) for j in range(1, m + 1)]
     way = np.array(rows)
-    seg = np.abs(np.diff(way[:, :14], axis=0)).max(axis=1)
+    nr, nf = robot.shape[1], fingers.shape[1]
+    seg = np.abs(np.diff(way[:, :nr], axis=0)).max(axis=1)
     s = np.concatenate([[0.0], np.cumsum(seg)])
     s /= s[-1]
     path = ta.SplineInterpolator(s, way)
-    big = np.full(way.shape[1] - 14, 1e3)  # fingers and the object follow the path, unconstrained
+    big = np.full(way.shape[1] - nr, 1e3)  # fingers and the object follow the path, unconstrained
     v = np.concatenate([vlim, big])
     a = np.concatenate([alim, big])
     cons = [constraint.JointVelocityConstraint(np.stack([-v, v], axis=1)),
@@ -228,28 +229,23 @@ def _timed_path(robot, fingers, objq, vlim, alim) -> Phase:
     gridpoints = np.linspace(0, 1, min(400, max(50, 4 * len(way))))
     traj = algo.TOPPRA(cons, path, gridpoints=gridpoints, parametrizer="ParametrizeConstAccel").compute_trajectory(0, 0)
     if traj is None:  # not expected for box limits; fall back to a slow, safe timing
-        d = float(s[-1] * 0 + np.abs(np.diff(way[:, :14], axis=0)).sum(axis=0).max() / (0.5 * vlim.min()))
-        return Phase(d, lambda t: path(min(t / d, 1.0))[:14], lambda t: np.zeros(14),
-                     lambda t: path(min(t / d, 1.0))[14:16], lambda t: path(min(t / d, 1.0))[16:])
+        d = float(s[-1] * 0 + np.abs(np.diff(way[:, :nr], axis=0)).sum(axis=0).max() / (0.5 * vlim.min()))
+        return Phase(d, lambda t: path(min(t / d, 1.0))[:nr], lambda t: np.zeros(nr),
+                     lambda t: path(min(t / d, 1.0))[nr:nr + nf], lambda t: path(min(t / d, 1.0))[nr + nf:])
     d = float(traj.duration)
-    return Phase(d, lambda t: traj(min(t, d))[:14], lambda t: traj(min(t, d), 1)[:14],
-                 lambda t: traj(min(t, d))[14:16], lambda t: traj(min(t, d))[16:])
+    return Phase(d, lambda t: traj(min(t, d))[:nr], lambda t: traj(min(t, d), 1)[:nr],
+                 lambda t: traj(min(t, d))[nr:nr + nf], lambda t: traj(min(t, d))[nr + nf:])
 
 
 def plan_duration(doc: dict, settings: ExecSettings = ExecSettings()) -> float:
     """The plan's own duration (s) when time-parameterised as the executor runs it, settling included."""
-    vlim, alim = _arm_limits(settings)
+    vlim, alim = _arm_limits(settings, load_robot((doc.get("task", {}).get("robot") or {}).get("file")))
     return sum(sum(ph.duration for ph in step_phases(s, vlim, alim, settings.finger_speed)) + settings.settle_s
                for s in doc["steps"])
 
 
-def _arm_limits(settings: ExecSettings) -> tuple[np.ndarray, np.ndarray]:
-    import xml.etree.ElementTree as ET
-
-    root = ET.parse(pr2_urdf()).getroot()
-    vel = {j.get("name"): float(j.find("limit").get("velocity")) for j in root.iter("joint") if j.find("limit") is not None}
-    names = arm_joint_names("right") + arm_joint_names("left")
-    return (np.array([vel[n] for n in names]) * settings.velocity_scale, np.full(14, settings.accel_limit))
+def _arm_limits(settings: ExecSettings, model) -> tuple[np.ndarray, np.ndarray]:
+    return model.velocity_limits() * settings.velocity_scale, np.full(model.dof, settings.accel_limit)
 
 
 # The physics world ----------------------------------------------------------------------
@@ -264,6 +260,8 @@ class PhysicsExecutor(BulletClient):
         self.task, self.drawn, self.settings = task, drawn, settings
         scene = task.scene
         self.obj = scene.articulated
+        self.model = scene.robot_model
+        self.arms = self.model.arm_names
         self.client = c = p.connect(p.DIRECT)
         p.setGravity(0, 0, -GRAVITY, physicsClientId=c)
         p.setTimeStep(1.0 / SIM_HZ, physicsClientId=c)
@@ -273,7 +271,7 @@ class PhysicsExecutor(BulletClient):
         # The chair's real pose in the world (the planned chair frame is the world frame).
         self.chair_T = base_transform(drawn.dx, drawn.dy, drawn.dyaw)
         with suppress_stdout():
-            self.robot = p.loadURDF(str(pr2_urdf()), scene.robot_base_position(), scene.robot_base_orientation(),
+            self.robot = p.loadURDF(str(self.model.bullet_urdf()), scene.robot_base_position(), scene.robot_base_orientation(),
                                     useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c)
             with tempfile.TemporaryDirectory() as tmp:
                 path = Path(tmp) / "object.urdf"
@@ -291,16 +289,17 @@ class PhysicsExecutor(BulletClient):
             if info[2] != p.JOINT_FIXED:
                 self.movable.append(j)
                 self.efforts[j] = max(float(info[10]), 1.0)
-        self.arm_joints = [joints[n] for n in arm_joint_names("right") + arm_joint_names("left")]
+        model, arms = self.model, self.arms
+        self.arm_joints = [joints[n] for n in model.joint_names]
         from foldenv import gripper
 
-        self.finger_joints = {arm: [(joints[n], m, o) for n, (a, m, o) in gripper.finger_linkage().items() if a == arm]
-                              for arm in ARMS}
-        self.pad_links = {arm: [self.links[n] for n in gripper.pad_links(arm)] for arm in ARMS}
-        self.palm = {arm: self.links[f"{PREFIX[arm]}_gripper_palm_link"] for arm in ARMS}
-        self.tool = {arm: self.links[f"{PREFIX[arm]}_gripper_tool_frame"] for arm in ARMS}
-        self.calibration = gripper.calibration()
-        self.fits = gripper.fit_grasps(scene.grasps, scene.object.urdf_text())
+        self.finger_joints = {arm: [(joints[n], m, o) for n, m, o in model.arm(arm).gripper.linkage()] for arm in arms}
+        self.pad_links = {arm: [self.links[n] for n in model.arm(arm).gripper.pad_links] for arm in arms}
+        self.palm = {arm: self.links[model.arm(arm).gripper.palm_link] for arm in arms}
+        self.tool = {arm: self.links[model.arm(arm).tool_frame] for arm in arms}
+        self.calibration = {arm: model.arm(arm).gripper.calibration for arm in arms}
+        self.fits = {arm: gripper.fit_grasps(scene.grasps, scene.object.urdf_text(), self.calibration[arm],
+                                             model.arm(arm).gripper) for arm in arms}
         self.chair_links = {p.getBodyInfo(self.chair, physicsClientId=c)[0].decode(): -1}
         cj = {}
         for j in range(p.getNumJoints(self.chair, physicsClientId=c)):
@@ -309,18 +308,19 @@ class PhysicsExecutor(BulletClient):
             cj[info[1].decode()] = j
         self.chair_joints = [cj[n] for n in self.obj.joint_names]
         # The base and torso rest on the floor by design; the chair's base stands on it.
-        arm_links = {i for n, i in self.links.items() if n.startswith(("r_", "l_"))}
+        arm_links = {self.links[n] for n in model.arm_links() if n in self.links}
         for i in self.links.values():
             if i not in arm_links:
                 p.setCollisionFilterPair(self.robot, self.floor, i, -1, 0, physicsClientId=c)
         p.setCollisionFilterPair(self.chair, self.floor, -1, -1, 0, physicsClientId=c)
         # Start: the robot at HOME with open fingers, the chair at its (perturbed) start.
-        p.resetJointState(self.robot, joints["torso_lift_joint"], scene.robot.torso, physicsClientId=c)
-        self._reset(self.arm_joints, list(HOME["right"]) + list(HOME["left"]))
-        self.fingers = {arm: self.calibration.open for arm in ARMS}
-        for arm in ARMS:
+        for name, value in model.locked_values(scene.robot).items():
+            p.resetJointState(self.robot, joints[name], value, physicsClientId=c)
+        self._reset(self.arm_joints, list(model.home_q()))
+        self.fingers = {arm: self.calibration[arm].open for arm in arms}
+        for arm in arms:
             self._reset([j for j, _, _ in self.finger_joints[arm]],
-                        [m * self.calibration.open + o for _, m, o in self.finger_joints[arm]])
+                        [m * self.calibration[arm].open + o for _, m, o in self.finger_joints[arm]])
         start = np.asarray(task.start) + np.asarray(drawn.joint_offsets)
         self._reset_chair(start)
         friction = settings.hinge_friction + drawn.friction
@@ -329,7 +329,7 @@ class PhysicsExecutor(BulletClient):
             p.setJointMotorControl2(self.chair, j, p.VELOCITY_CONTROL, targetVelocity=0, force=friction,
                                     physicsClientId=c)
         # Everything not commanded holds its reset value (torso, head, casters).
-        arm_fingers = set(self.arm_joints) | {j for arm in ARMS for j, _, _ in self.finger_joints[arm]}
+        arm_fingers = set(self.arm_joints) | {j for arm in arms for j, _, _ in self.finger_joints[arm]}
         hold = [j for j in self.movable if j not in arm_fingers]
         p.setJointMotorControlArray(self.robot, hold, p.POSITION_CONTROL,
                                     targetPositions=[p.getJointState(self.robot, j, physicsClientId=c)[0] for j in hold],
@@ -422,10 +422,11 @@ class PhysicsExecutor(BulletClient):
         forces = [self.efforts[j] for j in self.arm_joints]
         p.setJointMotorControlArray(self.robot, self.arm_joints, p.POSITION_CONTROL, targetPositions=list(q_des),
                                     targetVelocities=list(qd_des), forces=forces,
-                                    positionGains=[self.settings.position_gain] * 14, velocityGains=[1.0] * 14,
+                                    positionGains=[self.settings.position_gain] * len(self.arm_joints),
+                                    velocityGains=[1.0] * len(self.arm_joints),
                                     physicsClientId=c)
         js, ts = [], []
-        for arm, angle in zip(ARMS, finger_des):
+        for arm, angle in zip(self.arms, finger_des):
             for j, m, o in self.finger_joints[arm]:
                 js.append(j)
                 ts.append(m * angle + o)
@@ -531,7 +532,7 @@ class PhysicsExecutor(BulletClient):
                     err = np.abs(q - q_des)
                     if err.max() > s.track_tol:
                         j = int(np.argmax(err))
-                        name = (arm_joint_names("right") + arm_joint_names("left"))[j]
+                        name = self.model.joint_names[j]
                         return StepOutcome(f"the arm cannot track: {name} {err[j]:.2f} rad off (at {q[j]:.3f}, "
                                            f"wanted {q_des[j]:.3f})", duration=self.t - t0), worst_chair
                     worst_chair = max(worst_chair, float(np.abs(self.chair_q() - ph.obj(tt)).max()))
@@ -542,7 +543,7 @@ class PhysicsExecutor(BulletClient):
         if last is not None:
             q_end, f_end = last.robot(last.duration), last.fingers(last.duration)
             for _ in range(int(s.settle_s * SIM_HZ)):
-                self._tick(q_end, np.zeros(14), f_end)
+                self._tick(q_end, np.zeros(len(q_end)), f_end)
             if self.grasps and self.held_slip() > s.slip_tol:
                 return StepOutcome("dropped: a held part slipped out of the gripper", dropped=True,
                                    duration=self.t - t0), worst_chair
@@ -550,9 +551,9 @@ class PhysicsExecutor(BulletClient):
         return StepOutcome(duration=self.t - t0), worst_chair
 
     def hold_still(self, seconds: float) -> None:
-        q, f = self.robot_q(), [self.fingers[a] for a in ARMS]
+        q, f = self.robot_q(), [self.fingers[a] for a in self.arms]
         for _ in range(int(seconds * SIM_HZ)):
-            self._tick(q, np.zeros(14), f)
+            self._tick(q, np.zeros(len(q)), f)
 
     # Rendering -----------------------------------------------------------------------
     def render(self, width: int = 320, height: int = 240) -> np.ndarray:
@@ -585,16 +586,12 @@ def _deviation(obs: Observation, planned_q, plan_T: np.ndarray, s: ExecSettings,
     return None
 
 
-def _joined(arm: str, q_arm, other) -> list[float]:
-    return list(q_arm) + list(other) if arm == "right" else list(other) + list(q_arm)
-
-
 def estimated_task(task: Task, obs: Observation) -> Task:
     """The task as perceived: start at the estimated joints, the robot's base in the estimated chair frame."""
     r = task.scene.robot
     T = np.linalg.inv(base_transform(*obs.base)) @ r.transform()
     x, y, yaw = _planar(T)
-    scene = replace(task.scene, robot=RobotPose(x, y, yaw, r.torso))
+    scene = replace(task.scene, robot=replace(r, x=x, y=y, yaw=yaw))
     start = tuple(min(max(v, j.lower), j.upper) for v, j in zip(obs.joints, task.scene.articulated.joints))
     return replace(task, scene=scene, start=start, name=f"{task.name}-replan")
 
@@ -604,48 +601,49 @@ def recover(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator) -> st
     from foldenv.reachability import Reachability
     from foldenv.world import World
 
-    vlim, alim = _arm_limits(ex.settings)
+    vlim, alim = _arm_limits(ex.settings, ex.model)
     fs = ex.settings.finger_speed
+    model, arms = ex.model, ex.arms
     with World(task_est.scene) as world:
         reach = Reachability(world, seed=int(rng.integers(0, 2**31 - 1)))
         obj_q = task_est.start
-        for arm in [a for a in ARMS if a in ex.grasps]:
+        for arm in [a for a in arms if a in ex.grasps]:
             g = ex.held[arm]
-            fit = world.fits[g]
+            fit = world.fits[arm][g]
             q = ex.robot_q()
-            k = ARMS.index(arm)
-            mine, other = (q[:7], q[7:]) if arm == "right" else (q[7:], q[:7])
+            k = arms.index(arm)
+            mine = q[model.slot(arm)]
             ex.open_grasp(arm)
-            f0 = [ex.fingers[a] for a in ARMS]
+            f0 = [ex.fingers[a] for a in arms]
             f1 = list(f0)
             f1[k] = fit.clear
             line = reach.approach_line(arm, g, obj_q, mine, rng)
             if line is None:
                 return f"cannot retreat the {arm} gripper from {g}"
             # The line starts at the grasp (these joints): open to clear there, retreat, open fully.
-            robot = [_joined(arm, mine, other)] + [_joined(arm, qa, other) for qa in line[::-1]]
+            robot = [list(q)] + [list(model.joined(q, arm, qa)) for qa in line[::-1]]
             robot.append(robot[-1])
             f2 = list(f1)
-            f2[k] = ex.calibration.open
+            f2[k] = ex.calibration[arm].open
             fingers = [f0] + [f1] * len(line) + [f2]
             out, _ = ex.follow(step_phases({"robot_waypoints": robot, "object_waypoints": [list(obj_q)],
                                             "finger_waypoints": fingers}, vlim, alim, fs))
-            ex.fingers = dict(zip(ARMS, f2))
+            ex.fingers = dict(zip(arms, f2))
             if out.failure:
                 return out.failure
         ex._restore_pads()
-        for arm in ARMS:
+        for arm in arms:
             q = ex.robot_q()
-            mine, other = (q[:7], q[7:]) if arm == "right" else (q[7:], q[:7])
-            if np.abs(mine - np.asarray(HOME[arm])).max() < 1e-3:
+            mine, home = q[model.slot(arm)], np.asarray(model.arm(arm).home)
+            if np.abs(mine - home).max() < 1e-3:
                 continue
-            planner = reach.arm_planner(arm, other, obj_q, {})
-            path, why = planner.plan(mine, np.asarray(HOME[arm]), int(rng.integers(1, 2**31 - 1)))
+            planner = reach.arm_planner(arm, q, obj_q, {})
+            path, why = planner.plan(mine, home, int(rng.integers(1, 2**31 - 1)))
             if path is None:
                 return f"no path home for the {arm} arm: {why}"
-            robot = [_joined(arm, qa, other) for qa in path]
+            robot = [list(model.joined(q, arm, qa)) for qa in path]
             out, _ = ex.follow(step_phases({"robot_waypoints": robot, "object_waypoints": [list(obj_q)],
-                                            "finger_waypoints": [[ex.fingers[a] for a in ARMS]] * len(robot)},
+                                            "finger_waypoints": [[ex.fingers[a] for a in arms]] * len(robot)},
                                            vlim, alim, fs))
             if out.failure:
                 return out.failure
@@ -679,7 +677,7 @@ def run_step(ex: PhysicsExecutor, step: dict, vlim, alim) -> tuple[StepOutcome, 
 
     out, worst = ex.follow(phases, on_phase)
     if step.get("finger_waypoints"):
-        ex.fingers = dict(zip(ARMS, step["finger_waypoints"][-1]))
+        ex.fingers = dict(zip(ex.arms, step["finger_waypoints"][-1]))
     if kind == "release":
         ex._restore_pads()
     return out, worst
@@ -696,7 +694,7 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
     rng = np.random.default_rng(seed)
     drawn = perturbation.draw(task, rng)
     s = settings
-    vlim, alim = _arm_limits(s)
+    vlim, alim = _arm_limits(s, task.scene.robot_model)
     plan_s = plan_duration(doc, s)
     names = task.scene.articulated.joint_names
     noise = (perturbation.noise_deg, perturbation.marker_mm)

@@ -1,15 +1,18 @@
-"""The PR2's parallel gripper: finger angle <-> pad gap, the pads, and how a grasp fits.
+"""A parallel gripper: driven finger value <-> pad gap, the pads, and how a grasp fits.
 
-The finger joints move together as the URDF's mimic tags say (the real gripper's linkage):
-one angle `theta` sets them all. What `theta` means in metres is measured once per process
-from the real meshes in pybullet (rays from the tool frame's centre line onto the
-fingertips), not taken from a constant.
+Which joints, links and axes make a gripper comes from the robot file
+(`foldenv.robots.Gripper`): one driven finger joint, the joints that follow it (the URDF's
+mimic tags: the real gripper's linkage), two pad links and the tool frame's approach and
+closing axes. The driven joint's lower limit is closed and its upper limit open, whether it
+turns (the PR2's fingers) or slides. What a value means in metres is measured once per
+process from the real meshes in pybullet (rays from the tool frame's centre line along the
+closing axis onto the pads), not taken from a constant.
 
 A grasp fits when the pads close flat on a face of the held link: `fit_grasp` measures the
-part between the pads from the link's collision boxes (along the closing axis, tool y) and
-gives the closing angle (pads on the part's surface), the opening that clears the part,
-and what is wrong with the grasp (shallow, across a tube's diagonal, wider than the
-gripper opens, off-centre).
+part between the pads from the link's collision boxes (along the closing axis) and gives
+the closing value (pads on the part's surface), the opening that clears the part, and what
+is wrong with the grasp (shallow, across a tube's diagonal, wider than the gripper opens,
+off-centre).
 """
 
 from __future__ import annotations
@@ -18,49 +21,43 @@ import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 
 from foldenv.grasps import GraspPoint, pose_matrix
-from foldenv.robot import PREFIX
 
 MIN_COVERAGE = 0.5  # the part must lie between the pads over at least this share of their area
 FACE_TOL = math.radians(10.0)  # pads closing more than this off a face's normal meet its edges
 CENTRE_TOL = 2e-3  # m: a part further off the tool frame's centre is pushed by one pad first
 CLEARANCE = 0.01  # m each side between pad and part when approaching or retreating
-DRIVER = "l_finger_joint"  # the joint the others mimic
+# Where the pads are looked for around the tool frame (m): along the approach axis, the third
+# axis, and along the closing axis from the centre line (rays this long).
+SEARCH_APPROACH = 0.045
+SEARCH_SIDE = 0.025
+SEARCH_GAP = 0.08
 
 
-def pad_links(arm: str) -> tuple[str, str]:
-    """The two links whose inner faces are the pads: the only ones allowed to touch what is held."""
-    return (f"{PREFIX[arm]}_gripper_l_finger_tip_link", f"{PREFIX[arm]}_gripper_r_finger_tip_link")
+@dataclass(frozen=True)
+class GripperGeometry:
+    """What a grasp generator needs of a gripper, in its tool frame, measured on the meshes."""
 
-
-@lru_cache(maxsize=1)
-def finger_linkage() -> dict[str, tuple[str, float, float]]:
-    """Per arm, finger joint name -> (arm, multiplier, offset) of the driving angle, from the URDF."""
-    from foldenv.assets import pr2_urdf
-
-    root = ET.parse(pr2_urdf()).getroot()
-    out = {}
-    for arm, pre in PREFIX.items():
-        driver = f"{pre}_gripper_{DRIVER}"
-        out[driver] = (arm, 1.0, 0.0)
-        for j in root.iter("joint"):
-            m = j.find("mimic")
-            if m is not None and m.get("joint") == driver:
-                out[j.get("name")] = (arm, float(m.get("multiplier", 1)), float(m.get("offset", 0)))
-    return out
+    max_gap: float  # m between the pads fully open
+    min_gap: float  # m between the pads at the most closed value measured
+    pad_depth: tuple[float, float]  # m: the flat pads' span along the approach axis, fully open
+    pad_width: tuple[float, float]  # m: their span along the third axis
+    approach_axis: int  # 0, 1, 2: the tool frame's x, y, z
+    closing_axis: int
 
 
 @dataclass(frozen=True)
 class Calibration:
-    """Measured on the meshes: for each finger angle, the pads' half-gap and their extent in the tool frame."""
+    """Measured on the meshes: per driven finger value, the pads' half-gap and their extent in the tool frame."""
 
-    theta: np.ndarray  # rad, increasing
+    theta: np.ndarray  # driven joint value (rad or m), increasing
     half_gap: np.ndarray  # m from the tool frame's centre line to each pad's face
     pad_x: np.ndarray  # (n, 2) m: the flat pad's span along the approach axis
-    pad_z: np.ndarray  # (n, 2) m: its span along tool z
+    pad_z: np.ndarray  # (n, 2) m: its span along the third axis
 
     @property
     def open(self) -> float:
@@ -70,7 +67,7 @@ class Calibration:
         return 2.0 * float(np.interp(theta, self.theta, self.half_gap))
 
     def angle_for_gap(self, gap: float) -> float:
-        """The finger angle at which the pads are `gap` apart (clipped to the joint's range)."""
+        """The finger value at which the pads are `gap` apart (clipped to the joint's range)."""
         return float(np.interp(gap / 2.0, self.half_gap, self.theta))
 
     def pad(self, theta: float) -> tuple[tuple[float, float], tuple[float, float]]:
@@ -78,28 +75,44 @@ class Calibration:
         z = tuple(float(np.interp(theta, self.theta, self.pad_z[:, k])) for k in range(2))
         return x, z  # type: ignore[return-value]
 
+    def geometry(self, approach_axis: int, closing_axis: int) -> GripperGeometry:
+        (x0, x1), (z0, z1) = self.pad(self.open)
+        return GripperGeometry(2 * float(self.half_gap[-1]), 2 * float(self.half_gap[0]), (x0, x1), (z0, z1),
+                               approach_axis, closing_axis)
 
-@lru_cache(maxsize=1)
-def calibration() -> Calibration:
-    """Measure the right gripper (the left is the same mesh) in a pybullet client of its own."""
+
+def _tool_point(a: float, c: float, t: float, approach: int, closing: int) -> list[float]:
+    """A point of the tool frame from its approach, closing and third coordinates."""
+    out = [0.0, 0.0, 0.0, 1.0]
+    out[approach], out[closing], out[3 - approach - closing] = a, c, t
+    return out
+
+
+@lru_cache(maxsize=None)
+def calibration(robot_file: Path, arm: str) -> Calibration:
+    """Measure one arm's gripper in a pybullet client of its own."""
     import pybullet as p
 
-    from foldenv.assets import pr2_urdf, suppress_stdout
+    from foldenv.assets import suppress_stdout
+    from foldenv.loader import ConfigError
+    from foldenv.robots import load_robot
     from foldenv.world import bullet_pose
 
+    model = load_robot(robot_file)
+    grip = model.arm(arm).gripper
+    ax, cl = grip.approach_axis, grip.closing_axis
     c = p.connect(p.DIRECT)
     try:
         with suppress_stdout():
-            robot = p.loadURDF(str(pr2_urdf()), useFixedBase=True, physicsClientId=c)
+            robot = p.loadURDF(str(model.bullet_urdf()), useFixedBase=True, physicsClientId=c)
         joints = {p.getJointInfo(robot, j, physicsClientId=c)[1].decode(): j for j in range(p.getNumJoints(robot, physicsClientId=c))}
         links = {p.getJointInfo(robot, j, physicsClientId=c)[12].decode(): j for j in joints.values()}
-        drive = [(joints[n], m, o) for n, (arm, m, o) in finger_linkage().items() if arm == "right"]
-        upper = p.getJointInfo(robot, joints[f"r_gripper_{DRIVER}"], physicsClientId=c)[9]
-        pad = links[pad_links("right")[0]]  # the +y pad
-        tool = links["r_gripper_tool_frame"]
-        xs = np.arange(-0.045, 0.045, 0.0005)
-        zs = np.arange(-0.025, 0.025, 0.0005)
-        thetas = np.linspace(0.0, upper, 56)
+        drive = [(joints[n], m, o) for n, m, o in grip.linkage()]
+        pads = {links[n] for n in grip.pad_links}
+        tool = links[grip.tool_frame]
+        xs = np.arange(-SEARCH_APPROACH, SEARCH_APPROACH, 0.0005)
+        zs = np.arange(-SEARCH_SIDE, SEARCH_SIDE, 0.0005)
+        thetas = np.linspace(grip.lower, grip.upper, 56)
         half, px, pz = [], [], []
         for th in thetas:
             for j, m, o in drive:
@@ -108,14 +121,18 @@ def calibration() -> Calibration:
             T = bullet_pose(s[4], s[5])
 
             def cast(points):
-                pts = np.array([[x, 0.0, z, 1.0] for x, z in points])
+                pts = np.array([_tool_point(x, 0.0, z, ax, cl) for x, z in points])
                 ends = pts.copy()
-                ends[:, 1] = 0.08
+                ends[:, cl] = SEARCH_GAP
                 hits = p.rayTestBatch((pts @ T.T)[:, :3].tolist(), (ends @ T.T)[:, :3].tolist(), physicsClientId=c)
-                return np.array([h[2] * 0.08 if h[0] == robot and h[1] == pad and h[2] > 0 else np.inf for h in hits])
+                return np.array([h[2] * SEARCH_GAP if h[0] == robot and h[1] in pads and h[2] > 0 else np.inf
+                                 for h in hits])
 
             y = cast([(x, 0.0) for x in xs])
             face = y.min()
+            if not np.isfinite(face):
+                raise ConfigError(f"{robot_file}: arms.{arm}.gripper: no pad found within {SEARCH_GAP * 1000:.0f} mm "
+                                 f"of the tool frame along its closing axis at finger value {th:.4f}")
             on = np.abs(y - face) < 3e-4  # the flat face, not the rounded ends
             x0, x1 = xs[on].min(), xs[on].max()
             yz = cast([((x0 + x1) / 2, z) for z in zs])
@@ -126,11 +143,19 @@ def calibration() -> Calibration:
     finally:
         p.disconnect(c)
     half = np.array(half)
-    # Nearly shut, the fingertip meshes pass through each other and a ray from the centre line
-    # starts inside one: keep the range where the gap grows with the angle.
+    # Nearly shut, fingertip meshes may pass through each other and a ray from the centre line
+    # starts inside one: keep the range where the gap grows with the value.
     bad = np.nonzero(np.diff(half) <= 0)[0]
     keep = slice(int(bad[-1]) + 1 if len(bad) else 0, None)
     return Calibration(thetas[keep], half[keep], np.array(px)[keep], np.array(pz)[keep])
+
+
+def default_calibration() -> Calibration:
+    """The default robot's first gripper (for checks that name no robot)."""
+    from foldenv.robots import load_robot
+
+    model = load_robot()
+    return calibration(model.file, model.arm_names[0])
 
 
 # The part between the pads --------------------------------------------------------------
@@ -191,20 +216,23 @@ class GraspFit:
     problems: tuple[str, ...] = field(default=())
 
 
-def fit_grasp(g: GraspPoint, boxes: list[Box] | None, calib: Calibration | None = None) -> GraspFit:
-    calib = calib or calibration()
+def fit_grasp(g: GraspPoint, boxes: list[Box] | None, calib: Calibration | None = None,
+              axes: tuple[int, int] = (0, 1)) -> GraspFit:
+    """How a gripper (its calibration; `axes`: the tool frame's approach and closing axes) holds g."""
+    calib = calib or default_calibration()
+    ax, cl = axes
     if boxes is None:
         return GraspFit(g.id, calib.gap(calib.open), calib.open, calib.open, 0.0,
                         (f"link {g.link} has collision geometry other than boxes: its width cannot be measured",))
     G = g.pose()
-    y = G[:3, 1]
+    y = G[:3, cl]
     max_half = calib.half_gap[-1]
     theta = calib.angle_for_gap(0.03)
     for _ in range(3):  # the pads slide along x as they close: settle their span
         (x0, x1), (z0, z1) = calib.pad(theta)
         xs = np.linspace(x0, x1, 33)
         zs = np.linspace(z0, z1, 5)
-        pts = np.array([[x, 0.0, z, 1.0] for x in xs for z in zs]) @ G.T
+        pts = np.array([_tool_point(x, 0.0, z, ax, cl) for x in xs for z in zs]) @ G.T
         reach = []  # per line, the furthest part surface between the open pads
         touched = []
         for b in boxes:
@@ -242,11 +270,16 @@ def fit_grasp(g: GraspPoint, boxes: list[Box] | None, calib: Calibration | None 
                     coverage, tuple(problems))
 
 
-def fit_grasps(grasps: dict[str, GraspPoint], urdf_text: str) -> dict[str, GraspFit]:
+def fit_grasps(grasps: dict[str, GraspPoint], urdf_text: str, calib: Calibration | None = None,
+               gripper=None) -> dict[str, GraspFit]:
+    """Each grasp's fit for one gripper (`gripper`: a foldenv.robots.Gripper for its axes)."""
     boxes = link_boxes(urdf_text)
-    return {gid: fit_grasp(g, boxes.get(g.link)) for gid, g in grasps.items()}
+    axes = (0, 1) if gripper is None else (gripper.approach_axis, gripper.closing_axis)
+    return {gid: fit_grasp(g, boxes.get(g.link), calib, axes) for gid, g in grasps.items()}
 
 
-def grasp_problems(grasps: dict[str, GraspPoint], urdf_text: str) -> list[str]:
+def grasp_problems(grasps: dict[str, GraspPoint], urdf_text: str, calib: Calibration | None = None,
+                   gripper=None) -> list[str]:
     """One line per grasp that the gripper cannot hold honestly (empty when all fit)."""
-    return [f"grasp {gid}: {'; '.join(f.problems)}" for gid, f in fit_grasps(grasps, urdf_text).items() if f.problems]
+    return [f"grasp {gid}: {'; '.join(f.problems)}"
+            for gid, f in fit_grasps(grasps, urdf_text, calib, gripper).items() if f.problems]

@@ -7,22 +7,25 @@ import math
 from pathlib import Path
 
 from foldenv.planning import PlanResult
-from foldenv.robot import ARMS, arm_joint_names
 from foldenv.stance import Stance
 
 STEP_KINDS = ("grasp", "release", "move", "fold")
 
 
-def _stance(held: dict[str, str]) -> dict:
-    return Stance(held.get("right"), held.get("left")).to_dict()
-
-
-def _gripper(held: dict[str, str]) -> dict:
-    return {arm: "closed" if arm in held else "open" for arm in ARMS}
-
-
 def plan_steps(result: PlanResult) -> list[dict]:
-    """The plan's transitions cut into steps (move, grasp, release, fold), in order."""
+    """The plan's transitions cut into steps (move, grasp, release, fold), in order.
+
+    Stances and grippers are mappings keyed by every arm of the robot (its file's names, in
+    its order); robot waypoints are the arms' joints in that order, finger waypoints one value
+    per arm."""
+    arms = result.task.scene.robot_model.arm_names
+
+    def _stance(held: dict[str, str]) -> dict:
+        return Stance(held).to_dict(arms)
+
+    def _gripper(held: dict[str, str]) -> dict:
+        return {arm: "closed" if arm in held else "open" for arm in arms}
+
     steps = []
     for t, plan_step in enumerate(result.plan):
         transition = plan_step.path
@@ -48,7 +51,7 @@ def plan_steps(result: PlanResult) -> list[dict]:
                 "gripper_after": _gripper(seg.grasped_after),
                 "object_waypoints": [list(q) for q in seg.object],
                 "robot_waypoints": [list(q) for q in seg.robot],
-                # Each gripper's finger angle (rad, [right, left]) at each robot waypoint: the
+                # Each gripper's finger value (rad or m, arm order) at each robot waypoint: the
                 # fingers move with the robot between waypoints, open to clear a part before an
                 # approach or retreat and close on its surface.
                 "finger_waypoints": [list(f) for f in seg.finger_waypoints()],
@@ -60,7 +63,7 @@ def plan_document(result: PlanResult) -> dict:
     return {
         "task": result.task.to_dict(),
         "object_joints": result.task.scene.articulated.joint_names,
-        "robot_joints": arm_joint_names("right") + arm_joint_names("left"),
+        "robot_joints": result.task.scene.robot_model.joint_names,
         "stats": result.stats(),
         "steps": plan_steps(result),
     }
@@ -119,25 +122,27 @@ def _vectors(value, where: str, size: int, step: int) -> None:
                 raise PlanFileError(f"{where}[{k}][{j}] must be a number, got {v!r}", step)
 
 
-def _stance_field(value, where: str, step: int) -> None:
-    if not isinstance(value, dict) or set(value) != set(ARMS):
+def _stance_field(value, where: str, step: int, arms: list[str]) -> None:
+    if not isinstance(value, dict) or set(value) != set(arms):
         got = sorted(value) if isinstance(value, dict) else _type(value)
-        raise PlanFileError(f"{where} must be a mapping with keys {list(ARMS)} (a grasp id or null each), got {got}", step)
+        raise PlanFileError(f"{where} must be a mapping with keys {arms} (a grasp id or null each), got {got}", step)
     for arm, g in value.items():
         if g is not None and (not isinstance(g, str) or not g):
             raise PlanFileError(f"{where}.{arm} must be a grasp id or null, got {g!r}", step)
 
 
-def _per_arm(value, where: str, step: int, ok, expected: str) -> None:
-    if not isinstance(value, dict) or set(value) != set(ARMS) or not all(ok(v) for v in value.values()):
-        raise PlanFileError(f"{where} must map {list(ARMS)} to {expected}, got {value!r}", step)
+def _per_arm(value, where: str, step: int, ok, expected: str, arms: list[str]) -> None:
+    if not isinstance(value, dict) or set(value) != set(arms) or not all(ok(v) for v in value.values()):
+        raise PlanFileError(f"{where} must map {arms} to {expected}, got {value!r}", step)
 
 
 def check_plan(doc, where: str = "plan") -> None:
     """The plan's shape: types, sizes, finite numbers. Raises PlanFileError naming the field.
 
-    Only structure is checked here; whether the plan obeys physics is foldenv.validate's job.
-    Finger fields (`gripper_*`, `finger_waypoints`) are optional; when present they are checked.
+    Only structure is checked here; whether the plan obeys physics (and fits its robot) is
+    foldenv.validate's job. The arms are the keys of the first step's stance_before; every
+    stance and gripper field must name the same arms. Finger fields (`gripper_*`,
+    `finger_waypoints`) are optional; when present they are checked.
     """
     if not isinstance(doc, dict):
         raise PlanFileError(f"{where}: a plan must be a JSON object, got {_type(doc)}")
@@ -153,6 +158,7 @@ def check_plan(doc, where: str = "plan") -> None:
     if not isinstance(doc["steps"], list):
         raise PlanFileError(f"{where}: steps must be a list of steps, got {_type(doc['steps'])}")
     n_obj, n_robot = len(doc["object_joints"]), len(doc["robot_joints"])
+    arms: list[str] | None = None
     for i, s in enumerate(doc["steps"]):
         at = f"{where}: steps[{i}]"
         if not isinstance(s, dict):
@@ -162,23 +168,29 @@ def check_plan(doc, where: str = "plan") -> None:
                 raise PlanFileError(f"{at} has no '{k}'", i)
         if s["kind"] not in STEP_KINDS:
             raise PlanFileError(f"{at}.kind is {s['kind']!r}, expected one of {STEP_KINDS}", i)
+        if arms is None:
+            first = s["stance_before"]
+            if not isinstance(first, dict) or not first or not all(isinstance(a, str) for a in first):
+                raise PlanFileError(f"{at}.stance_before must be a mapping of arm name to a grasp id or null, "
+                                    f"got {first!r}", i)
+            arms = list(first)
         arm = s.get("arm")
         if s["kind"] == "fold" and arm is not None:
             raise PlanFileError(f"{at}.arm must be null in a fold step (both arms take part), got {arm!r}", i)
-        if s["kind"] != "fold" and arm not in ARMS:
-            raise PlanFileError(f"{at}.arm must be one of {ARMS} in a {s['kind']} step, got {arm!r}", i)
+        if s["kind"] != "fold" and arm not in arms:
+            raise PlanFileError(f"{at}.arm must be one of {arms} in a {s['kind']} step, got {arm!r}", i)
         _vectors(s["robot_waypoints"], f"{at}.robot_waypoints", n_robot, i)
         _vectors(s["object_waypoints"], f"{at}.object_waypoints", n_obj, i)
         nr, no = len(s["robot_waypoints"]), len(s["object_waypoints"])
         if no not in (1, nr):
             raise PlanFileError(f"{at}: {no} object waypoints for {nr} robot waypoints (expected 1 or {nr})", i)
-        _stance_field(s["stance_before"], f"{at}.stance_before", i)
-        _stance_field(s["stance_after"], f"{at}.stance_after", i)
+        _stance_field(s["stance_before"], f"{at}.stance_before", i, arms)
+        _stance_field(s["stance_after"], f"{at}.stance_after", i, arms)
         for k in ("gripper_before", "gripper_after"):
             if k in s:
-                _per_arm(s[k], f"{at}.{k}", i, lambda v: v in ("open", "closed"), "'open' or 'closed'")
-        if "finger_waypoints" in s:  # each gripper's finger angle (rad) at each robot waypoint
-            _vectors(s["finger_waypoints"], f"{at}.finger_waypoints", len(ARMS), i)
+                _per_arm(s[k], f"{at}.{k}", i, lambda v: v in ("open", "closed"), "'open' or 'closed'", arms)
+        if "finger_waypoints" in s:  # each gripper's finger value at each robot waypoint
+            _vectors(s["finger_waypoints"], f"{at}.finger_waypoints", len(arms), i)
             if len(s["finger_waypoints"]) != nr:
                 raise PlanFileError(f"{at}: {len(s['finger_waypoints'])} finger waypoints for {nr} robot waypoints", i)
         if (why := _nonfinite(s, at)) is not None:

@@ -50,7 +50,7 @@ def parse_actions(text: str, n: int) -> list[int]:
 def _show_state(env, out) -> None:
     u = env.unwrapped
     state, task = u.state, u.task
-    print(f"step {u.steps} | stance {state.stance}", file=out)
+    print(f"step {u.steps} | stance {state.stance.label(u.robot.arm_names)}", file=out)
     width = max(len(n) for n in u.joint_names)
     for j, name in enumerate(u.joint_names):
         done = " (at goal)" if abs(state.object_q[j] - task.goal[j]) <= 5e-4 else ""

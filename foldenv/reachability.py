@@ -19,7 +19,6 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from foldenv.robot import ARMS, ArmKinematics
 from foldenv.rules import holds_both_links
 from foldenv.stance import Configuration, WorldState
 from foldenv.world import PENETRATION_TOL, PLAN_MARGIN, World
@@ -31,12 +30,6 @@ from planners.search import Failure
 FINGER_STEP = 0.02  # rad between collision checks as the fingers open or close
 LINE_CHECK_STEP = 0.01  # rad of arm joint between collision checks on an approach or retreat
 
-# Arms raised out to the sides, elbows bent: clear of the floor at every torso height
-# and of the chair in front (arms hanging down would touch the floor with the torso low).
-HOME = {
-    "right": (-1.6, -0.2, -1.5, -1.7, 0.0, -0.8, 0.0),
-    "left": (1.6, -0.2, 1.5, -1.7, 0.0, -0.8, 0.0),
-}
 
 
 @dataclass(frozen=True)
@@ -56,14 +49,14 @@ class Segment:
 
     kind: str
     arm: str | None
-    robot: list[tuple[float, ...]]  # 14-vectors: right arm then left arm
+    robot: list[tuple[float, ...]]  # robot vectors: each arm's joints in the robot's arm order
     object: list[tuple[float, ...]]
     grasped_before: dict[str, str] = field(default_factory=dict)  # arm -> grasp id
     grasped_after: dict[str, str] = field(default_factory=dict)
-    # (right, left) finger angles, rad: one pair per robot waypoint, or one for the whole segment.
-    fingers: list[tuple[float, float]] = field(default_factory=list)
+    # Finger values per arm in arm order (rad or m): one tuple per robot waypoint, or one for the segment.
+    fingers: list[tuple[float, ...]] = field(default_factory=list)
 
-    def finger_waypoints(self) -> list[tuple[float, float]]:
+    def finger_waypoints(self) -> list[tuple[float, ...]]:
         return list(self.fingers) if len(self.fingers) == len(self.robot) else [self.fingers[0]] * len(self.robot)
 
 
@@ -75,23 +68,18 @@ class Transition:
     segments: list[Segment]
 
 
+class _Spelled:
+    """Stands for a value in a seed's repr (see Reachability._seed_key)."""
+
+    def __init__(self, text: str):
+        self.text = text
+
+    def __repr__(self) -> str:
+        return self.text
+
+
 def _stable_seed(*parts) -> int:
     return int.from_bytes(hashlib.sha1(repr(parts).encode()).digest()[:4], "little")
-
-
-def _joined(arm: str, q_arm, other) -> tuple[float, ...]:
-    q_arm = tuple(float(v) for v in q_arm)
-    other = tuple(float(v) for v in other)
-    return q_arm + other if arm == "right" else other + q_arm
-
-
-def _slot(arm: str) -> slice:
-    """Where an arm's 7 joints sit in a 14-vector of robot joints."""
-    return slice(0, 7) if arm == "right" else slice(7, 14)
-
-
-def _other(arm: str) -> str:
-    return "left" if arm == "right" else "right"
 
 
 class Reachability:
@@ -104,12 +92,8 @@ class Reachability:
         self.settings = settings
         self.seed = int(seed)
         self.work = world.work
-        import pinocchio as pin
-
-        from foldenv.assets import pr2_urdf
-
-        full = pin.buildModelFromUrdf(str(pr2_urdf()))
-        self.arms = {arm: ArmKinematics(arm, world.scene.robot, full) for arm in ARMS}
+        self.robot = world.robot_model
+        self.arms = {arm: self.robot.kinematics(arm, world.scene.robot) for arm in self.robot.arm_names}
         self._grasp_pose = {g: gp.pose() for g, gp in self.grasps.items()}
 
     # Building blocks ---------------------------------------------------------------
@@ -139,11 +123,24 @@ class Reachability:
             return Failure(f"IK failed: {arm} gripper, grasp {grasp}", "ik")
         return q
 
+    def home(self) -> tuple[float, ...]:
+        """The robot vector with every arm at its home pose (the robot file's)."""
+        return self.robot.home_q()
+
+    def held(self, state: WorldState) -> dict[str, str]:
+        """arm -> grasp id, in the robot's arm order."""
+        return state.stance.held(self.robot.arm_names)
+
+    def _seed_key(self, state: WorldState):
+        """state.key() with its stance spelled for every arm, as seeds were drawn before robots were files."""
+        (stance, obj), robot = state.key()
+        return ((_Spelled(stance.spelled(self.robot.arm_names)), obj), robot)
+
     def place(self, state: WorldState) -> None:
         """Put the world in `state` (robot, object, held grasps)."""
         self.world.set_object(state.object_q)
         self.world.set_robot(state.robot_q)
-        self.world.set_grasped(state.stance.held())
+        self.world.set_grasped(self.held(state))
 
     def state_collision(self, state: WorldState) -> str | None:
         self.place(state)
@@ -153,7 +150,7 @@ class Reachability:
         """Each held grasp's tool pose matches its grasp point (read from pybullet)."""
         tol = self.settings.grasp_tol if tol is None else tol
         self.place(state)
-        for arm, g in state.stance.held().items():
+        for arm, g in self.held(state).items():
             err = np.linalg.norm(self.world.tool_pose(arm)[:3, 3] - self.grasp_target(g, state.object_q)[:3, 3])
             if err > tol:
                 return f"{arm} gripper is {err * 1000:.1f} mm from grasp {g}"
@@ -161,12 +158,13 @@ class Reachability:
 
     def sample_state(self, config: Configuration, robot_seed, rng: np.random.Generator) -> "WorldState | Failure":
         """A valid world state in `config`: IK for each held grasp, free arms at robot_seed's values."""
-        robot = np.array(robot_seed if robot_seed is not None else HOME["right"] + HOME["left"], float)
-        for arm, g in config.stance.held().items():
-            q = self.grasp_ik(arm, g, config.object_q, robot[_slot(arm)], rng)
+        robot = np.array(robot_seed if robot_seed is not None else self.home(), float)
+        for arm, g in config.stance.held(self.robot.arm_names).items():
+            slot = self.robot.slot(arm)
+            q = self.grasp_ik(arm, g, config.object_q, robot[slot], rng)
             if isinstance(q, Failure):
                 return q
-            robot[_slot(arm)] = q
+            robot[slot] = q
         state = WorldState(config, tuple(float(v) for v in robot))
         with self.world.saved():
             reason = self.state_collision(state)
@@ -182,12 +180,12 @@ class Reachability:
         with self.world.saved():
             for seg in t.segments:
                 if seg.kind == "move" and len(seg.robot) > 2:
-                    arm = seg.arm
-                    other = np.array(seg.robot[0])[_slot(_other(arm))]
+                    arm, rest = seg.arm, seg.robot[0]
                     held = dict(seg.grasped_before)  # grasp ids: the fingers as planned
-                    planner = self.arm_planner(arm, other, seg.object[0], held)
-                    path = planner.shorten([np.array(q)[_slot(arm)] for q in seg.robot], _stable_seed(t.start.key()))
-                    seg = replace(seg, robot=[_joined(arm, q, other) for q in path])
+                    planner = self.arm_planner(arm, rest, seg.object[0], held)
+                    path = planner.shorten([np.array(q)[self.robot.slot(arm)] for q in seg.robot],
+                                           _stable_seed(self._seed_key(t.start)))
+                    seg = replace(seg, robot=[self.robot.joined(rest, arm, q) for q in path])
                 segments.append(seg)
         return replace(t, segments=segments)
 
@@ -200,7 +198,7 @@ class Reachability:
         the furthest stop it passed instead of failing.
         """
         self.work["reachability_queries"] += 1
-        rng = np.random.default_rng([self.seed, _stable_seed(a.key(), b.key())])
+        rng = np.random.default_rng([self.seed, _stable_seed(self._seed_key(a), self._seed_key(b))])
         with self.world.saved():
             out = self._reachable(a, b, rng, stops)
         self.work["reachable_ok" if isinstance(out, Transition) else f"unreachable_{out.kind}"] += 1
@@ -212,12 +210,19 @@ class Reachability:
         for g in list(a.stance.held().values()) + list(b.stance.held().values()):
             if g not in self.grasps:
                 return Failure(f"illegal: unknown grasp {g!r} (the task's grasps are {sorted(self.grasps)})", "illegal")
-        if b.robot_q is not None and len(b.robot_q) != 14 or len(a.robot_q) != 14:
-            return Failure("illegal: robot joints must be 14 values (right arm, then left arm)", "illegal")
-        changed = a.stance.changed_arms(b.stance)
+        n = self.robot.dof
+        if b.robot_q is not None and len(b.robot_q) != n or len(a.robot_q) != n:
+            return Failure(f"illegal: robot joints must be {n} values ({', '.join(self.robot.arm_names)} "
+                           f"arms in that order)", "illegal")
+        for arm in set(a.stance.held()) | set(b.stance.held()):
+            if arm not in self.robot.arms:
+                return Failure(f"illegal: unknown arm {arm!r} (the robot's are {self.robot.arm_names})", "illegal")
+        changed = a.stance.changed_arms(b.stance, self.robot.arm_names)
         moving = self.obj.moving_joint(a.object_q, b.object_q, tol=a.config.resolution / 2)
         if len(changed) > 1:
-            return Failure(f"illegal: both grippers change at once ({a.stance} -> {b.stance})", "illegal")
+            arms = self.robot.arm_names
+            return Failure(f"illegal: {'both' if len(changed) == 2 else len(changed)} grippers change at once "
+                           f"({a.stance.label(arms)} -> {b.stance.label(arms)})", "illegal")
         if changed and moving:
             return Failure("illegal: the object moves during a regrasp", "illegal")
         if changed:
@@ -231,9 +236,9 @@ class Reachability:
             return self._fold(a, b, moving, rng, stops)
         return Failure("illegal: no change between the two states", "illegal")
 
-    def _fingers(self, held: dict[str, str], **angles: float) -> tuple[float, float]:
-        """(right, left) finger angles: closed on each held grasp, open when free, or as given."""
-        return tuple(angles.get(arm, self.world.holding_angle(held.get(arm))) for arm in ARMS)  # type: ignore[return-value]
+    def _fingers(self, held: dict[str, str], **angles: float) -> tuple[float, ...]:
+        """Finger values per arm (arm order): closed on each held grasp, open when free, or as given."""
+        return tuple(angles.get(arm, self.world.holding_angle(arm, held.get(arm))) for arm in self.robot.arm_names)
 
     def _sweep_fingers(self, arm: str, a0: float, a1: float) -> str | None:
         """Check the fingers moving from a0 to a1 where the world stands; None when clear."""
@@ -245,11 +250,12 @@ class Reachability:
                 return reason
         return None
 
-    def arm_planner(self, arm: str, other_q, object_q, grasped: dict[str, str]) -> ArmMotionPlanner:
-        """Collision checks for `arm` moving freely (fingers fully open); `grasped`: arm -> grasp id."""
+    def arm_planner(self, arm: str, robot_q, object_q, grasped: dict[str, str]) -> ArmMotionPlanner:
+        """Collision checks for `arm` moving freely (fingers fully open), the other arms where
+        `robot_q` has them; `grasped`: arm -> grasp id."""
         world = self.world
         world.set_object(object_q)
-        world.set_arm(_other(arm), other_q)
+        world.set_robot(robot_q)
         world.set_grasped(grasped)
 
         def valid(q) -> bool:
@@ -273,10 +279,11 @@ class Reachability:
         target = self.grasp_target(g, object_q)
         n = max(1, int(np.ceil(self.settings.approach / self.settings.approach_step)))
         follow = replace(self.settings.ik, restarts=0, max_iters=30)
+        axis = self.robot.arm(arm).gripper.approach_axis
         path = [np.asarray(q_grasp, float)]
         for k in range(1, n + 1):
             back = np.eye(4)
-            back[0, 3] = -self.settings.approach * k / n
+            back[axis, 3] = -self.settings.approach * k / n
             q = self.ik(arm, target @ back, path[-1], rng, follow)
             if q is None or np.abs(q - path[-1]).max() > self.settings.chain.max_joint_step:
                 break
@@ -285,10 +292,11 @@ class Reachability:
             return None
         return path[::-1]
 
-    def _straight(self, arm, line, other_q, object_q, grasped, fingers: float) -> str | None:
-        """Check the arm along `line` (approach or retreat waypoints) with its fingers at `fingers`."""
+    def _straight(self, arm, line, robot_q, object_q, grasped, fingers: float) -> str | None:
+        """Check the arm along `line` (approach or retreat waypoints) with its fingers at `fingers`,
+        the other arms where `robot_q` has them."""
         self.world.set_object(object_q)
-        self.world.set_arm(_other(arm), other_q)
+        self.world.set_robot(robot_q)
         self.world.set_grasped(grasped)
         self.world.set_fingers(arm, fingers)
         # No penetration at all here (the validator allows PENETRATION_TOL): it replays the line
@@ -302,16 +310,21 @@ class Reachability:
 
     def _grasp(self, a: WorldState, b: WorldState, arm: str, rng) -> "Transition | Failure":
         g = b.stance.grasp(arm)
-        if self.world.fits[g].problems:
-            return Failure(f"illegal: grasp {g} cannot be held: {self.world.fits[g].problems[0]}", "illegal")
+        fit = self.world.fits[arm][g]
+        if fit.problems:
+            return Failure(f"illegal: grasp {g} cannot be held by the {arm} gripper: {fit.problems[0]}", "illegal")
         obj_q = a.object_q
-        other_q = np.array(a.arm_q(_other(arm)))
-        start_q = np.array(a.arm_q(arm))
+        rest = a.robot_q  # the other arms stay where they are
+        slot = self.robot.slot(arm)
+        start_q = np.array(rest[slot])
         target = self.grasp_target(g, obj_q)
         if b.robot_q is not None:
-            if np.abs(np.array(b.arm_q(_other(arm))) - other_q).max() > 1e-9:
-                return Failure(f"illegal: the {_other(arm)} arm moves while the {arm} gripper grasps", "illegal")
-            q_grasp = np.array(b.arm_q(arm))
+            others = [k for k in range(self.robot.dof) if not slot.start <= k < slot.stop]
+            moved = [k for k in others if abs(b.robot_q[k] - rest[k]) > 1e-9]
+            if moved:
+                return Failure(f"illegal: {self.robot.joint_names[moved[0]]} moves while the {arm} gripper grasps",
+                               "illegal")
+            q_grasp = np.array(b.robot_q[slot])
             self.world.set_arm(arm, q_grasp)
             err = np.linalg.norm(self.world.tool_pose(arm)[:3, 3] - target[:3, 3])
             if err > self.settings.grasp_tol:
@@ -324,28 +337,28 @@ class Reachability:
         if line is None:
             return Failure(f"IK failed: {arm} gripper, approach to {g}", "ik")
         q_pre = line[0]
-        fit = self.world.fits[g]
-        held_before, held_after = a.stance.held(), b.stance.held()
-        opened = self.world.calibration.open
+        held_before, held_after = self.held(a), self.held(b)
+        opened = self.world.calibration[arm].open
         # Open fingers narrowed to clear the part at the pre-grasp pose, the approach, then closing.
-        reason = (self._straight(arm, [q_pre], other_q, obj_q, held_before, opened)
+        reason = (self._straight(arm, [q_pre], rest, obj_q, held_before, opened)
                   or self._sweep_fingers(arm, opened, fit.clear)
-                  or self._straight(arm, line, other_q, obj_q, held_before, fit.clear))
+                  or self._straight(arm, line, rest, obj_q, held_before, fit.clear))
         if not reason:
             self.world.set_grasped(held_after)
             reason = self._sweep_fingers(arm, fit.clear, fit.closed)
         if reason:
             return Failure(f"collision approaching {g} with the {arm} gripper: {reason}", "collision")
-        planner = self.arm_planner(arm, other_q, obj_q, held_before)
+        planner = self.arm_planner(arm, rest, obj_q, held_before)
         self.work["motion_plans"] += 1
         path, why = planner.plan(start_q, q_pre, rng.integers(1, 2**31 - 1))
         if path is None:
             self.work["motion_plan_failures"] += 1
             return Failure(f"no arm path for the {arm} gripper to {g}: {why}", "motion")
-        end = WorldState(b.config, _joined(arm, q_grasp, other_q))
-        robot = [_joined(arm, q, other_q) for q in [q_pre] + line + [q_grasp]]
+        joined = self.robot.joined
+        end = WorldState(b.config, joined(rest, arm, q_grasp))
+        robot = [joined(rest, arm, q) for q in [q_pre] + line + [q_grasp]]
         angles = [opened] + [fit.clear] * len(line) + [fit.closed]
-        move = Segment("move", arm, [_joined(arm, q, other_q) for q in path], [obj_q], held_before, held_before,
+        move = Segment("move", arm, [joined(rest, arm, q) for q in path], [obj_q], held_before, held_before,
                        [self._fingers(held_before)])
         grasp = Segment("grasp", arm, robot, [obj_q], held_before, held_after,
                         [self._fingers(held_before, **{arm: v}) for v in angles])
@@ -354,40 +367,40 @@ class Reachability:
     def _release(self, a: WorldState, b: WorldState, arm: str, rng) -> "Transition | Failure":
         g = a.stance.grasp(arm)
         obj_q = a.object_q
-        other_q = np.array(a.arm_q(_other(arm)))
-        q_grasp = np.array(a.arm_q(arm))
+        rest, slot, joined = a.robot_q, self.robot.slot(arm), self.robot.joined
+        q_grasp = np.array(rest[slot])
         line = self.approach_line(arm, g, obj_q, q_grasp, rng)
         if line is None:
             return Failure(f"IK failed: {arm} gripper, retreat from {g}", "ik")
         line = line[::-1]  # from the grasp back out
         q_pre = line[-1]
-        fit = self.world.fits[g]
-        before, after = a.stance.held(), b.stance.held()
-        opened = self.world.calibration.open
+        fit = self.world.fits[arm][g]
+        before, after = self.held(a), self.held(b)
+        opened = self.world.calibration[arm].open
         # The pads leave the part as the fingers open to clear it; the retreat and the full
         # opening are checked with the gripper holding nothing.
         self.place(a)
         reason = (self._sweep_fingers(arm, fit.closed, fit.clear)
-                  or self._straight(arm, line, other_q, obj_q, after, fit.clear)
+                  or self._straight(arm, line, rest, obj_q, after, fit.clear)
                   or self._sweep_fingers(arm, fit.clear, opened))
         if reason:
             return Failure(f"collision retreating from {g} with the {arm} gripper: {reason}", "collision")
-        robot = [a.robot_q] + [_joined(arm, q, other_q) for q in line] + [_joined(arm, q_pre, other_q)]
+        robot = [a.robot_q] + [joined(rest, arm, q) for q in line] + [joined(rest, arm, q_pre)]
         angles = [fit.closed] + [fit.clear] * len(line) + [opened]
         segments = [Segment("release", arm, robot, [obj_q], before, after,
                             [self._fingers(after, **{arm: v}) for v in angles])]
         end_q = q_pre
-        if b.robot_q is not None and np.abs(np.array(b.arm_q(arm)) - q_pre).max() > 1e-6:
-            planner = self.arm_planner(arm, other_q, obj_q, held_after)
+        if b.robot_q is not None and np.abs(np.array(b.robot_q[slot]) - q_pre).max() > 1e-6:
+            planner = self.arm_planner(arm, rest, obj_q, after)
             self.work["motion_plans"] += 1
-            path, why = planner.plan(q_pre, np.array(b.arm_q(arm)), rng.integers(1, 2**31 - 1))
+            path, why = planner.plan(q_pre, np.array(b.robot_q[slot]), rng.integers(1, 2**31 - 1))
             if path is None:
                 self.work["motion_plan_failures"] += 1
                 return Failure(f"no arm path for the {arm} gripper after releasing {g}: {why}", "motion")
-            segments.append(Segment("move", arm, [_joined(arm, q, other_q) for q in path], [obj_q], after, after,
+            segments.append(Segment("move", arm, [joined(rest, arm, q) for q in path], [obj_q], after, after,
                                     [self._fingers(after)]))
             end_q = path[-1]
-        end = WorldState(b.config, _joined(arm, end_q, other_q))
+        end = WorldState(b.config, joined(rest, arm, end_q))
         return Transition("release", a, end, segments)
 
     def _fold(self, a: WorldState, b: WorldState, moving: list[int], rng, stops=None) -> "Transition | Failure":
@@ -396,7 +409,7 @@ class Reachability:
             names = [self.obj.joint_names[i] for i in moving]
             return Failure(f"illegal: a fold moves one object joint at a time, not {names}", "illegal")
         joint = self.obj.joints[moving[0]]
-        held = a.stance.held()
+        held = self.held(a)
         if not holds_both_links(held, self.grasps, joint):
             links = {self.grasps[g].link for g in held.values()}
             return Failure(
@@ -410,10 +423,11 @@ class Reachability:
         def solve(q, seed):
             robot = np.array(seed)
             for arm, g in held.items():
-                r = self.grasp_ik(arm, g, q, robot[_slot(arm)], rng, follow)
+                slot = self.robot.slot(arm)
+                r = self.grasp_ik(arm, g, q, robot[slot], rng, follow)
                 if isinstance(r, Failure):
                     return r
-                robot[_slot(arm)] = r
+                robot[slot] = r
             return robot
 
         def check(q, robot):

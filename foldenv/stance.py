@@ -11,8 +11,7 @@ All three are frozen and hashable. Joint values are compared on a declared resol
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-
-from foldenv.robot import ARMS, check_arm
+from typing import Iterable, Mapping
 
 RESOLUTION = 1e-3  # rad (or m): values closer than this are the same for dedup
 
@@ -23,32 +22,70 @@ def _quantize(values: tuple[float, ...] | None, resolution: float) -> tuple[int,
     return tuple(int(round(v / resolution)) for v in values)
 
 
-@dataclass(frozen=True)
 class Stance:
-    """Which grasp point (by id) each gripper holds; None is a free gripper."""
+    """Which grasp point (by id) each of the robot's arms holds; an arm not named is free.
 
-    right: str | None = None
-    left: str | None = None
+    `Stance(right="seat_edge")` or `Stance({"right": "seat_edge"})`: any arm names (the robot
+    file's). Frozen and hashable; two stances holding the same grasps with the same arms are
+    equal whatever order they were given in. Iterating in the robot's arm order is the caller's
+    (`held(arms)`), since a stance does not know which robot it belongs to.
+    """
+
+    __slots__ = ("_held",)
+
+    def __init__(self, grasps: Mapping[str, str | None] | None = None, **by_arm: str | None):
+        items = {**(grasps or {}), **by_arm}
+        for arm, g in items.items():
+            if not isinstance(arm, str) or (g is not None and not isinstance(g, str)):
+                raise TypeError(f"a stance maps arm names to grasp ids or None, got {arm!r}: {g!r}")
+        object.__setattr__(self, "_held", tuple(sorted((a, g) for a, g in items.items() if g is not None)))
+
+    def __setattr__(self, name, value):
+        raise AttributeError("Stance is frozen")
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Stance) and self._held == other._held
+
+    def __hash__(self) -> int:
+        return hash(self._held)
+
+    def __repr__(self) -> str:
+        return f"Stance({', '.join(f'{a}={g!r}' for a, g in self._held)})"
+
+    def __reduce__(self):
+        return (Stance, (dict(self._held),))
 
     def grasp(self, arm: str) -> str | None:
-        check_arm(arm)
-        return self.right if arm == "right" else self.left
+        return dict(self._held).get(arm)
 
     def with_grasp(self, arm: str, grasp: str | None) -> "Stance":
-        check_arm(arm)
-        return Stance(grasp, self.left) if arm == "right" else Stance(self.right, grasp)
+        return Stance({**dict(self._held), arm: grasp})
 
-    def held(self) -> dict[str, str]:
-        return {arm: g for arm in ARMS if (g := self.grasp(arm)) is not None}
+    def held(self, arms: Iterable[str] | None = None) -> dict[str, str]:
+        """arm -> grasp id of the arms that hold something, in `arms`' order (else by name)."""
+        held = dict(self._held)
+        return held if arms is None else {a: held[a] for a in arms if a in held}
 
-    def changed_arms(self, other: "Stance") -> list[str]:
-        return [arm for arm in ARMS if self.grasp(arm) != other.grasp(arm)]
+    def holds(self, grasp: str) -> bool:
+        return any(g == grasp for _, g in self._held)
+
+    def changed_arms(self, other: "Stance", arms: Iterable[str]) -> list[str]:
+        return [arm for arm in arms if self.grasp(arm) != other.grasp(arm)]
+
+    def spelled(self, arms: Iterable[str]) -> str:
+        """`Stance(right='a', left=None)`: every arm of `arms` in order (what seeds hash)."""
+        return f"Stance({', '.join(f'{a}={self.grasp(a)!r}' for a in arms)})"
+
+    def label(self, arms: Iterable[str]) -> str:
+        """`right:seat left:free`: every arm of `arms` in order (for messages)."""
+        return " ".join(f"{a}:{self.grasp(a) or 'free'}" for a in arms)
 
     def __str__(self) -> str:
-        return f"R:{self.right or 'free'} L:{self.left or 'free'}"
+        return " ".join(f"{a}:{g}" for a, g in self._held) or "free"
 
-    def to_dict(self) -> dict:
-        return {"right": self.right, "left": self.left}
+    def to_dict(self, arms: Iterable[str]) -> dict:
+        """Every arm of `arms` -> its grasp id or None (a plan file's stance)."""
+        return {arm: self.grasp(arm) for arm in arms}
 
 
 @dataclass(frozen=True, eq=False)
@@ -71,7 +108,8 @@ class Configuration:
 
 @dataclass(frozen=True, eq=False)
 class WorldState:
-    """A configuration plus the robot's joint values: right arm's 7, then left arm's 7.
+    """A configuration plus the robot's joint values: each arm's joints in the robot's arm order
+    (`RobotModel.split` / `arm_q` cut them per arm).
 
     `robot_q` may be None for a target whose robot joints are left to the planner.
     """
@@ -86,12 +124,6 @@ class WorldState:
     @property
     def object_q(self) -> tuple[float, ...]:
         return self.config.object_q
-
-    def arm_q(self, arm: str) -> tuple[float, ...]:
-        check_arm(arm)
-        if self.robot_q is None:
-            raise ValueError("this world state leaves the robot's joints open")
-        return self.robot_q[:7] if arm == "right" else self.robot_q[7:]
 
     def key(self) -> tuple:
         return (self.config.key(), _quantize(self.robot_q, self.config.resolution))

@@ -26,8 +26,7 @@ from typing import Iterator
 import numpy as np
 
 from foldenv.config import Task
-from foldenv.reachability import HOME, Reachability, Transition
-from foldenv.robot import ARMS
+from foldenv.reachability import Reachability, Transition
 from foldenv.rules import holds_both_links
 from foldenv.stance import Configuration, Stance, WorldState
 from planners.search import Failure, SearchStats, Success, summarize_failures
@@ -101,6 +100,8 @@ class StanceGraph:
         self.reach = reach
         self.obj = reach.obj
         self.grasp_ids = list(reach.grasps)
+        self.robot = reach.robot
+        self.arms = self.robot.arm_names
         self.step_size = float(task.budget.fold_step)
         self.index = IntersectionIndex(task.budget.samples_per_intersection)
         self.goal = np.array(task.goal)
@@ -116,7 +117,7 @@ class StanceGraph:
 
     # SearchProblem -------------------------------------------------------------------
     def start(self) -> WorldState:
-        return WorldState(Configuration(Stance(), tuple(self.task.start)), HOME["right"] + HOME["left"])
+        return WorldState(Configuration(Stance(), tuple(self.task.start)), self.robot.home_q())
 
     def is_goal(self, state: WorldState) -> bool:
         return bool(np.all(np.abs(np.array(state.object_q) - self.goal) <= self.resolution / 2))
@@ -156,13 +157,12 @@ class StanceGraph:
         """The transitions that the stance allows (reachability not yet checked)."""
         out = []
         stance = state.stance
-        for arm in ARMS:
+        for arm in self.arms:
             held = stance.grasp(arm)
             if held is not None:
                 out.append(Action("release", arm))
-            else:
-                other = stance.grasp("left" if arm == "right" else "right")
-                out += [Action("grasp", arm, g) for g in self.grasp_ids if g != other]
+            else:  # a grasp point another gripper holds is taken
+                out += [Action("grasp", arm, g) for g in self.grasp_ids if not stance.holds(g)]
         for j, joint in enumerate(self.obj.joints):
             if self.holds_both_links(stance, j):
                 v = state.object_q[j]
@@ -205,13 +205,14 @@ class StanceGraph:
     def target(self, state: WorldState, action: Action) -> WorldState | None:
         """The configuration an action heads for (robot joints left open), or None if it is illegal."""
         stance, q = state.stance, state.object_q
+        if action.arm is not None and action.arm not in self.robot.arms:
+            return None
         if action.kind == "release":
             if stance.grasp(action.arm) is None:
                 return None
             return WorldState(Configuration(stance.with_grasp(action.arm, None), q))
         if action.kind == "grasp":
-            other = stance.grasp("left" if action.arm == "right" else "right")
-            if stance.grasp(action.arm) is not None or action.grasp == other or action.grasp not in self.reach.grasps:
+            if stance.grasp(action.arm) is not None or stance.holds(action.grasp) or action.grasp not in self.reach.grasps:
                 return None
             return WorldState(Configuration(stance.with_grasp(action.arm, action.grasp), q))
         if action.kind == "fold":
@@ -232,7 +233,7 @@ class StanceGraph:
     def _grasp(self, state: WorldState, action: Action, target: WorldState) -> "Transition | Failure":
         """Try the intersection's sampled grasp solutions, sampling more up to the index's limit."""
         arm = action.arm
-        slot = slice(0, 7) if arm == "right" else slice(7, 14)
+        slot = self.robot.slot(arm)
         key = (arm, action.grasp, target.config.key()[1])
         kin = self.reach.arms[arm]
         gap = np.linalg.norm(self.reach.grasp_target(action.grasp, target.object_q)[:3, 3] - kin.shoulder)
@@ -257,7 +258,7 @@ class StanceGraph:
             n = self.index.tries(key)
             rng = np.random.default_rng([self.reach.seed, _seed(key, n) % (2**63)])
             # The first sample starts IK from the arm's current joints; later ones from random ones.
-            seed_q = np.array(state.arm_q(arm)) if n == 0 else self.reach.arms[arm].sample(rng)
+            seed_q = np.array(state.robot_q[slot]) if n == 0 else self.reach.arms[arm].sample(rng)
             self.index.add(key, self.reach.grasp_ik(arm, action.grasp, target.object_q, seed_q, rng))
         self._tried[memo] = (tried, last)
         self._capped = True

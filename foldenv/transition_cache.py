@@ -3,9 +3,9 @@
 A transition is keyed by (reach identity, the world state's key, the action):
 
 - the reach identity (`reach_identity`) hashes everything a reachability answer depends
-  on: the object's URDF text, the grasp list's text, the robot's placement, the seed and
-  sampling budget, the reachability settings and the source of the code that answers
-  (foldenv/{reachability,stance_graph,world,robot}.py, planners/*.py). Editing any of
+  on: the object's URDF text, the grasp list's text, the robot's file and URDF text and
+  its placement, the seed and sampling budget, the reachability settings and the source of
+  the code that answers (foldenv/{reachability,stance_graph,world,robot,robots}.py, planners/*.py). Editing any of
   them starts a fresh key space instead of replaying stale answers;
 - `WorldState.key()` is quantized at `foldenv.stance.RESOLUTION`, as the planner dedups;
 - the action is a `foldenv.stance_graph.Action` (fold actions carry their target value).
@@ -41,9 +41,10 @@ from foldenv.stance import Configuration, Stance, WorldState
 from foldenv.stance_graph import Action
 from planners.search import Failure
 
-FORMAT = "foldenv-transitions-1"
+FORMAT = "foldenv-transitions-2"  # 2: stances as {arm: grasp} mappings
 # What the answers depend on besides the task: edits to these files change the identity.
-CODE_FILES = ("reachability.py", "stance_graph.py", "world.py", "robot.py", "stance.py", "gripper.py", "rules.py")
+CODE_FILES = ("reachability.py", "stance_graph.py", "world.py", "robot.py", "robots.py", "stance.py", "gripper.py",
+              "rules.py")
 
 
 @dataclass(frozen=True)
@@ -73,7 +74,9 @@ def reach_identity(task: Task) -> str:
         code_fingerprint(),
         scene.object.urdf_text(),
         Path(scene.object.grasps_file).read_text(),
-        repr(scene.robot),
+        scene.robot.file.read_text(),
+        scene.robot_model.urdf_text,
+        repr((scene.robot.x, scene.robot.y, scene.robot.yaw, scene.robot.joints)),
         repr((b.seed, b.samples_per_intersection, b.arm_time_limit)),
         repr(ReachSettings()),
     ]
@@ -85,10 +88,8 @@ def entry_problem(graph, state: WorldState, action: Action, outcome) -> str | No
 
     A reachable transition must end in finite values the task allows: the object within
     its joint limits, moved only by a fold of that joint toward its target, the stance the
-    action leads to (known grasps only), 14 arm joints within the PR2's limits.
+    action leads to (known grasps only), the robot's arm joints within their limits.
     """
-    from foldenv.envs.fold_chair import arm_limits  # here: the env imports this module
-
     if isinstance(outcome, Failure):
         return None if isinstance(outcome.reason, str) and isinstance(outcome.kind, str) else "malformed failure"
     end = outcome.end
@@ -117,7 +118,7 @@ def entry_problem(graph, state: WorldState, action: Action, outcome) -> str | No
         elif abs(q[j] - v) > eps:
             return f"{joint.name} moves ({v:.4f} -> {q[j]:.4f}) in a {action.kind}"
     robot = end.robot_q
-    lo, hi = arm_limits()
+    lo, hi = graph.robot.limits()
     if robot is None or len(robot) != len(lo) or not all(math.isfinite(v) for v in robot):
         return f"robot joints are not {len(lo)} finite numbers"
     bad = [k for k, v in enumerate(robot) if not lo[k] - 1e-6 <= v <= hi[k] + 1e-6]
@@ -127,28 +128,33 @@ def entry_problem(graph, state: WorldState, action: Action, outcome) -> str | No
 
 
 # Serialization -----------------------------------------------------------------------
+def _stance_from_json(held) -> Stance:
+    if not isinstance(held, dict):
+        raise ValueError("a stance is a mapping")
+    return Stance(held)
+
+
 def _state_to_json(state: WorldState) -> list:
-    return [state.stance.right, state.stance.left, list(state.object_q),
-            None if state.robot_q is None else list(state.robot_q)]
+    return [state.stance.held(), list(state.object_q), None if state.robot_q is None else list(state.robot_q)]
 
 
 def _state_from_json(data: list) -> WorldState:
-    right, left, obj, robot = data
-    return WorldState(Configuration(Stance(right, left), tuple(float(v) for v in obj)),
+    held, obj, robot = data
+    return WorldState(Configuration(_stance_from_json(held), tuple(float(v) for v in obj)),
                       None if robot is None else tuple(float(v) for v in robot))
 
 
 def _key_to_json(key: tuple) -> list:
     identity, ((stance, obj), robot), a = key
-    return [identity, stance.right, stance.left, list(obj), None if robot is None else list(robot),
+    return [identity, stance.held(), list(obj), None if robot is None else list(robot),
             [a.kind, a.arm, a.grasp, a.joint, a.target]]
 
 
 def _key_from_json(data: list) -> tuple:
     from foldenv.stance_graph import Action  # here: importing it loads pybullet
 
-    identity, right, left, obj, robot, (kind, arm, grasp, joint, target) = data
-    state_key = ((Stance(right, left), tuple(obj)), None if robot is None else tuple(robot))
+    identity, held, obj, robot, (kind, arm, grasp, joint, target) = data
+    state_key = ((_stance_from_json(held), tuple(obj)), None if robot is None else tuple(robot))
     return identity, state_key, Action(kind, arm, grasp, joint, target)
 
 

@@ -3,7 +3,7 @@
 The first broken rule is reported as a `Violation(step, what)`:
 
 - the plan's shape: types, sizes, finite numbers everywhere (foldenv.plan_io.check_plan);
-- it starts at the task's start: object values, both grippers free, the robot at HOME;
+- it starts at the task's start: object values, every gripper free, the robot at home (its file's);
 - continuity: each step starts where the previous one ended (robot, object, stance);
 - stances change only through their steps: a grasp step adds a grasp on its arm and closes
   that gripper, a release step removes it and opens it, move and fold steps change nothing;
@@ -31,8 +31,7 @@ import numpy as np
 from foldenv.bullet import pybullet as p
 from foldenv.config import Task, task_from_dict
 from foldenv.plan_io import PlanFileError, check_plan
-from foldenv.reachability import HOME
-from foldenv.robot import ARMS, ArmKinematics, arm_joint_names
+from foldenv.robots import RobotModel
 from foldenv.rules import holds_both_links
 from foldenv.stance import RESOLUTION, Stance
 from foldenv.world import World
@@ -42,8 +41,6 @@ ROT_TOL = math.radians(2.0)
 DENSE_STEP = 0.005  # rad between replayed states
 CONTINUITY_TOL = 1e-6
 GOAL_TOL = RESOLUTION / 2  # as the search's goal test
-ARM_SLOT = {"right": slice(0, 7), "left": slice(7, 14)}
-ROBOT_JOINTS = arm_joint_names("right") + arm_joint_names("left")
 
 
 @dataclass(frozen=True)
@@ -79,8 +76,8 @@ def _held(stance: dict) -> dict[str, str]:
     return {arm: g for arm, g in stance.items() if g is not None}
 
 
-def _label(held: dict[str, str]) -> str:
-    return str(Stance(held.get("right"), held.get("left")))
+def _label(held: dict[str, str], arms) -> str:
+    return Stance(held).label(arms)
 
 
 def _jump(a: np.ndarray, b: np.ndarray, names: list[str]) -> str:
@@ -89,7 +86,7 @@ def _jump(a: np.ndarray, b: np.ndarray, names: list[str]) -> str:
 
 
 # Fingers ---------------------------------------------------------------------------
-# A step's `finger_waypoints` give each gripper's finger angle (rad, [right, left]) at each
+# A step's `finger_waypoints` give each gripper's finger value (rad or m, in arm order) at each
 # robot waypoint; the fingers move with the robot between waypoints. A plan without them
 # is replayed with each gripper at its holding angle (closed on the grasp's part) while it
 # holds and fully open otherwise.
@@ -101,13 +98,15 @@ def _finger_waypoints(s: dict, world: World, before: dict[str, str], after: dict
         return np.array(s["finger_waypoints"], float)
     # Without them: a grasp closes at its last waypoint, a release opens after its first.
     n = len(s["robot_waypoints"])
-    out = np.array([[world.holding_angle(before.get(a)) for a in ARMS]] * n)
+    arms = world.arms
+    out = np.array([[world.holding_angle(a, before.get(a)) for a in arms]] * n)
     if s["kind"] in ("grasp", "release") and n > 1:
-        k = ARMS.index(s["arm"])
+        arm = s["arm"]
+        k = arms.index(arm)
         if s["kind"] == "grasp":
-            out[-1, k] = world.holding_angle(after.get(s["arm"]))
+            out[-1, k] = world.holding_angle(arm, after.get(arm))
         else:
-            out[1:, k] = world.holding_angle(after.get(s["arm"]))
+            out[1:, k] = world.holding_angle(arm, after.get(arm))
     return out
 
 
@@ -115,14 +114,15 @@ def _gripper_rule(s: dict, before: dict, after: dict, fingers: np.ndarray, prev_
                   world: World) -> str | None:
     """The step's gripper fields agree with its stances: a grasp closes on its part's width, a
     release opens, other steps keep the fingers still, and a held gripper stays closed on its part."""
+    arms = world.arms
     for which, held in (("before", before), ("after", after)):
         g = s.get(f"gripper_{which}")
-        for arm in ARMS if g else ():
+        for arm in arms if g else ():
             if (g[arm] == "closed") != (arm in held):
                 return f"gripper_{which}: the {arm} gripper is {g[arm]} while it {'holds' if arm in held else 'holds nothing'}"
     if np.abs(fingers[0] - prev_fingers).max() > CONTINUITY_TOL:
-        return "the fingers do not start where the previous step left them: " + _jump(fingers[0], prev_fingers, list(ARMS))
-    for k, arm in enumerate(ARMS):
+        return "the fingers do not start where the previous step left them: " + _jump(fingers[0], prev_fingers, list(arms))
+    for k, arm in enumerate(arms):
         first, last = fingers[0, k], fingers[-1, k]
         closes = s["kind"] == "grasp" and arm == s["arm"]
         opens = s["kind"] == "release" and arm == s["arm"]
@@ -133,16 +133,16 @@ def _gripper_rule(s: dict, before: dict, after: dict, fingers: np.ndarray, prev_
         if not (closes or opens) and np.abs(fingers[:, k] - first).max() > CONTINUITY_TOL:
             return f"the {arm} gripper's fingers move in a {s['kind']} step that does not grasp or release with it"
         for held, angle in ((before, first), (after, last)):
-            if arm in held and abs(angle - world.holding_angle(held[arm])) > FINGER_TOL:
-                return (f"the {arm} gripper holds {held[arm]} with its fingers at {angle:.3f} rad, not closed on "
-                        f"the part ({world.holding_angle(held[arm]):.3f} rad)")
+            if arm in held and abs(angle - world.holding_angle(arm, held[arm])) > FINGER_TOL:
+                return (f"the {arm} gripper holds {held[arm]} with its fingers at {angle:.3f}, not closed on "
+                        f"the part ({world.holding_angle(arm, held[arm]):.3f})")
     return None
 
 
-def _stance_rule(kind: str, arm: str | None, before: dict, after: dict) -> str | None:
+def _stance_rule(kind: str, arm: str | None, before: dict, after: dict, arms) -> str | None:
     """Grasps change only through grasp and release steps, one arm at a time."""
-    changed = [a for a in ARMS if before.get(a) != after.get(a)]
-    change = f"{_label(before)} -> {_label(after)}"
+    changed = [a for a in arms if before.get(a) != after.get(a)]
+    change = f"{_label(before, arms)} -> {_label(after, arms)}"
     if kind in ("move", "fold"):
         if changed:
             return f"the stance changes in a {kind} step ({change}): grasps change only in grasp and release steps"
@@ -173,8 +173,18 @@ def validate_plan(doc, world: World | None = None, task: Task | None = None,
     obj = task.scene.articulated
     if doc["object_joints"] != obj.joint_names:
         return [Violation(None, f"object joints {doc['object_joints']} do not match the task's {obj.joint_names}")]
-    if doc["robot_joints"] != ROBOT_JOINTS:
-        return [Violation(None, f"robot joints {doc['robot_joints']} are not the PR2's arm joints {ROBOT_JOINTS}")]
+    robot = task.scene.robot_model
+    if doc["robot_joints"] != robot.joint_names:
+        return [Violation(None, f"robot joints {doc['robot_joints']} are not {robot.name}'s arm joints "
+                                f"{robot.joint_names} ({robot.file})")]
+    for i, s in enumerate(doc["steps"]):
+        for key in ("stance_before", "stance_after", "gripper_before", "gripper_after"):
+            if key in s and set(s[key]) != set(robot.arm_names):
+                return [Violation(i, f"{key} names arms {sorted(s[key])}, {robot.name}'s are {list(robot.arm_names)}")]
+        if s["kind"] != "fold" and s.get("arm") not in robot.arms:
+            return [Violation(i, f"arm {s.get('arm')!r} is not one of {robot.name}'s arms {list(robot.arm_names)}")]
+        if "finger_waypoints" in s and any(len(f) != len(robot.arm_names) for f in s["finger_waypoints"]):
+            return [Violation(i, f"finger_waypoints need one value per arm ({len(robot.arm_names)})")]
     own = world is None
     world = world or World(task.scene)
     try:
@@ -190,15 +200,13 @@ def validate_plan(doc, world: World | None = None, task: Task | None = None,
 def _replay(steps: list[dict], task: Task, world: World) -> None:
     obj = task.scene.articulated
     grasps = task.scene.grasps
-    import pinocchio as pin
-
-    from foldenv.assets import pr2_urdf
-
-    full = pin.buildModelFromUrdf(str(pr2_urdf()))
-    arms = {arm: ArmKinematics(arm, task.scene.robot, full) for arm in ARMS}
+    robot_model: RobotModel = task.scene.robot_model
+    names = robot_model.arm_names
+    robot_joints = robot_model.joint_names
+    arms = {arm: robot_model.kinematics(arm, task.scene.robot) for arm in names}
     lo, hi = obj.lower, obj.upper
-    prev_robot, prev_obj, prev_stance = np.array(HOME["right"] + HOME["left"]), np.array(task.start), {}
-    prev_fingers = np.array([world.holding_angle(None)] * len(ARMS))  # the start: both grippers free and open
+    prev_robot, prev_obj, prev_stance = np.array(robot_model.home_q()), np.array(task.start), {}
+    prev_fingers = np.array([world.holding_angle(a, None) for a in names])  # the start: every gripper free and open
     for i, s in enumerate(steps):
         def fail(what: str):
             raise _Broken(i, what)
@@ -214,23 +222,24 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
         # Continuity: where the previous step ended, or the task's start for the first.
         where = "at the task's start" if i == 0 else "where the previous step ended"
         if before != prev_stance:
-            fail(f"the stance {_label(before)} is not {_label(prev_stance)}, " + (
+            fail(f"the stance {_label(before, names)} is not {_label(prev_stance, names)}, " + (
                 "the task's start" if i == 0 else "where the previous step ended: grasps change only in grasp and release steps"))
         if np.abs(robot[0] - prev_robot).max() > CONTINUITY_TOL:
-            start = "at the robot's home pose (reachability.HOME)" if i == 0 else where
-            fail(f"the robot does not start {start}: {_jump(robot[0], prev_robot, ROBOT_JOINTS)}")
+            start = "at the robot's home pose (its robot file's arms.*.home)" if i == 0 else where
+            fail(f"the robot does not start {start}: {_jump(robot[0], prev_robot, robot_joints)}")
         if np.abs(objq[0] - prev_obj).max() > CONTINUITY_TOL:
             fail(f"the object does not start {where}: {_jump(objq[0], prev_obj, obj.joint_names)}")
 
         # What the step may change.
         fingers = _finger_waypoints(s, world, before, after)
-        if (why := _stance_rule(kind, arm, before, after)) or \
+        if (why := _stance_rule(kind, arm, before, after, names)) or \
                 (why := _gripper_rule(s, before, after, fingers, prev_fingers, world)):
             fail(why)
         if kind != "fold":
-            other = [a for a in ARMS if a != arm]
+            other = [a for a in names if a != arm]
             for a in other:
-                if any(np.abs(q[ARM_SLOT[a]] - robot[0][ARM_SLOT[a]]).max() > CONTINUITY_TOL for q in robot):
+                sa = robot_model.slot(a)
+                if any(np.abs(q[sa] - robot[0][sa]).max() > CONTINUITY_TOL for q in robot):
                     fail(f"the {a} arm moves during the {arm} gripper's {kind} step")
         moving = [j for j in range(len(lo)) if any(abs(q[j] - objq[0][j]) > 1e-9 for q in objq)]
         if kind != "fold" and moving:
@@ -246,21 +255,23 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
 
         # Joint limits at the waypoints: the limits are a box, so the lines between them stay inside.
         for r, f, o in zip(robot, fingers, objq if len(objq) == len(robot) else objq * len(robot)):
-            for a in ARMS:
-                k, q = arms[a], r[ARM_SLOT[a]]
+            for a in names:
+                k, q = arms[a], r[robot_model.slot(a)]
                 if not k.within_limits(q, 1e-6):
                     j = int(np.argmax(np.maximum(k.lower - q, q - k.upper)))
-                    fail(f"{a} arm outside its joint limits: {arm_joint_names(a)[j]} = {q[j]:.4f} "
+                    fail(f"{a} arm outside its joint limits: {k.spec.joints[j]} = {q[j]:.4f} "
                          f"(limits [{k.lower[j]:.4f}, {k.upper[j]:.4f}])")
             if np.any(o < lo - 1e-6) or np.any(o > hi + 1e-6):
                 j = int(np.argmax(np.maximum(lo - o, o - hi)))
                 fail(f"object outside its joint limits: {obj.joint_names[j]} = {o[j]:.4f} "
                      f"(limits [{lo[j]:.4f}, {hi[j]:.4f}])")
-            if np.any(f < -1e-6) or np.any(f > world.calibration.open + 1e-6):
-                fail(f"finger angles {np.round(f, 4).tolist()} outside [0, {world.calibration.open:.3f}] rad")
+            for a, v in zip(names, f):
+                g = robot_model.arm(a).gripper
+                if not g.lower - 1e-6 <= v <= world.calibration[a].open + 1e-6:
+                    fail(f"{a} finger value {v:.4f} outside [{g.lower:g}, {world.calibration[a].open:.3f}]")
 
         # Dense replay, the fingers moving with the robot, in phases of one stance each.
-        nf = len(ARMS)
+        nf, nr = len(names), robot_model.dof
         states = _dense([np.concatenate([r, f, o]) for (r, o), f in
                          zip(zip(robot, objq) if len(objq) == len(robot) else ((r, objq[0]) for r in robot),
                              fingers)], DENSE_STEP)
@@ -273,8 +284,8 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
         for phase_states, held in phases:
             world.set_grasped({a: grasps[g].link for a, g in held.items()})  # only these pads may touch
             for x in phase_states:
-                r, o = x[:14], x[14 + nf:]
-                for a, angle in zip(ARMS, x[14:14 + nf]):
+                r, o = x[:nr], x[nr + nf:]
+                for a, angle in zip(names, x[nr:nr + nf]):
                     world.set_fingers(a, float(angle))
                 world.set_robot(r)
                 world.set_object(o)
@@ -310,14 +321,15 @@ def max_penetration(world, doc) -> tuple[float, str, float]:
         robot, objq, fingers = s["robot_waypoints"], s["object_waypoints"], s["finger_waypoints"]
         rows = [np.array(r + f + (objq[k] if len(objq) == len(robot) else objq[0]))
                 for k, (r, f) in enumerate(zip(robot, fingers))]
+        nr, nf = world.robot_model.dof, len(world.arms)
         for a, b in zip(rows, rows[1:] or rows):
             n = max(1, int(np.ceil(np.abs(b - a).max() / 0.005)))
             for k in range(n + 1):
                 x = a + (b - a) * k / n
-                world.set_robot(x[:14])
-                world.set_fingers("right", x[14])
-                world.set_fingers("left", x[15])
-                world.set_object(x[16:])
+                world.set_robot(x[:nr])
+                for arm, v in zip(world.arms, x[nr:nr + nf]):
+                    world.set_fingers(arm, float(v))
+                world.set_object(x[nr + nf:])
                 p.performCollisionDetection(physicsClientId=world.client)
                 for pt in p.getContactPoints(world.robot, world.chair, physicsClientId=world.client):
                     depth = -pt[8]

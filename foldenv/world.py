@@ -1,4 +1,4 @@
-"""The world: the PR2, the chair and the floor in a pybullet client this object owns.
+"""The world: the robot, the object and the floor in a pybullet client this object owns.
 
 pybullet is used for what it does well: collision checking and rendering. Kinematics
 for IK come from pinocchio (foldenv.robot); a test checks the two agree.
@@ -7,17 +7,15 @@ for IK come from pinocchio (foldenv.robot); a test checks the two agree.
 from __future__ import annotations
 
 import contextlib
-import xml.etree.ElementTree as ET
 from collections import Counter
 from pathlib import Path
 import tempfile
 
 import numpy as np
 
-from foldenv.assets import pr2_srdf, pr2_urdf, suppress_stdout
+from foldenv.assets import suppress_stdout
 from foldenv.bullet import BulletClient, pybullet as p
 from foldenv.config import Scene
-from foldenv.robot import ARMS, PREFIX, arm_joint_names
 
 PENETRATION_TOL = 1e-3  # m: contacts shallower than this are touching, not colliding
 # For planners that check states a step apart: `collision(margin=PLAN_MARGIN)` counts every
@@ -46,6 +44,8 @@ class World(BulletClient):
     def __init__(self, scene: Scene, gui: bool = False):
         self.scene = scene
         self.obj = scene.articulated
+        self.robot_model = model = scene.robot.model
+        self.arms = model.arm_names
         self.work: Counter = Counter()
         self.client = p.connect(p.GUI if gui else p.DIRECT)
         if self.client < 0:
@@ -56,7 +56,7 @@ class World(BulletClient):
         self.floor = p.createMultiBody(0, plane_col, plane_vis, [0, 0, -0.05], physicsClientId=c)
         with suppress_stdout():
             self.robot = p.loadURDF(
-                str(pr2_urdf()), scene.robot_base_position(), scene.robot_base_orientation(),
+                str(model.bullet_urdf()), scene.robot_base_position(), scene.robot_base_orientation(),
                 useFixedBase=True, flags=p.URDF_USE_SELF_COLLISION, physicsClientId=c,
             )
             with tempfile.TemporaryDirectory() as tmp:
@@ -71,31 +71,37 @@ class World(BulletClient):
         self.chair_link_name = {i: n for n, i in self.chair_links.items()}
         joints = {p.getJointInfo(self.robot, j, physicsClientId=c)[1].decode(): j
                   for j in range(p.getNumJoints(self.robot, physicsClientId=c))}
-        self.arm_joints = {arm: [joints[n] for n in arm_joint_names(arm)] for arm in ARMS}
+        self.arm_joints = {arm: [joints[n] for n in model.arm(arm).joints] for arm in self.arms}
+        self._robot_joints = [j for arm in self.arms for j in self.arm_joints[arm]]
         from foldenv import gripper
 
-        # The finger joints as the linkage drives them: (joint, multiplier, offset) of one angle.
-        self.finger_joints = {arm: [(joints[n], m, o) for n, (a, m, o) in gripper.finger_linkage().items() if a == arm]
-                              for arm in ARMS}
-        self.calibration = gripper.calibration()
-        self.fits = gripper.fit_grasps(scene.grasps, scene.object.urdf_text())  # grasp id -> GraspFit
+        # The finger joints as the linkage drives them: (joint, multiplier, offset) of one value.
+        self.finger_joints = {arm: [(joints[n], m, o) for n, m, o in model.arm(arm).gripper.linkage()]
+                              for arm in self.arms}
+        self.calibration = {arm: model.arm(arm).gripper.calibration for arm in self.arms}
+        urdf_text = scene.object.urdf_text()
+        # arm -> grasp id -> GraspFit: how each gripper holds each grasp
+        self.fits = {arm: gripper.fit_grasps(scene.grasps, urdf_text, self.calibration[arm],
+                                             model.arm(arm).gripper) for arm in self.arms}
         cj = {p.getJointInfo(self.chair, j, physicsClientId=c)[1].decode(): j
               for j in range(p.getNumJoints(self.chair, physicsClientId=c))}
         self.chair_joints = [cj[n] for n in self.obj.joint_names]
-        self.pad_links = {arm: frozenset(self.robot_links[n] for n in gripper.pad_links(arm)) for arm in ARMS}
-        arm_prefixes = tuple(f"{PREFIX[a]}_" for a in ARMS)
-        self.arm_links = frozenset(i for n, i in self.robot_links.items() if n.startswith(arm_prefixes))
+        self.pad_links = {arm: frozenset(self.robot_links[n] for n in model.arm(arm).gripper.pad_links)
+                          for arm in self.arms}
+        self.tool_links = {arm: self.robot_links[model.arm(arm).tool_frame] for arm in self.arms}
+        self.arm_links = frozenset(self.robot_links[n] for n in model.arm_links() if n in self.robot_links)
         self._apply_srdf()
-        # The base and torso rest on the floor by design; only the arms are checked against it.
+        # The base and the body rest on the floor by design; only the arms are checked against it.
         for n, i in self.robot_links.items():
             if i not in self.arm_links:
                 p.setCollisionFilterPair(self.robot, self.floor, i, -1, 0, physicsClientId=c)
         # The object's base link stands on the floor.
         p.setCollisionFilterPair(self.chair, self.floor, -1, -1, 0, physicsClientId=c)
-        p.resetJointState(self.robot, joints["torso_lift_joint"], scene.robot.torso, physicsClientId=c)
+        for name, value in model.locked_values(scene.robot).items():
+            p.resetJointState(self.robot, joints[name], value, physicsClientId=c)
         self.fingers: dict[str, float] = {}
-        for arm in ARMS:
-            self.set_fingers(arm, self.calibration.open)
+        for arm in self.arms:
+            self.set_fingers(arm, self.calibration[arm].open)
         self.grasped: dict[str, str] = {}  # arm -> what it holds (a grasp id or a chair link), from set_grasped
         self._pads_on: frozenset = frozenset()  # (pad link, held chair link) index pairs that may touch
 
@@ -108,13 +114,13 @@ class World(BulletClient):
 
     def _apply_srdf(self) -> None:
         """Turn off the robot's self-collision pairs its SRDF disables (kept in `disabled_pairs`)."""
-        root = ET.parse(pr2_srdf()).getroot()
         pairs = set()
-        for d in root.iter("disable_collisions"):
-            a, b = self.robot_links.get(d.get("link1")), self.robot_links.get(d.get("link2"))
-            if a is not None and b is not None:
-                p.setCollisionFilterPair(self.robot, self.robot, a, b, 0, physicsClientId=self.client)
-                pairs.add(frozenset((d.get("link1"), d.get("link2"))))
+        for pair in self.robot_model.disabled_pairs:
+            names = sorted(pair)
+            ids = [self.robot_links.get(n) for n in names]
+            if len(ids) == 2 and None not in ids:
+                p.setCollisionFilterPair(self.robot, self.robot, ids[0], ids[1], 0, physicsClientId=self.client)
+                pairs.add(pair)
         self.disabled_pairs: frozenset[frozenset[str]] = frozenset(pairs)
 
     # State -------------------------------------------------------------------------
@@ -125,22 +131,24 @@ class World(BulletClient):
         self._set(self.robot, self.arm_joints[arm], q)
 
     def set_robot(self, robot_q) -> None:
-        self._set(self.robot, self.arm_joints["right"] + self.arm_joints["left"], robot_q)
+        """Every arm's joints, in the robot's arm order."""
+        self._set(self.robot, self._robot_joints, robot_q)
 
     def set_object(self, object_q) -> None:
         self._set(self.chair, self.chair_joints, object_q)
 
     def set_fingers(self, arm: str, angle: float) -> None:
-        """Set a gripper's finger angle (rad: 0 closed, `calibration.open` fully open) through its linkage."""
+        """Set a gripper's driven finger joint (its lower limit closed, `calibration[arm].open` fully
+        open) and the joints that follow it."""
         if self.fingers.get(arm) == angle:  # fingers move only through here, so this is where they are
             return
         js = self.finger_joints[arm]
         self._set(self.robot, [j for j, _, _ in js], [m * angle + o for _, m, o in js])
         self.fingers[arm] = float(angle)
 
-    def holding_angle(self, held: str | None) -> float:
-        """The finger angle for what a gripper holds: a grasp's closing angle, fully open when free."""
-        return self.calibration.open if held is None else self.fits[held].closed
+    def holding_angle(self, arm: str, held: str | None) -> float:
+        """The finger value for what a gripper holds: a grasp's closing value, fully open when free."""
+        return self.calibration[arm].open if held is None else self.fits[arm][held].closed
 
     def set_grasped(self, grasped: dict[str, str]) -> None:
         """What each gripper holds: only its pads may touch that link (no deeper than PENETRATION_TOL).
@@ -150,24 +158,23 @@ class World(BulletClient):
         """
         links = {}
         for arm, held in grasped.items():
-            if arm not in ARMS:
-                raise ValueError(f"set_grasped: unknown arm {arm!r}; arms are {ARMS}")
+            if arm not in self.arm_joints:
+                raise ValueError(f"set_grasped: unknown arm {arm!r}; arms are {self.arms}")
             if held in self.scene.grasps:
                 links[arm] = self.scene.grasps[held].link
             elif held in self.chair_links:
                 links[arm] = held
             else:
                 raise ValueError(f"set_grasped: unknown grasp or chair link {held!r}; links are {sorted(self.chair_links)}")
-        for arm in ARMS:
+        for arm in self.arms:
             held = grasped.get(arm)
             if held is None or held in self.scene.grasps:
-                self.set_fingers(arm, self.holding_angle(held))
+                self.set_fingers(arm, self.holding_angle(arm, held))
         self.grasped = dict(grasped)
         self._pads_on = frozenset((pad, self.chair_links[link]) for arm, link in links.items() for pad in self.pad_links[arm])
 
     def get_robot(self) -> tuple[float, ...]:
-        js = self.arm_joints["right"] + self.arm_joints["left"]
-        return tuple(s[0] for s in p.getJointStates(self.robot, js, physicsClientId=self.client))
+        return tuple(s[0] for s in p.getJointStates(self.robot, self._robot_joints, physicsClientId=self.client))
 
     def get_object(self) -> tuple[float, ...]:
         return tuple(s[0] for s in p.getJointStates(self.chair, self.chair_joints, physicsClientId=self.client))
@@ -236,7 +243,7 @@ class World(BulletClient):
 
     def tool_pose(self, arm: str) -> np.ndarray:
         """World pose of the gripper tool frame, read from pybullet."""
-        i = self.robot_links[f"{PREFIX[arm]}_gripper_tool_frame"]
+        i = self.tool_links[arm]
         s = p.getLinkState(self.robot, i, computeForwardKinematics=True, physicsClientId=self.client)
         return bullet_pose(s[4], s[5])
 

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from foldenv.robot import CONTINUOUS, ArmKinematics
+from foldenv.robot import ArmKinematics
 
 
 @dataclass(frozen=True)
@@ -20,9 +20,9 @@ class IKSettings:
     restarts: int = 8
 
 
-def _wrap(theta: np.ndarray, near: np.ndarray | None = None) -> np.ndarray:
+def _wrap(theta: np.ndarray, continuous, near: np.ndarray | None = None) -> np.ndarray:
     """Continuous joints: the equivalent angle nearest `near` (or nearest 0)."""
-    for k in CONTINUOUS:
+    for k in continuous:
         c = 0.0 if near is None else near[k]
         theta[k] = c + (theta[k] - c + np.pi) % (2 * np.pi) - np.pi
     return theta
@@ -42,8 +42,8 @@ def solve_ik(
     target = np.asarray(target, dtype=float)
     if target.shape != (4, 4):
         raise ValueError(f"IK target must be a 4x4 pose, got shape {target.shape}")
-    if seed is not None and np.shape(seed) != (7,):
-        raise ValueError(f"IK seed must have 7 joint values, got shape {np.shape(seed)}")
+    if seed is not None and np.shape(seed) != (arm.dof,):
+        raise ValueError(f"IK seed must have {arm.dof} joint values, got shape {np.shape(seed)}")
     if np.linalg.norm(target[:3, 3] - arm.shoulder) > arm.reach:
         return None
     goal = pin.SE3(arm.base_inv @ target)
@@ -53,8 +53,8 @@ def solve_ik(
         theta = _descend(arm, goal, np.clip(start, arm.lower, arm.upper), settings)
         if theta is not None:
             # Nearest the seed, so a chain of seeded solves moves continuously.
-            theta = _wrap(theta, None if seed is None else np.asarray(seed, float))
-            for k in CONTINUOUS:  # nearest the seed may lie past the range: a turn back is the same pose
+            theta = _wrap(theta, arm.continuous, None if seed is None else np.asarray(seed, float))
+            for k in arm.continuous:  # nearest the seed may lie past the range: a turn back is the same pose
                 if theta[k] > arm.upper[k]:
                     theta[k] -= 2 * np.pi
                 elif theta[k] < arm.lower[k]:

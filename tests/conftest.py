@@ -11,10 +11,14 @@ import numpy as np
 import pytest
 
 from foldenv.config import load_task
-from foldenv.reachability import HOME, Reachability
+from foldenv.reachability import Reachability
+from foldenv.robots import load_robot
+
+PR2 = load_robot()
+HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
 from foldenv.world import World
 
-HOME_Q = tuple(HOME["right"]) + tuple(HOME["left"])
+HOME_Q = PR2.home_q()
 
 
 def reset(world: World, task) -> None:

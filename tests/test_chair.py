@@ -13,7 +13,10 @@ import pytest
 from foldenv.articulated import ArticulatedObject
 from foldenv.chair import REAR_LEG_JOINT, SEAT_JOINT, ChairDims, chair_urdf, named_configurations, write_chair_urdf
 from foldenv.config import DEFAULT_GRASPS, ConfigError, ObjectSpec, Scene, task_from_dict
-from foldenv.reachability import HOME
+from foldenv.robots import load_robot
+
+PR2 = load_robot()
+HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
 from foldenv.world import World
 
 

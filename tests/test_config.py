@@ -18,7 +18,8 @@ def test_default_task():
     obj = task.scene.articulated
     assert task.start == obj.values("unfolded") == (0.0, 0.0)
     assert task.goal == obj.values("folded")
-    assert task.scene.robot.torso == 0.15
+    assert dict(task.scene.robot.joints) == {"torso_lift_joint": 0.15}, "robot.torso sets the PR2 file's torso joint"
+    assert task.scene.robot_model.name == "pr2" and task.scene.robot.file.name == "pr2.yaml"
     assert task.scene.robot.yaw == pytest.approx(math.pi / 2, abs=1e-4)
     assert task.scene.object.dims == ChairDims()
     assert task.budget.seed == 0 and task.budget.max_expansions == 5000
@@ -121,14 +122,18 @@ def test_bad_fields(tmp_path, extra, field, what):
 
 
 @pytest.mark.parametrize("robot, field, what", [
-    ("robot: {torso: 0.5}\n", "robot.torso", "must be <= 0.31, got 0.5"),
-    ("robot: {torso: -0.01}\n", "robot.torso", "must be >= 0, got -0.01"),
+    ("robot: {torso: 0.5}\n", "robot.torso", "must be within torso_lift_joint's limits [0, 0.31], got 0.5"),
+    ("robot: {torso: -0.01}\n", "robot.torso", "must be within torso_lift_joint's limits [0, 0.31], got -0.01"),
+    ("robot: {joints: {torso_lift_joint: 0.4}}\n", "robot.joints.torso_lift_joint", "limits [0, 0.31], got 0.4"),
+    ("robot: {joints: {head_pan_joint: 0.1}}\n", "robot.joints.head_pan_joint", "not a locked joint of pr2"),
+    ("robot: {joints: {torso_lift_joint: up}}\n", "robot.joints", "must be a finite number, got 'up'"),
+    ("robot: {file: robots/nowhere.yaml}\n", "robot.file", "file not found"),
     ("robot: {torso: high}\n", "robot.torso", "must be a number, got 'high'"),
     ("robot: {torso: .nan}\n", "robot.torso", "must be a finite number, got nan"),
     ("robot: {base: {x: 0, z: 1}}\n", "robot.base.z", "unknown field; known: x, y, yaw"),
     ("robot: {base: {x: left}}\n", "robot.base.x", "must be a number, got 'left'"),
     ("robot: {base: {y: 1.0e+308}}\n", "robot.base.y", "must be <= 10, got 1e+308"),
-    ("robot: {arms: 2}\n", "robot.arms", "unknown field; known: base, torso"),
+    ("robot: {arms: 2}\n", "robot.arms", "unknown field; known: base, file, joints, torso"),
 ])
 def test_bad_robot(tmp_path, robot, field, what):
     path = write(tmp_path, "object: {grasps: configs/grasps/folding_chair.yaml}\n" + robot)

@@ -167,8 +167,8 @@ def test_scripted_grasps_and_two_fold_steps(shared_cache):
     assert info["failure_kind"] == "illegal" and "seat_hinge folds only while" in info["failure"]
     assert reward == -2.0 and u.state == u.graph.start() and np.array_equal(obs1[:-1], obs[:-1])
 
-    for name, stance in ((GRASP_SEAT, Stance("seat_right_edge_12", None)),
-                         (GRASP_BACK, Stance("seat_right_edge_12", "backrest_top_right"))):
+    for name, stance in ((GRASP_SEAT, Stance(right="seat_right_edge_12")),
+                         (GRASP_BACK, Stance(right="seat_right_edge_12", left="backrest_top_right"))):
         obs, reward, term, trunc, info = env.step(index(env, name))
         assert info["failure"] is None, info["failure"]
         assert info["transition"] == "grasp" and reward == -1.0 and u.state.stance == stance
@@ -364,7 +364,7 @@ def test_fuzz_random_actions_keep_the_model_invariants():
                 "up one step") else -1)
             assert after.object_q[moved[0]] == pytest.approx(expected, abs=1e-9)
         if info["transition"] in ("grasp", "release"):
-            assert len(before.stance.changed_arms(after.stance)) == 1
+            assert len(before.stance.changed_arms(after.stance, u.robot.arm_names)) == 1
         if term or trunc:
             obs, _ = env.reset()
     assert folds > 0
@@ -417,7 +417,7 @@ def test_world_is_rebuilt_only_when_the_scene_changes(shared_cache):
 
 
 # Transition cache --------------------------------------------------------------------
-def _state(obj_q, robot=None, stance=Stance("seat_right_edge_12", None)):
+def _state(obj_q, robot=None, stance=Stance(right="seat_right_edge_12")):
     return WorldState(Configuration(stance, tuple(obj_q)), robot or tuple(0.1 * i for i in range(14)))
 
 
@@ -492,13 +492,13 @@ def test_crafted_cache_lines_with_valid_checksums_are_checked_against_the_task(t
     identity = u._identity(u.task)
     grasp = Action("grasp", "right", "seat_right_edge_12")
     fold = Action("fold", joint="seat_hinge", target=0.5)
-    held = WorldState(Configuration(Stance("seat_right_edge_12", "backrest_top_right"), (0.0, 0.0)), start.robot_q)
-    ok = CachedTransition("grasp", WorldState(Configuration(Stance("seat_right_edge_12", None), (0.0, 0.0)),
+    held = WorldState(Configuration(Stance(right="seat_right_edge_12", left="backrest_top_right"), (0.0, 0.0)), start.robot_q)
+    ok = CachedTransition("grasp", WorldState(Configuration(Stance(right="seat_right_edge_12"), (0.0, 0.0)),
                                               start.robot_q))
     assert entry_problem(graph, start, grasp, ok) is None
     bad = {
         "outside its limits": CachedTransition("grasp", replace(ok.end, config=Configuration(ok.end.stance, (9.0, -9.0)))),
-        "leads to": CachedTransition("grasp", replace(ok.end, config=Configuration(Stance("rear_leg_diag_06", None),
+        "leads to": CachedTransition("grasp", replace(ok.end, config=Configuration(Stance(right="rear_leg_diag_06"),
                                                                                    (0.0, 0.0)))),
         "arm limits": CachedTransition("grasp", replace(ok.end, robot_q=(9.0,) * 14)),
         "finite": CachedTransition("grasp", replace(ok.end, robot_q=(float("nan"),) * 14)),
@@ -534,7 +534,7 @@ def test_play_runs_a_scripted_sequence(capsys):
     seq = ",".join(str(index(env, n)) for n in (SEAT_UP, GRASP_SEAT, GRASP_BACK, SEAT_UP))
     assert main(["play", "--actions", seq]) == 0
     out = capsys.readouterr().out
-    assert "stance R:seat_right_edge_12 L:backrest_top_right" in out
+    assert "stance right:seat_right_edge_12 left:backrest_top_right" in out
     assert f"{SEAT_UP}: not done: not allowed" in out
     assert f"{GRASP_SEAT}: ok, grasp" in out and f"{SEAT_UP}: ok, fold" in out
     assert "stopped after 4 steps, goal not reached" in out

@@ -13,20 +13,24 @@ from foldenv.chair import ChairDims, chair_urdf
 from foldenv.config import load_task
 from foldenv.gripper import fit_grasp, grasp_problems, link_boxes
 from foldenv.grasps import GraspPoint
-from foldenv.reachability import HOME
+from foldenv.robots import load_robot
+
+PR2 = load_robot()
+HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
 from foldenv.validate import max_penetration
 from foldenv.world import PENETRATION_TOL
 
 
 def pad_gap(world, arm: str) -> float:
     """The two pads' distance as pybullet measures it (closest points of the two fingertip meshes)."""
-    a, b = (world.robot_links[n] for n in gripper.pad_links(arm))
+    a, b = (world.robot_links[n] for n in PR2.arm(arm).gripper.pad_links)
     pts = p.getClosestPoints(world.robot, world.robot, 0.2, a, b, physicsClientId=world.client)
     return min(pt[8] for pt in pts)
 
 
 def test_calibration_agrees_with_the_meshes(world):
-    cal = world.calibration
+    cal = world.calibration["left"]
+    assert np.allclose(cal.half_gap, world.calibration["right"].half_gap, atol=1e-7), "the two grippers are one mesh"
     assert cal.open == pytest.approx(0.548, abs=1e-6), "fully open is the URDF's upper limit"
     assert np.all(np.diff(cal.half_gap) > 0), "the pads part as the angle grows"
     assert cal.angle_for_gap(0.030) == pytest.approx(0.186, abs=0.004)
@@ -38,6 +42,10 @@ def test_calibration_agrees_with_the_meshes(world):
     (x0, x1), (z0, z1) = cal.pad(cal.angle_for_gap(0.03))
     assert -0.025 < x0 < -0.01 and 0.01 < x1 < 0.025, "the flat pad spans about 3 cm around the tool frame"
     assert z0 == pytest.approx(-z1, abs=1e-3) and 0.008 < z1 < 0.015
+    geo = PR2.arm("left").gripper.geometry  # what a grasp generator reads
+    assert geo.max_gap == pytest.approx(cal.gap(cal.open)) and 0.08 < geo.max_gap < 0.1
+    assert (geo.approach_axis, geo.closing_axis) == (0, 1)
+    assert geo.pad_depth == pytest.approx(cal.pad(cal.open)[0]) and geo.pad_depth[0] < 0 < geo.pad_depth[1]
 
 
 def test_fingers_move_as_the_linkage_does(world):
@@ -48,7 +56,7 @@ def test_fingers_move_as_the_linkage_does(world):
     for j, m, o in joints:
         assert p.getJointState(world.robot, j, physicsClientId=world.client)[0] == pytest.approx(m * 0.3 + o)
     tool = world.tool_pose("right")
-    for link in gripper.pad_links("right"):
+    for link in PR2.arm("right").gripper.pad_links:
         s = p.getLinkState(world.robot, world.robot_links[link], computeForwardKinematics=True, physicsClientId=world.client)
         R = np.array(p.getMatrixFromQuaternion(s[5])).reshape(3, 3)
         # A fingertip keeps the palm's orientation (up to the mirrored mesh's flip about x).
@@ -59,7 +67,7 @@ def test_fingers_move_as_the_linkage_does(world):
     ("back_right_tube_55", "left", 0.025), ("seat_right_edge_12", "right", 0.030), ("backrest_top_right", "left", 0.020)])
 def test_pads_close_on_the_part_surface(world, shared_reach, task, gid, arm, width):
     """Closed on a grasp the pads touch the held link (within PENETRATION_TOL); closing further is a collision."""
-    fit = world.fits[gid]
+    fit = world.fits[arm][gid]
     assert fit.width == pytest.approx(width, abs=1e-4) and not fit.problems
     q = shared_reach.grasp_ik(arm, gid, task.start, np.array(HOME[arm]), np.random.default_rng(0))
     assert isinstance(q, np.ndarray)
@@ -71,7 +79,7 @@ def test_pads_close_on_the_part_surface(world, shared_reach, task, gid, arm, wid
     depth = [pt[8] for pad in world.pad_links[arm]
              for pt in p.getClosestPoints(world.robot, world.chair, 0.01, pad, link, physicsClientId=world.client)]
     assert len(depth) >= 2 and max(abs(d) for d in depth) < 5e-4, "both pads on the part's surface"
-    world.set_fingers(arm, world.calibration.angle_for_gap(width - 2 * 1.5e-3))  # 1.5 mm into each face
+    world.set_fingers(arm, world.calibration[arm].angle_for_gap(width - 2 * 1.5e-3))  # 1.5 mm into each face
     r = world.collision()
     assert r is not None and "finger_tip_link hits chair" in r and "mm deep" in r, r
     world.set_fingers(arm, 0.12)  # the old fixed closing angle
@@ -128,17 +136,17 @@ def test_problem_grasp_is_refused_with_its_reason(task, shared_world):
 
     bad = _grasp("rear_legs", (0, -0.2475, -0.06), (math.pi, 0.0, math.pi / 4))
     world = shared_world
-    fits = dict(world.fits)
+    fits = dict(world.fits["right"])
     try:
-        world.fits["rear_right_leg_06"] = replace(fit_grasp(bad, link_boxes(task.scene.object.urdf_text())["rear_legs"]),
+        world.fits["right"]["rear_right_leg_06"] = replace(fit_grasp(bad, link_boxes(task.scene.object.urdf_text())["rear_legs"]),
                                                   grasp="rear_right_leg_06")
         r = Reachability(world)
         a = WorldState(Configuration(Stance(), task.start), HOME["right"] + HOME["left"])
         out = r.reachable(a, WorldState(Configuration(Stance(right="rear_right_leg_06"), task.start)))
         assert out.kind == "illegal" and "cannot be held" in out.reason and "diagonal" in out.reason, out
     finally:
-        world.fits.clear()
-        world.fits.update(fits)
+        world.fits["right"].clear()
+        world.fits["right"].update(fits)
 
 
 @pytest.mark.slow

@@ -117,9 +117,9 @@ def test_an_arm_query_past_the_search_deadline_does_not_run(world):
 
 
 def reach_home():
-    from foldenv.reachability import HOME
+    from foldenv.robots import load_robot
 
-    return HOME["right"] + HOME["left"]
+    return load_robot().home_q()
 
 
 def test_bad_task_fails_before_search(tmp_path, capsys):

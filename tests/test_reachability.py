@@ -10,7 +10,11 @@ import pytest
 
 from foldenv.chair import REAR_LEG_JOINT, SEAT_JOINT
 from foldenv.config import Scene
-from foldenv.reachability import HOME, Reachability, Transition
+from foldenv.reachability import Reachability, Transition
+from foldenv.robots import load_robot
+
+PR2 = load_robot()
+HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
 from foldenv.robot import RobotPose
 from foldenv.stance import Configuration, Stance, WorldState
 from foldenv.world import PLAN_MARGIN, World
@@ -227,13 +231,13 @@ def test_grasp_opens_to_clear_approaches_straight_and_closes_on_the_part(chain, 
     s0, t1, t2, t3 = chain
     r = shared_reach
     move, grasp = t2.segments
-    fit = r.world.fits[SEAT_EDGE]
-    opened = r.world.calibration.open
+    fit = r.world.fits["right"][SEAT_EDGE]
+    opened = r.world.calibration["right"].open
     right = [f[0] for f in grasp.finger_waypoints()]
     assert right[0] == opened and right[-1] == fit.closed, "open at the pre-grasp pose, closed on the part"
     assert set(right[1:-1]) == {fit.clear} and fit.closed < fit.clear < opened
-    assert {f[1] for f in grasp.finger_waypoints()} == {r.world.fits[TUBE].closed}, "the left keeps its grip"
-    assert move.finger_waypoints() == [(opened, r.world.fits[TUBE].closed)] * len(move.robot)
+    assert {f[1] for f in grasp.finger_waypoints()} == {r.world.fits["left"][TUBE].closed}, "the left keeps its grip"
+    assert move.finger_waypoints() == [(opened, r.world.fits["left"][TUBE].closed)] * len(move.robot)
     with r.world.saved():
         line = _tool_line(r, grasp, "right")
     axis = r.grasp_target(SEAT_EDGE, task.start)[:3, 0]
@@ -250,8 +254,8 @@ def test_release_opens_then_retreats_then_opens_fully(chain, shared_reach, task)
     assert isinstance(out, Transition), out
     rel = out.segments[0]
     right = [f[0] for f in rel.finger_waypoints()]
-    fit = r.world.fits[SEAT_EDGE]
-    assert right[0] == fit.closed and set(right[1:-1]) == {fit.clear} and right[-1] == r.world.calibration.open
+    fit = r.world.fits["right"][SEAT_EDGE]
+    assert right[0] == fit.closed and set(right[1:-1]) == {fit.clear} and right[-1] == r.world.calibration["right"].open
     assert rel.robot[0] == rel.robot[1], "the fingers open before the gripper moves"
     assert rel.grasped_before == {"right": SEAT_EDGE, "left": TUBE} and rel.grasped_after == {"left": TUBE}
     with r.world.saved():
@@ -346,7 +350,7 @@ def test_collision_failure_of_a_blocked_approach(task):
 
 def test_ik_failure_of_an_unreachable_grasp(task):
     """The robot standing 3 m from the chair reaches no grasp point."""
-    far = Scene(task.scene.object, RobotPose(x=-0.1, y=-3.0, yaw=math.pi / 2, torso=0.15))
+    far = Scene(task.scene.object, RobotPose(x=-0.1, y=-3.0, yaw=math.pi / 2))
     with World(far) as w:
         r = Reachability(w)
         s0 = WorldState(Configuration(Stance(), task.start), HOME_Q)

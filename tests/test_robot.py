@@ -7,8 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from foldenv.reachability import HOME
-from foldenv.robot import ARMS, CONTINUOUS, ArmKinematics, arm_joint_names, check_arm, tool_frame
+from foldenv.robots import load_robot
+
+PR2 = load_robot()
+HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
+ARMS = PR2.arm_names
+CONTINUOUS = PR2.arm("right").continuous
+from foldenv.robot import ArmKinematics
 from planners.ik import IKSettings, solve_ik
 
 
@@ -18,13 +23,14 @@ def rot_err(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def test_arm_names_and_errors():
-    assert arm_joint_names("right")[0] == "r_shoulder_pan_joint"
-    assert arm_joint_names("left")[-1] == "l_wrist_roll_joint"
-    assert tool_frame("left") == "l_gripper_tool_frame"
+    assert PR2.arm("right").joints[0] == "r_shoulder_pan_joint"
+    assert PR2.arm("left").joints[-1] == "l_wrist_roll_joint"
+    assert PR2.arm("left").tool_frame == "l_gripper_tool_frame"
+    assert CONTINUOUS == (4, 6), "forearm and wrist roll are continuous in the URDF"
     with pytest.raises(ValueError, match="unknown arm 'middle'"):
-        check_arm("middle")
+        PR2.arm("middle")
     with pytest.raises(ValueError, match="unknown arm"):
-        arm_joint_names("r")
+        PR2.slot("r")
 
 
 def test_joint_limits_are_the_urdf_ones(arms):
@@ -60,13 +66,13 @@ def test_fk_uses_base_pose_and_torso(task):
     from dataclasses import replace
 
     pose = task.scene.robot
-    low = ArmKinematics("left", replace(pose, torso=0.05))
-    high = ArmKinematics("left", replace(pose, torso=0.25))
+    low = ArmKinematics(PR2, "left", pose.with_joints(torso_lift_joint=0.05))
+    high = ArmKinematics(PR2, "left", pose.with_joints(torso_lift_joint=0.25))
     theta = np.array(HOME["left"])
     d = high.fk(theta)[:3, 3] - low.fk(theta)[:3, 3]
     assert d == pytest.approx([0.0, 0.0, 0.20], abs=1e-9)
-    moved = ArmKinematics("left", replace(pose, x=pose.x + 0.3))
-    assert (moved.fk(theta)[:3, 3] - ArmKinematics("left", pose).fk(theta)[:3, 3]) == pytest.approx([0.3, 0, 0], abs=1e-9)
+    moved = ArmKinematics(PR2, "left", replace(pose, x=pose.x + 0.3))
+    assert (moved.fk(theta)[:3, 3] - ArmKinematics(PR2, "left", pose).fk(theta)[:3, 3]) == pytest.approx([0.3, 0, 0], abs=1e-9)
 
 
 def _reached(k: ArmKinematics, q: np.ndarray, target: np.ndarray, s: IKSettings = IKSettings()) -> None:

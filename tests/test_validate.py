@@ -22,7 +22,10 @@ from foldenv.cli import main
 from foldenv.config import DEFAULT_TASK, load_task
 from foldenv.plan_io import plan_document
 from foldenv.planning import plan_task
-from foldenv.reachability import HOME
+from foldenv.robots import load_robot
+
+PR2 = load_robot()
+HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
 from foldenv.validate import validate_plan
 
 RIGHT, LEFT = slice(0, 7), slice(7, 14)
@@ -101,7 +104,7 @@ def test_first_steps_deleted_starts_holding(doc, world):
     i = first(doc, "grasp")
     doc["steps"] = doc["steps"][i + 1:]
     v = broken(doc, world)
-    assert v.step == 0 and "is not R:free L:free, the task's start" in v.what
+    assert v.step == 0 and "is not right:free left:free, the task's start" in v.what
 
 
 def test_first_move_deleted_robot_not_home(doc, world):
@@ -143,7 +146,7 @@ def test_stance_relabelled_free_hides_a_slip(doc, world):
     insert_waypoint(s, 1, list(s["robot_waypoints"][0]))
     s["robot_waypoints"][1][1] += 0.05  # right shoulder lift: the gripper leaves the seat
     v = broken(doc, world)
-    assert v.step == i and "is not R:seat_right_edge_12 L:free, where the previous step ended" in v.what
+    assert v.step == i and "is not right:seat_right_edge_12 left:free, where the previous step ended" in v.what
 
 
 def test_release_relabelled_as_a_move(doc, world):
@@ -283,7 +286,7 @@ def test_fold_with_one_link_not_held(doc, world):
     for q in fold["robot_waypoints"]:
         q[LEFT] = HOME["left"]
     for f in fold["finger_waypoints"]:
-        f[1] = world.holding_angle(None)  # the left gripper free and open
+        f[1] = world.holding_angle("left", None)  # the left gripper free and open
     v = broken(doc, world)
     assert v.step == i and "seat_hinge moves without both back_frame and seat held (held: ['seat'])" in v.what
 
@@ -380,7 +383,7 @@ MALFORMED = {
     "waypoint nan": (_edit(lambda d: d["steps"][4]["robot_waypoints"][3].__setitem__(2, float("nan"))),
                      "steps[4].robot_waypoints[3][2] is nan: numbers must be finite"),
     "grasp without arm": (_edit(lambda d: d["steps"][1].pop("arm")),
-                          "steps[1].arm must be one of ('right', 'left') in a grasp step, got None"),
+                          "steps[1].arm must be one of ['right', 'left'] in a grasp step, got None"),
     "no kind": (_edit(lambda d: d["steps"][2].pop("kind")), "steps[2] has no 'kind'"),
     "wrong arm": (_edit(lambda d: d["steps"][1].update(arm="left")),
                   "step 1: a grasp step of the left gripper must change that gripper's grasp only"),

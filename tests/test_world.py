@@ -9,8 +9,11 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from foldenv.assets import pr2_srdf, pr2_urdf, suppress_stdout
-from foldenv.reachability import HOME
+from foldenv.assets import suppress_stdout
+from foldenv.robots import load_robot
+
+PR2 = load_robot()
+HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
 from foldenv.stance import RESOLUTION, Configuration, Stance, WorldState
 from foldenv.world import PENETRATION_TOL, PLAN_MARGIN
 from planners.ik import solve_ik
@@ -24,13 +27,23 @@ def test_stance():
     assert s.grasp("right") == "seat_right_edge_12" and s.grasp("left") is None
     assert s.held() == {"right": "seat_right_edge_12"}
     t = s.with_grasp("left", "back_right_tube_55")
-    assert t.changed_arms(s) == ["left"] and s.changed_arms(s) == []
-    assert Stance().changed_arms(t) == ["right", "left"]
-    assert str(t) == "R:seat_right_edge_12 L:back_right_tube_55"
-    with pytest.raises(ValueError, match="unknown arm"):
-        s.grasp("middle")
-    with pytest.raises(dataclasses.FrozenInstanceError):
+    arms = ("right", "left")
+    assert t.changed_arms(s, arms) == ["left"] and s.changed_arms(s, arms) == []
+    assert Stance().changed_arms(t, arms) == ["right", "left"]
+    assert str(t) == "left:back_right_tube_55 right:seat_right_edge_12" and str(Stance()) == "free"
+    assert t.to_dict(arms) == {"right": "seat_right_edge_12", "left": "back_right_tube_55"}
+    assert t.held(arms) == {"right": "seat_right_edge_12", "left": "back_right_tube_55"}, "in the robot's order"
+    assert list(t.held(("left", "right"))) == ["left", "right"]
+    assert t.spelled(arms) == "Stance(right='seat_right_edge_12', left='back_right_tube_55')"
+    assert s.grasp("middle") is None, "a stance knows no robot: an arm it does not name is free"
+    with pytest.raises(AttributeError, match="frozen"):
         s.right = None  # type: ignore[misc]
+    # Any arm names; the order given and explicit Nones do not matter.
+    assert Stance({"a1": "g", "a2": None}) == Stance(a1="g") and Stance(x="1", y="2") == Stance(y="2", x="1")
+    assert hash(Stance(x="1", y="2")) == hash(Stance(y="2", x="1")) and Stance(x="1") != Stance(y="1")
+    assert t.holds("back_right_tube_55") and not s.holds("back_right_tube_55")
+    with pytest.raises(TypeError, match="arm names to grasp ids"):
+        Stance(right=3)  # type: ignore[arg-type]
     assert {s, Stance(right="seat_right_edge_12"), t} == {s, t}
 
 
@@ -65,10 +78,11 @@ def test_world_state_equality_and_hash():
     assert WorldState(cfg, moved) != a
     assert WorldState(cfg, None) != a, "a state whose robot joints are open is not one that gives them"
     assert {a: 1}[b] == 1 and len({a, b, WorldState(cfg, None)}) == 2
-    assert a.arm_q("right") == HOME["right"] and a.arm_q("left") == HOME["left"]
+    assert PR2.arm_q(a.robot_q, "right") == HOME["right"] and PR2.arm_q(a.robot_q, "left") == HOME["left"]
+    assert PR2.split(a.robot_q) == HOME
     assert a.stance == Stance() and a.object_q == (0.0, 0.0)
-    with pytest.raises(ValueError, match="leaves the robot's joints open"):
-        WorldState(cfg, None).arm_q("left")
+    with pytest.raises(ValueError, match="14 values, got 13"):
+        PR2.split(a.robot_q[:-1])
     with pytest.raises(dataclasses.FrozenInstanceError):
         a.robot_q = None  # type: ignore[misc]
 
@@ -141,19 +155,20 @@ def test_both_grippers_meeting_is_a_self_collision(world, arms):
 
 def test_srdf_pairs_are_disabled(world, task):
     """Without the SRDF the PR2 at HOME touches itself; the world's check filters exactly those pairs."""
-    srdf = {frozenset((d.get("link1"), d.get("link2"))) for d in ET.parse(pr2_srdf()).getroot().iter("disable_collisions")}
+    srdf = {frozenset((d.get("link1"), d.get("link2"))) for d in ET.parse(PR2.srdf).getroot().iter("disable_collisions")}
     assert len(srdf) > 1000
     assert len(world.disabled_pairs) > 1000 and world.disabled_pairs <= srdf
     # The same robot, same pose, no filters.
     c = p.connect(p.DIRECT)
     try:
         with suppress_stdout():
-            robot = p.loadURDF(str(pr2_urdf()), task.scene.robot_base_position(), task.scene.robot_base_orientation(),
+            robot = p.loadURDF(str(PR2.urdf), task.scene.robot_base_position(), task.scene.robot_base_orientation(),
                                useFixedBase=True, flags=p.URDF_USE_SELF_COLLISION, physicsClientId=c)
         names = {p.getJointInfo(robot, j, physicsClientId=c)[1].decode(): j for j in range(p.getNumJoints(robot, physicsClientId=c))}
         link = {j: p.getJointInfo(robot, j, physicsClientId=c)[12].decode() for j in names.values()}
         link[-1] = p.getBodyInfo(robot, physicsClientId=c)[0].decode()
-        p.resetJointState(robot, names["torso_lift_joint"], task.scene.robot.torso, physicsClientId=c)
+        p.resetJointState(robot, names["torso_lift_joint"], dict(task.scene.robot.joints)["torso_lift_joint"],
+                          physicsClientId=c)
         for arm, prefix in (("right", "r"), ("left", "l")):
             for name, v in zip(["shoulder_pan", "shoulder_lift", "upper_arm_roll", "elbow_flex", "forearm_roll",
                                 "wrist_flex", "wrist_roll"], HOME[arm]):
@@ -178,7 +193,7 @@ def test_only_the_pads_may_touch_and_only_the_held_link(world, shared_reach, tas
     assert isinstance(q, np.ndarray)
     world.set_arm("left", q)
     assert world.collision() is None, "open fingers around the tube do not touch it"
-    closed = world.fits[tube].closed
+    closed = world.fits["left"][tube].closed
     world.set_fingers("left", closed - 0.02)  # a little past the tube's surface, not declared held
     r = world.collision()
     assert r is not None and r.startswith("robot l_gripper_") and r.endswith("hits chair back_frame"), r
@@ -206,11 +221,11 @@ def test_only_the_pads_may_touch_and_only_the_held_link(world, shared_reach, tas
 
 def test_set_grasped_takes_grasps_or_links(world):
     world.set_grasped({"right": "seat_right_edge_12", "left": "back_frame"})
-    assert world.fingers["right"] == pytest.approx(world.fits["seat_right_edge_12"].closed)
-    assert world.fingers["left"] == pytest.approx(world.calibration.open), "a link alone leaves the fingers be"
+    assert world.fingers["right"] == pytest.approx(world.fits["right"]["seat_right_edge_12"].closed)
+    assert world.fingers["left"] == pytest.approx(world.calibration["left"].open), "a link alone leaves the fingers be"
     world.set_fingers("left", 0.2)
     world.set_grasped({"left": "back_frame"})
-    assert world.fingers == {"right": pytest.approx(world.calibration.open), "left": pytest.approx(0.2)}
+    assert world.fingers == {"right": pytest.approx(world.calibration["right"].open), "left": pytest.approx(0.2)}
     with pytest.raises(ValueError, match="unknown grasp or chair link 'armrest'"):
         world.set_grasped({"left": "armrest"})
     with pytest.raises(ValueError, match="unknown arm 'middle'"):

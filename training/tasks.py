@@ -18,7 +18,6 @@ from pydantic import AfterValidator
 from foldenv.assets import REPO_ROOT
 from foldenv.config import JointValues, Task, load_task
 from foldenv.loader import FORBID, Float
-from foldenv.robot import RobotPose
 
 
 def _ordered(r: tuple[float, float]) -> tuple[float, float]:
@@ -41,7 +40,7 @@ class TaskRanges:
     base_dx: Range = (-0.04, 0.04)
     base_dy: Range = (-0.03, 0.03)
     base_dyaw: Range = (-0.06, 0.06)
-    torso: Range = (0.13, 0.17)
+    torso: Range = (0.13, 0.17)  # the robot file's torso joint (robots without one ignore it)
     # (start, goal) pairs: a named configuration, or {joint: value in rad} (others 0).
     problems: tuple[tuple[JointValues, JointValues], ...] = field(default_factory=lambda: (
         ("unfolded", "folded"),
@@ -72,8 +71,11 @@ def draw_task(base: Task, ranges: TaskRanges, rng: np.random.Generator, name: st
                    rear_hinge_height=round(u(ranges.rear_hinge_height), 4),
                    rear_leg_spread=round(u(ranges.rear_leg_spread), 4))
     r = base.scene.robot
-    robot = RobotPose(round(r.x + u(ranges.base_dx), 4), round(r.y + u(ranges.base_dy), 4),
-                      round(r.yaw + u(ranges.base_dyaw), 4), round(u(ranges.torso), 4))
+    robot = replace(r, x=round(r.x + u(ranges.base_dx), 4), y=round(r.y + u(ranges.base_dy), 4),
+                    yaw=round(r.yaw + u(ranges.base_dyaw), 4))
+    torso = round(u(ranges.torso), 4)  # drawn whether or not the robot has one: the same draws follow
+    if base.scene.robot_model.torso_joint is not None:
+        robot = robot.with_joints(**{base.scene.robot_model.torso_joint: torso})
     scene = replace(base.scene, object=replace(base.scene.object, dims=dims), robot=robot)
     task = replace(base, scene=scene, name=name)
     start_spec, goal_spec = ranges.problems[int(rng.integers(len(ranges.problems)))]
@@ -91,10 +93,10 @@ def task_document(task: Task) -> dict:
     """The task as a task-file mapping, its files inside the repository named relative to it
     (so the same document loads in another checkout, on another machine of a cluster)."""
     d = task.to_dict()
-    for key in ("grasps", "urdf"):
-        p = d["object"][key]
+    for section, key in (("object", "grasps"), ("object", "urdf"), ("robot", "file")):
+        p = d[section][key]
         if p and Path(p).is_absolute() and REPO_ROOT in Path(p).parents:
-            d["object"][key] = str(Path(p).relative_to(REPO_ROOT))
+            d[section][key] = str(Path(p).relative_to(REPO_ROOT))
     return d
 
 

@@ -8,10 +8,8 @@ from __future__ import annotations
 
 import operator
 import os
-import xml.etree.ElementTree as ET
 from collections import Counter
 from dataclasses import dataclass, field, replace
-from functools import lru_cache
 from pathlib import Path
 from typing import Any, Sequence
 
@@ -19,11 +17,10 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from foldenv.assets import CONFIG_DIR, pr2_urdf
+from foldenv.assets import CONFIG_DIR
 from foldenv.config import Task, chair_dims, load_task, load_tasks, start_is_goal
 from foldenv.loader import FORBID, ConfigError, NonNegativeFloat, NonNegativeInt, read_yaml, validate
 from foldenv.reachability import Reachability
-from foldenv.robot import ARMS, CONTINUOUS, CONTINUOUS_RANGE, RobotPose, arm_joint_names
 from foldenv.stance import Stance, WorldState
 from foldenv.stance_graph import Action, StanceGraph
 from foldenv.transition_cache import CachedTransition, TransitionCache, entry_problem, reach_identity
@@ -93,7 +90,8 @@ class TaskDistribution:
       per episode. A start or goal given by name ("unfolded", "folded") follows the
       variant's own configuration of that name.
 
-    All tasks must share the object's joint names and grasp ids (the action space).
+    All tasks must share the object's joint names and grasp ids, and the robot's arms and
+    joints (the action and observation spaces).
     Every draw comes from the `np_random` passed to `sample`.
     """
 
@@ -110,7 +108,12 @@ class TaskDistribution:
         first = self.tasks[0]
         self.joint_names = list(first.scene.articulated.joint_names)
         self.grasp_ids = list(first.scene.grasps)
+        self.robot = first.scene.robot_model
         for t in self.tasks:
+            r = t.scene.robot_model
+            if (r.arm_names, r.joint_names) != (self.robot.arm_names, self.robot.joint_names):
+                raise ConfigError(f"{t.source}: robot {r.name}'s arms {r.arm_names} differ from {first.source}'s "
+                                  f"{self.robot.arm_names}: one environment needs one action space")
             if list(t.scene.articulated.joint_names) != self.joint_names:
                 raise ConfigError(f"{t.source}: object joints {t.scene.articulated.joint_names} differ from "
                                   f"{first.source}'s {self.joint_names}: one environment needs one action space")
@@ -139,7 +142,7 @@ class TaskDistribution:
         if any(jitter):
             dx, dy, dyaw = (k * d for k, d in zip(jitter, self.base_jitter))
             r = scene.robot
-            scene = replace(scene, robot=RobotPose(r.x + dx, r.y + dy, r.yaw + dyaw, r.torso))
+            scene = replace(scene, robot=replace(r, x=r.x + dx, y=r.y + dy, yaw=r.yaw + dyaw))
         if scene is not task.scene:
             start, goal = task.start, task.goal
             if variant is not None:
@@ -184,33 +187,11 @@ def render_modes() -> list[str]:
 
 
 # Observation helpers -----------------------------------------------------------------
-@lru_cache(maxsize=1)
-def arm_limits() -> tuple[np.ndarray, np.ndarray]:
-    """Joint limits of the 14 arm joints (right then left), read from the PR2's URDF.
-
-    Parsed here rather than taken from `Reachability` so observations need no pinocchio
-    model and no pybullet client. Continuous joints use the planner's range.
-    """
-    root = ET.parse(pr2_urdf()).getroot()
-    limits = {j.get("name"): j.find("limit") for j in root.iter("joint")}
-    lo, hi = [], []
-    for arm in ARMS:
-        for k, name in enumerate(arm_joint_names(arm)):
-            lim = limits.get(name)
-            if k in CONTINUOUS or lim is None or lim.get("lower") is None:
-                lo.append(CONTINUOUS_RANGE[0])
-                hi.append(CONTINUOUS_RANGE[1])
-            else:
-                lo.append(float(lim.get("lower")))
-                hi.append(float(lim.get("upper")))
-    return np.array(lo), np.array(hi)
-
-
 class _LazyReachability:
     """Stands in for `Reachability` until a check needs pybullet.
 
     The stance graph's cheap queries (actions, lattice, targets, which links a grasp
-    holds) read only `obj`, `grasps` and `seed`; anything else builds the world (once per
+    holds) read only `obj`, `grasps`, `robot` and `seed`; anything else builds the world (once per
     scene) and the real `Reachability`, to which every later call goes. A step answered
     from the transition cache therefore never opens a pybullet client.
     """
@@ -218,6 +199,7 @@ class _LazyReachability:
     def __init__(self, env: "FoldChairEnv", task: Task):
         self.obj = task.scene.articulated
         self.grasps = task.scene.grasps
+        self.robot = task.scene.robot_model
         self.seed = int(task.budget.seed)
         self._env = env
         self._task = task
@@ -250,7 +232,8 @@ class FoldChairEnv(gym.Env):
     """
     ## Description
 
-    A PR2 stands beside a folding chair and must fold it, one stance change or one fold
+    A two-armed robot (the PR2 by default; any robot file's arms) stands beside a folding chair
+    and must fold it, one stance change or one fold
     step at a time. The environment is the planner's stance graph (`foldenv.stance_graph`):
     a stance says which grasp point each gripper holds; a fold moves one object joint
     while the two grippers hold its two links. Whether an action is reachable (IK, motion
@@ -260,18 +243,17 @@ class FoldChairEnv(gym.Env):
 
     ## Action Space
 
-    `Discrete(2 * (1 + G) + 2 * J)`, G the grasp points (the task's grasp list in file
-    order, or the `grasps` argument), J the object joints (the object's joint order;
-    the default chair's are rear_leg_hinge, seat_hinge).
+    `Discrete(A * (1 + G) + 2 * J)`, A the robot's arms (its robot file's order; the PR2's
+    are right, left), G the grasp points (the task's grasp list in file order, or the
+    `grasps` argument), J the object joints (the object's joint order; the default chair's
+    are rear_leg_hinge, seat_hinge).
 
     | index                 | action                                                  |
     |-----------------------|---------------------------------------------------------|
-    | 0                     | right gripper: release                                  |
-    | 1 + k                 | right gripper: grasp point k                            |
-    | (1 + G)               | left gripper: release                                   |
-    | (1 + G) + 1 + k       | left gripper: grasp point k                             |
-    | 2 (1 + G) + 2 j       | joint j one lattice step up (+`fold_step`, or to a limit or the goal) |
-    | 2 (1 + G) + 2 j + 1   | joint j one lattice step down                           |
+    | a (1 + G)             | arm a's gripper: release                                |
+    | a (1 + G) + 1 + k     | arm a's gripper: grasp point k                          |
+    | A (1 + G) + 2 j       | joint j one lattice step up (+`fold_step`, or to a limit or the goal) |
+    | A (1 + G) + 2 j + 1   | joint j one lattice step down                           |
 
     `env.unwrapped.action_names` lists them by name. An action the current state does not
     allow (releasing a free gripper, folding while not holding both links of the joint, a
@@ -290,7 +272,7 @@ class FoldChairEnv(gym.Env):
 
     ## Observation Space
 
-    `Box(0, 1, (4 J + 2 (G + 1) + 15,), float32)`:
+    `Box(0, 1, (4 J + A (G + 1) + D + 1,), float32)`, D the robot's arm joints (14 for the PR2):
 
     | slice                          | meaning                                                     |
     |--------------------------------|-------------------------------------------------------------|
@@ -298,9 +280,8 @@ class FoldChairEnv(gym.Env):
     | [J, 2J)                        | goal values, normalized the same way                        |
     | [2J, 3J)                       | 1 where the joint is at its goal value                      |
     | [3J, 4J)                       | 1 where both grippers hold the joint's two links (it can fold) |
-    | [4J, 4J + G + 1)               | right gripper's grasp, one-hot over the G grasps, then free |
-    | [4J + G + 1, 4J + 2 (G + 1))   | left gripper's grasp, the same                              |
-    | next 14                        | arm joints (right 7 then left 7), normalized by the URDF limits (continuous joints by [-pi, pi]) |
+    | [4J + a (G + 1), 4J + (a + 1) (G + 1)) | arm a's grasp, one-hot over the G grasps, then free |
+    | next D                         | arm joints (arm by arm), normalized by the URDF limits (continuous joints by two turns) |
     | last                           | steps taken / `horizon`, capped at 1                        |
 
     ## Rewards
@@ -310,7 +291,7 @@ class FoldChairEnv(gym.Env):
 
     ## Starting State
 
-    Both grippers free, the arms at the planner's HOME pose, the object at the start
+    Every gripper free, the arms at their home pose (the robot file's), the object at the start
     values of a task drawn from the task distribution with `self.np_random` (the default
     distribution is the single default task: the chair unfolded).
     `reset(options={"task": Task or path})` fixes the task for that episode.
@@ -422,7 +403,9 @@ class FoldChairEnv(gym.Env):
 
         # (kind, arm or joint index, grasp id or direction) per action index.
         self._table: list[tuple] = []
-        for arm in ARMS:
+        self.robot = self.distribution.robot
+        A = len(self.robot.arm_names)
+        for arm in self.robot.arm_names:
             self._table.append(("release", arm, None))
             self._table += [("grasp", arm, g) for g in self.grasp_ids]
         for j in range(J):
@@ -430,9 +413,9 @@ class FoldChairEnv(gym.Env):
         self._index_of = {entry: i for i, entry in enumerate(self._table)}
         self.action_names = [self._name(i) for i in range(len(self._table))]
         self.action_space = spaces.Discrete(len(self._table))
-        self._n_obs = 4 * J + 2 * (G + 1) + 15
+        self._n_obs = 4 * J + A * (G + 1) + self.robot.dof + 1
         self.observation_space = spaces.Box(0.0, 1.0, (self._n_obs,), np.float32)
-        self._arm_lo, self._arm_hi = arm_limits()
+        self._arm_lo, self._arm_hi = self.robot.limits()
         self._arm_span = self._arm_hi - self._arm_lo
 
         self._contexts: dict[Task, _TaskContext] = {}
@@ -664,10 +647,11 @@ class FoldChairEnv(gym.Env):
         part = ctx.stance_obs.get(stance)
         if part is None:
             J, G = len(self.joint_names), len(self.grasp_ids)
-            part = np.zeros(J + 2 * (G + 1), np.float32)
+            arms = self.robot.arm_names
+            part = np.zeros(J + len(arms) * (G + 1), np.float32)
             for j in range(J):
                 part[j] = ctx.graph.holds_both_links(stance, j)
-            for k, arm in enumerate(ARMS):
+            for k, arm in enumerate(arms):
                 g = stance.grasp(arm)
                 part[J + k * (G + 1) + self._grasp_slot.get(g, G)] = 1.0
             ctx.stance_obs[stance] = part
@@ -681,9 +665,9 @@ class FoldChairEnv(gym.Env):
         obs[:J] = np.clip((q - ctx.lower) / ctx.span, 0.0, 1.0)
         obs[J:2 * J] = ctx.goal_obs
         obs[2 * J:3 * J] = np.abs(q - ctx.graph.goal) <= ctx.graph.resolution / 2
-        n = 3 * J + len(self.grasp_ids) * 2 + 2 + J
+        n = 4 * J + len(self.robot.arm_names) * (len(self.grasp_ids) + 1)
         obs[3 * J:n] = self._stance_obs(ctx, state.stance)
-        obs[n:n + 14] = np.clip((np.asarray(state.robot_q) - self._arm_lo) / self._arm_span, 0.0, 1.0)
+        obs[n:n + self.robot.dof] = np.clip((np.asarray(state.robot_q) - self._arm_lo) / self._arm_span, 0.0, 1.0)
         obs[-1] = min(1.0, self._steps / self._horizon())
         return obs
 
@@ -694,7 +678,7 @@ class FoldChairEnv(gym.Env):
         return int(spec.max_episode_steps) if spec is not None and spec.max_episode_steps else DEFAULT_MAX_EPISODE_STEPS
 
     def _info(self, **extra) -> dict:
-        info = {"stance": str(self._state.stance), "object_q": self._state.object_q, **extra}
+        info = {"stance": self._state.stance.label(self.robot.arm_names), "object_q": self._state.object_q, **extra}
         if self.mask_in_info:
             info["action_mask"] = self.action_masks()
         # The work since the last step: this step's check and any masks computed in between.
