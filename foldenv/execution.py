@@ -5,7 +5,7 @@ The executor owns its own pybullet client with gravity on:
 - the PR2 (fixed base) at the task's base pose, its arms and fingers under POSITION_CONTROL
   with the URDF's effort limits; the robot's own weight is cancelled each tick (+m g at every
   link's centre of mass), as the real PR2's spring counterbalance does (its arms need 36-42 Nm
-  at shoulder_lift against a 30 Nm limit);
+  at the shoulder lift joints against a 30 Nm limit);
 - the chair with its URDF masses and inertias (from its geometry), its base link fixed at its
   *real* pose (the perturbed one), hinge damping, and Coulomb friction as a velocity motor of
   small force (a real chair's hinges are stiff enough that a part left half-folded stays);
