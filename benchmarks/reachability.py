@@ -20,14 +20,17 @@ import numpy as np
 
 from foldenv.chair import SEAT_JOINT
 from foldenv.config import load_task
-from foldenv.reachability import HOME, Reachability, Transition
-from foldenv.robot import ARMS
+from foldenv.reachability import Reachability, Transition
+from foldenv.robots import load_robot
 from foldenv.stance import Configuration, Stance, WorldState
 from foldenv.world import PLAN_MARGIN, World
 from planners.arm_motion import ArmMotionPlanner, ArmMotionSettings
 from planners.ik import solve_ik
 
-HOME_Q = HOME["right"] + HOME["left"]
+ROBOT = load_robot()  # the default task's
+ARMS = ROBOT.arm_names
+HOME = {arm: ROBOT.arm(arm).home for arm in ARMS}
+HOME_Q = ROBOT.home_q()
 TARGETS = {"ik_ms": 2.0, "collision_us": 150.0, "arm_plan_ms": 100.0}
 
 
@@ -81,7 +84,6 @@ def bench_arm_plans(w: World, r: Reachability, task, simplify: bool, seeds=range
                     goals.append((arm, pre))
     times = []
     for arm in ARMS:
-        other = "left" if arm == "right" else "right"
         w.set_robot(HOME_Q)
         w.set_object(task.start)
         w.set_grasped({})
@@ -99,7 +101,7 @@ def bench_arm_plans(w: World, r: Reachability, task, simplify: bool, seeds=range
         for a, goal in goals:
             if a != arm:
                 continue
-            w.set_arm(other, np.array(HOME[other]))
+            w.set_robot(HOME_Q)
             for seed in seeds:
                 t = time.perf_counter()
                 path, why = planner.plan(np.array(HOME[arm]), goal, seed)
@@ -111,7 +113,7 @@ def bench_arm_plans(w: World, r: Reachability, task, simplify: bool, seeds=range
 def two_handed(r: Reachability, task) -> WorldState:
     s0 = WorldState(Configuration(Stance(), task.start), HOME_Q)
     t1 = r.reachable(s0, WorldState(Configuration(Stance(left="back_right_tube_55"), task.start)))
-    t2 = r.reachable(t1.end, WorldState(Configuration(Stance("seat_right_edge_12", "back_right_tube_55"), task.start)))
+    t2 = r.reachable(t1.end, WorldState(Configuration(Stance(right="seat_right_edge_12", left="back_right_tube_55"), task.start)))
     assert isinstance(t2, Transition), t2
     return t2.end
 
@@ -133,7 +135,7 @@ def mix(r: Reachability, task) -> list[tuple[WorldState, WorldState]]:
     obj = r.obj
     s0 = WorldState(Configuration(Stance(), task.start), HOME_Q)
     both = two_handed(r, task)
-    left = WorldState(Configuration(Stance(left="back_right_tube_55"), task.start), HOME["right"] + both.robot_q[7:])
+    left = WorldState(Configuration(Stance(left="back_right_tube_55"), task.start), ROBOT.joined(both.robot_q, "right", HOME["right"]))
     seat = obj.joint_names.index(SEAT_JOINT)
 
     def at(stance, **joints):
@@ -142,8 +144,8 @@ def mix(r: Reachability, task) -> list[tuple[WorldState, WorldState]]:
     queries = [(s0, at(Stance().with_grasp(arm, g))) for g in sorted(r.grasps)[::3] for arm in ARMS]
     queries += [
         (left, at(Stance())),  # release
-        (left, at(Stance("seat_right_edge_12", "back_right_tube_55"))),  # second grasp
-        (left, at(Stance("seat_front_right", "back_right_tube_55"))),  # second grasp, IK fails
+        (left, at(Stance(right="seat_right_edge_12", left="back_right_tube_55"))),  # second grasp
+        (left, at(Stance(right="seat_front_right", left="back_right_tube_55"))),  # second grasp, IK fails
         (both, at(both.stance, seat_hinge=0.3)),  # folds
         (both, at(both.stance, seat_hinge=0.8)),
         (both, at(both.stance, seat_hinge=float(obj.upper[seat]))),  # stops: collision

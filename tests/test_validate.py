@@ -79,6 +79,27 @@ def test_the_plan_is_valid(plan, world):
     assert validate_plan(copy.deepcopy(plan), world=world) == []
 
 
+def test_a_plan_written_before_robot_files_still_validates(doc, world):
+    """Plans written before robots were files name no robot file: their task's robot is the PR2,
+    `torso` its torso joint."""
+    assert doc["task"]["robot"]["file"].endswith("configs/robots/pr2.yaml")
+    doc["task"]["robot"] = {"base": doc["task"]["robot"]["base"], "torso": 0.15}
+    assert validate_plan(doc, world=world) == []
+
+
+def test_a_plan_for_another_robot_is_refused(doc, world):
+    other = copy.deepcopy(doc)
+    other["robot_joints"] = [f"arm_{k}" for k in range(14)]
+    assert "are not pr2's arm joints" in broken(other, world).what
+    rename = {"right": "port", "left": "starboard"}
+    for s in doc["steps"]:
+        for key in ("stance_before", "stance_after", "gripper_before", "gripper_after"):
+            s[key] = {rename[a]: v for a, v in s[key].items()}
+        s["arm"] = rename.get(s["arm"])
+    v = broken(doc, world)
+    assert v.step == 0 and "stance_before names arms ['port', 'starboard'], pr2's are ['right', 'left']" in v.what
+
+
 # Numbers and shape -----------------------------------------------------------------
 def test_nan_in_object_waypoints(doc, world):
     i = first(doc, "fold")
