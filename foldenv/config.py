@@ -108,13 +108,19 @@ class Task:
                 "urdf": None if spec.urdf_file is None else str(spec.urdf_file),
                 "dims": spec.dims.to_dict(),
             },
-            "robot": {"file": str(self.scene.robot.file),
+            "robot": {"file": _in_repo(self.scene.robot.file),
                       "base": {"x": self.scene.robot.x, "y": self.scene.robot.y, "yaw": self.scene.robot.yaw},
                       "joints": self.scene.robot_model.locked_values(self.scene.robot)},
             "start": obj.as_dict(self.start),
             "goal": obj.as_dict(self.goal),
             "planner": self.budget.__dict__.copy(),
         }
+
+
+def _in_repo(path: Path) -> str:
+    """A path inside the repository relative to it (so a plan or suite loads in another checkout)."""
+    path = Path(path)
+    return str(path.relative_to(REPO_ROOT)) if REPO_ROOT in path.parents else str(path)
 
 
 def start_is_goal(start, goal) -> bool:

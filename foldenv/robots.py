@@ -24,7 +24,7 @@ import numpy as np
 from pydantic import BaseModel, Field
 
 from foldenv.assets import CONFIG_DIR, REPO_ROOT, erd_share
-from foldenv.loader import FORBID, ConfigError, Float, Name, load
+from foldenv.loader import FORBID, Bool, ConfigError, Float, Name, load
 
 DEFAULT_ROBOT = CONFIG_DIR / "robots" / "pr2.yaml"
 # Continuous joints get two turns of range, so a fold's closed chain can follow a roll past
@@ -47,10 +47,17 @@ class _ToolAxes(_File):
     closing: Axis = "y"
 
 
+class _Hand(_File):
+    lo: tuple[Float, Float, Float]
+    hi: tuple[Float, Float, Float]
+
+
 class _Gripper(_File):
     joint: Name
     followers: dict[Name, tuple[Float, Float]] | None = None  # joint -> (multiplier, offset); None: the URDF's mimic tags
     pad_links: Annotated[list[Name], Field(min_length=2, max_length=2)]
+    hand: _Hand | None = None  # the palm and wrist behind the pads, a box in the tool frame
+    flip_equivalent: Bool = False  # a half-turn about the approach gives the same grasp
 
 
 class _Arm(_File):
@@ -128,6 +135,8 @@ class Gripper:
     lower: float
     upper: float
     robot_file: Path
+    hand: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None  # (lo, hi) in the tool frame
+    flip_equivalent: bool = False
 
     def linkage(self) -> list[tuple[str, float, float]]:
         """Every finger joint as (joint, multiplier, offset) of the driven value, the driven joint first."""
@@ -272,8 +281,11 @@ class RobotModel:
                     raise bad(f"{at}.gripper.pad_links[{k}]", f"{pad} does not move with the {arm} arm")
             if a.tool_axes.approach == a.tool_axes.closing:
                 raise bad(f"{at}.tool_axes", "approach and closing must be different axes")
+            if g.hand is not None and not all(lo < hi for lo, hi in zip(g.hand.lo, g.hand.hi)):
+                raise bad(f"{at}.gripper.hand", f"lo {list(g.hand.lo)} must be below hi {list(g.hand.hi)} on every axis")
             gripper = Gripper(arm, g.joint, followers, tuple(g.pad_links), driven.parent, a.tool_frame,
-                              AXES[a.tool_axes.approach], AXES[a.tool_axes.closing], driven.lower, driven.upper, path)
+                              AXES[a.tool_axes.approach], AXES[a.tool_axes.closing], driven.lower, driven.upper, path,
+                              None if g.hand is None else (tuple(g.hand.lo), tuple(g.hand.hi)), g.flip_equivalent)
             self.arms[arm] = Arm(arm, tuple(a.joints), a.tool_frame, tuple(float(v) for v in a.home), gripper,
                                  tuple(cont), tuple(lo), tuple(hi), frozenset(arm_links), joints[a.joints[0]].child)
         self.arm_names: tuple[str, ...] = tuple(self.arms)

@@ -30,6 +30,7 @@ def test_the_pr2_file():
     assert g.joint == "r_gripper_l_finger_joint" and g.palm_link == "r_gripper_palm_link"
     assert len(g.followers) >= 4 and any(m == -1 for _, m, _ in g.followers), "the mimic tags drive the other fingers"
     assert (g.lower, g.upper) == (0.0, 0.548)
+    assert g.hand == ((-0.30, -0.05, -0.024), (-0.055, 0.05, 0.024)) and g.flip_equivalent
     assert len(pr2.disabled_pairs) > 1000
     assert "r_gripper_l_finger_tip_link" in pr2.arm("right").links and "base_link" not in pr2.arm_links()
     q = tuple(float(i) for i in range(14))
@@ -177,6 +178,10 @@ URDF = "example-robot-data/robots/pr2_description/urdf/pr2.urdf"
     ("l_wrist_flex_joint, l_wrist_roll_joint]", "l_wrist_roll_joint, l_wrist_flex_joint]", "arms.left.joints[6]",
      "does not follow"),
     ("torso: torso_lift_joint", "torso: head_pan_joint", "torso", "not one of the locked joints"),
+    ("hand: {lo: [-0.30, -0.05, -0.024], hi: [-0.055, 0.05, 0.024]}\n      flip",
+     "hand: {lo: [-0.30, -0.05, -0.024], hi: [-0.055, -0.06, 0.024]}\n      flip", "arms.right.gripper.hand",
+     "must be below hi"),
+    ("flip_equivalent: true", "flip_equivalent: 'yes'", "arms.right.gripper.flip_equivalent", "must be true or false"),
 ])
 def test_bad_robot_file(tmp_path, old, new, field, what):
     assert old in PR2_TEXT, old
@@ -269,3 +274,16 @@ def test_no_robot_names_in_the_code():
                 for m in pattern.finditer(text.replace("}_", "} ")):
                     found.append(f"{path.relative_to(REPO_ROOT)}:{line}: {m.group(1)}")
     assert not found, "robot names in the code (move them to the robot file):\n" + "\n".join(found)
+
+
+def test_a_bad_robot_file_stops_the_cli_with_one_line(tmp_path, capsys):
+    from foldenv.cli import main
+
+    robot = tmp_path / "robot.yaml"
+    robot.write_text(PR2_TEXT.replace("tool_frame: r_gripper_tool_frame", "tool_frame: r_hand"))
+    task = tmp_path / "task.yaml"
+    task.write_text(f"robot: {{file: {robot}}}\n")
+    assert main(["plan", "--task", str(task), "--no-render", "--out", str(tmp_path / "out")]) == 2
+    cap = capsys.readouterr()
+    lines = (cap.out + cap.err).strip().splitlines()
+    assert len(lines) == 1 and f"{robot}: arms.right.tool_frame: 'r_hand' is no link of pr2.urdf" in lines[0], lines

@@ -31,6 +31,10 @@ arms:
       # The other finger joints follow through the URDF's mimic tags (or list them here:
       # `followers: {joint: [multiplier, offset]}`).
       pad_links: [r_gripper_l_finger_tip_link, r_gripper_r_finger_tip_link]   # the only links that touch what is held
+      # The hand behind the pads, a box in the tool frame that grasp generation keeps clear of the
+      # object: the palm (gripper_palm.stl spans x -0.151..-0.055, y +-0.05, z +-0.024) and the wrist.
+      hand: {lo: [-0.30, -0.05, -0.024], hi: [-0.055, 0.05, 0.024]}
+      flip_equivalent: true   # mirror-image fingers and a continuous wrist roll: a half-turn is the same grasp
   left:
     joints: [l_shoulder_pan_joint, l_shoulder_lift_joint, l_upper_arm_roll_joint, l_elbow_flex_joint,
              l_forearm_roll_joint, l_wrist_flex_joint, l_wrist_roll_joint]
@@ -40,3 +44,5 @@ arms:
     gripper:
       joint: l_gripper_l_finger_joint
       pad_links: [l_gripper_l_finger_tip_link, l_gripper_r_finger_tip_link]
+      hand: {lo: [-0.30, -0.05, -0.024], hi: [-0.055, 0.05, 0.024]}
+      flip_equivalent: true
