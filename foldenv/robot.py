@@ -9,7 +9,7 @@ here in one place. Which joints, frames and limits: `foldenv.robots.RobotModel`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -51,8 +51,7 @@ class RobotPose:
         return base_transform(self.x, self.y, self.yaw)
 
     def with_joints(self, **values: float) -> "RobotPose":
-        from dataclasses import replace
-
+        """The same placement with these locked joints set."""
         merged = {**dict(self.joints), **{k: float(v) for k, v in values.items()}}
         return replace(self, joints=tuple(sorted(merged.items())))
 

@@ -1,4 +1,4 @@
-"""Free-arm paths: OMPL's RRTConnect in one arm's 7-D joint space.
+"""Free-arm paths: OMPL's RRTConnect in one arm's joint space (as many dimensions as the arm has joints).
 
 The planner knows nothing of the simulator: it takes joint bounds and a state-validity
 function (the world's collision check is plugged in from outside).
@@ -45,7 +45,7 @@ class ArmMotionSettings:
     max_checks: int = CHECKS_PER_S  # validity checks per query: the bound that decides a query
     time_limit: float = GUARD_FACTOR * 1.0  # s per query: a guard against a machine far slower than expected
     deadline: float | None = None  # time.monotonic() after which no query runs (the search's budget)
-    # Longest joint-space step (rad, Euclidean over the 7 joints) between validity checks
+    # Longest joint-space step (rad, Euclidean over the arm's joints) between validity checks
     # along an edge, while planning and simplifying.
     check_step: float = 0.02
     # Off in search: feasibility is what a reachability check needs. Simplifying costs
