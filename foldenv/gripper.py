@@ -3,8 +3,8 @@
 Which joints, links and axes make a gripper comes from the robot file
 (`foldenv.robots.Gripper`): one driven finger joint, the joints that follow it (the URDF's
 mimic tags: the real gripper's linkage), two pad links and the tool frame's approach and
-closing axes. The driven joint's lower limit is closed and its upper limit open, whether it
-turns (the PR2's fingers) or slides. What a value means in metres is measured once per
+closing axes. Whether the fingers open toward the driven joint's upper or lower limit, and
+whether they turn (the PR2's) or slide, is measured, not assumed. What a value means in metres is measured once per
 process from the real meshes in pybullet (rays from the tool frame's centre line along the
 closing axis onto the pads), not taken from a constant.
 
@@ -54,8 +54,8 @@ class GripperGeometry:
 class Calibration:
     """Measured on the meshes: per driven finger value, the pads' half-gap and their extent in the tool frame."""
 
-    theta: np.ndarray  # driven joint value (rad or m), increasing
-    half_gap: np.ndarray  # m from the tool frame's centre line to each pad's face
+    theta: np.ndarray  # driven joint value (rad or m), from the most closed measured to fully open
+    half_gap: np.ndarray  # m from the tool frame's centre line to each pad's face, increasing
     pad_x: np.ndarray  # (n, 2) m: the flat pad's span along the approach axis
     pad_z: np.ndarray  # (n, 2) m: its span along the third axis
 
@@ -63,16 +63,22 @@ class Calibration:
     def open(self) -> float:
         return float(self.theta[-1])
 
+    def _xp(self) -> tuple[np.ndarray, slice]:
+        """The values in increasing order (np.interp needs it): reversed when opening lowers the value."""
+        return (self.theta, slice(None)) if self.theta[-1] >= self.theta[0] else (self.theta[::-1], slice(None, None, -1))
+
     def gap(self, theta: float) -> float:
-        return 2.0 * float(np.interp(theta, self.theta, self.half_gap))
+        xp, o = self._xp()
+        return 2.0 * float(np.interp(theta, xp, self.half_gap[o]))
 
     def angle_for_gap(self, gap: float) -> float:
         """The finger value at which the pads are `gap` apart (clipped to the joint's range)."""
         return float(np.interp(gap / 2.0, self.half_gap, self.theta))
 
     def pad(self, theta: float) -> tuple[tuple[float, float], tuple[float, float]]:
-        x = tuple(float(np.interp(theta, self.theta, self.pad_x[:, k])) for k in range(2))
-        z = tuple(float(np.interp(theta, self.theta, self.pad_z[:, k])) for k in range(2))
+        xp, o = self._xp()
+        x = tuple(float(np.interp(theta, xp, self.pad_x[o, k])) for k in range(2))
+        z = tuple(float(np.interp(theta, xp, self.pad_z[o, k])) for k in range(2))
         return x, z  # type: ignore[return-value]
 
     def geometry(self, approach_axis: int, closing_axis: int) -> GripperGeometry:
@@ -142,12 +148,14 @@ def calibration(robot_file: Path, arm: str) -> Calibration:
             pz.append((zs[onz].min(), zs[onz].max()))
     finally:
         p.disconnect(c)
-    half = np.array(half)
+    half, px, pz = np.array(half), np.array(px), np.array(pz)
+    if half[-1] < half[0]:  # the fingers open toward the joint's lower limit: order from closed to open
+        thetas, half, px, pz = thetas[::-1], half[::-1], px[::-1], pz[::-1]
     # Nearly shut, fingertip meshes may pass through each other and a ray from the centre line
-    # starts inside one: keep the range where the gap grows with the value.
+    # starts inside one: keep the range where the gap grows toward open.
     bad = np.nonzero(np.diff(half) <= 0)[0]
     keep = slice(int(bad[-1]) + 1 if len(bad) else 0, None)
-    return Calibration(thetas[keep], half[keep], np.array(px)[keep], np.array(pz)[keep])
+    return Calibration(thetas[keep], half[keep], px[keep], pz[keep])
 
 
 def default_calibration() -> Calibration:

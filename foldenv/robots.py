@@ -120,7 +120,7 @@ def parse_urdf(text: str) -> tuple[dict[str, UrdfJoint], list[str]]:
 
 @dataclass(frozen=True)
 class Gripper:
-    """A parallel gripper: one driven finger joint (lower limit closed, upper open), the joints
+    """A parallel gripper: one driven finger joint (which end opens is measured), the joints
     that follow it, the two pad links, the tool frame's axes. `calibration` and `geometry`
     (measured on the meshes) come from foldenv.gripper."""
 

@@ -126,9 +126,10 @@ def _gripper_rule(s: dict, before: dict, after: dict, fingers: np.ndarray, prev_
         first, last = fingers[0, k], fingers[-1, k]
         closes = s["kind"] == "grasp" and arm == s["arm"]
         opens = s["kind"] == "release" and arm == s["arm"]
-        if closes and not last < first:
+        gap = world.calibration[arm].gap
+        if closes and not gap(last) < gap(first):
             return f"the {arm} gripper does not close in its grasp step (fingers {first:.3f} -> {last:.3f} rad)"
-        if opens and not last > first:
+        if opens and not gap(last) > gap(first):
             return f"the {arm} gripper does not open in its release step (fingers {first:.3f} -> {last:.3f} rad)"
         if not (closes or opens) and np.abs(fingers[:, k] - first).max() > CONTINUITY_TOL:
             return f"the {arm} gripper's fingers move in a {s['kind']} step that does not grasp or release with it"
@@ -267,8 +268,8 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
                      f"(limits [{lo[j]:.4f}, {hi[j]:.4f}])")
             for a, v in zip(names, f):
                 g = robot_model.arm(a).gripper
-                if not g.lower - 1e-6 <= v <= world.calibration[a].open + 1e-6:
-                    fail(f"{a} finger value {v:.4f} outside [{g.lower:g}, {world.calibration[a].open:.3f}]")
+                if not g.lower - 1e-6 <= v <= g.upper + 1e-6:
+                    fail(f"{a} finger value {v:.4f} outside {g.joint}'s limits [{g.lower:g}, {g.upper:g}]")
 
         # Dense replay, the fingers moving with the robot, in phases of one stance each.
         nf, nr = len(names), robot_model.dof

@@ -138,8 +138,8 @@ class World(BulletClient):
         self._set(self.chair, self.chair_joints, object_q)
 
     def set_fingers(self, arm: str, angle: float) -> None:
-        """Set a gripper's driven finger joint (its lower limit closed, `calibration[arm].open` fully
-        open) and the joints that follow it."""
+        """Set a gripper's driven finger joint (`calibration[arm].open` fully open) and the joints
+        that follow it."""
         if self.fingers.get(arm) == angle:  # fingers move only through here, so this is where they are
             return
         js = self.finger_joints[arm]

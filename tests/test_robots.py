@@ -114,6 +114,21 @@ def test_a_toy_robot_of_other_arms_and_dof(toy):
     assert geo.max_gap == pytest.approx(0.07, abs=1e-6) and geo.pad_depth == pytest.approx((-0.02, 0.0195), abs=6e-4)
 
 
+def test_fingers_that_open_toward_the_lower_limit(tmp_path):
+    """The toy's pads moved out and driven inward: the value that opens is measured, not assumed."""
+    urdf = TOY_URDF
+    for side in ("port", "starboard"):
+        for finger, sign in (("a", 1), ("b", -1)):
+            urdf = urdf.replace(f'<child link="{side}_pad_{finger}"/><origin xyz="0 {sign * 0.005} 0"/><axis xyz="0 1 0"/>',
+                                f'<child link="{side}_pad_{finger}"/><origin xyz="0 {sign * 0.035} 0"/><axis xyz="0 -1 0"/>')
+    assert urdf.count('axis xyz="0 -1 0"') == 4
+    (tmp_path / "toy.urdf").write_text(urdf)
+    (tmp_path / "toy.yaml").write_text(TOY_FILE)
+    cal = load_robot(tmp_path / "toy.yaml").arm("port").gripper.calibration
+    assert cal.open == 0.0 and cal.gap(0.0) == pytest.approx(0.07, abs=1e-6) and cal.gap(0.03) == pytest.approx(0.01, abs=1e-6)
+    assert cal.angle_for_gap(0.03) == pytest.approx(0.02, abs=1e-6)
+
+
 def test_the_toy_robot_in_a_task_world_and_env(toy, tmp_path):
     """The task names the toy robot; world, kinematics, stance graph and env take its arms and DoF."""
     from foldenv.envs.fold_chair import FoldChairEnv

@@ -27,7 +27,7 @@ arms:
     # object in front (arms hanging down would touch the floor with the torso low).
     home: [-1.6, -0.2, -1.5, -1.7, 0.0, -0.8, 0.0]
     gripper:
-      joint: r_gripper_l_finger_joint   # the driven finger joint: its lower limit is closed, upper open
+      joint: r_gripper_l_finger_joint   # the driven finger joint (which of its limits opens is measured)
       # The other finger joints follow through the URDF's mimic tags (or list them here:
       # `followers: {joint: [multiplier, offset]}`).
       pad_links: [r_gripper_l_finger_tip_link, r_gripper_r_finger_tip_link]   # the only links that touch what is held
