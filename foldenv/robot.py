@@ -48,7 +48,10 @@ class RobotPose:
         return load_robot(self.file)
 
     def transform(self) -> np.ndarray:
-        return base_transform(self.x, self.y, self.yaw)
+        """The base link's pose in the world: on the floor, or at its robot file's base_height."""
+        T = base_transform(self.x, self.y, self.yaw)
+        T[2, 3] = self.model.base_height
+        return T
 
     def with_joints(self, **values: float) -> "RobotPose":
         """The same placement with these locked joints set."""

@@ -79,6 +79,7 @@ class _RobotFile(_File):
     urdf: Name
     srdf: Name | None = None
     base_link: Name
+    base_height: Float = 0.0  # m: the base link's height above the floor (a robot on a pedestal)
     placement: _Placement = _Placement()
     locked: dict[Name, Float] = {}
     torso: Name | None = None
@@ -195,7 +196,11 @@ class RobotModel:
         link_set = set(links)
         if spec.base_link not in link_set:
             raise bad("base_link", f"{spec.base_link!r} is no link of {self.urdf.name}")
+        roots = [n for n in links if n not in {j.child for j in joints.values()}]
+        if spec.base_link not in roots:  # the world places the URDF's root
+            raise bad("base_link", f"{spec.base_link} is not the root link of {self.urdf.name} ({', '.join(roots)})")
         self.base_link = spec.base_link
+        self.base_height = float(spec.base_height)
         self.placement = (spec.placement.x, spec.placement.y, spec.placement.yaw)
         children: dict[str, list[UrdfJoint]] = {}
         for j in joints.values():

@@ -75,6 +75,7 @@ TOY_FILE = """\
 name: toy
 urdf: toy.urdf
 base_link: base
+base_height: 0.05
 placement: {x: -0.2, y: -0.9, yaw: 1.5708}
 locked: {lift_joint: 0.1}
 arms:
@@ -139,6 +140,7 @@ def test_the_toy_robot_in_a_task_world_and_env(toy, tmp_path):
     task_file.write_text(f"robot: {{file: {toy}, joints: {{lift_joint: 0.05}}}}\n")
     task = load_task(task_file)
     assert task.scene.robot.x == -0.2 and dict(task.scene.robot.joints) == {"lift_joint": 0.05}
+    assert task.scene.robot_base_position() == [-0.2, -0.9, 0.05], "the base at its file's height"
     with World(task.scene) as w:
         reach = Reachability(w)
         rng = np.random.default_rng(0)
@@ -184,6 +186,8 @@ URDF = "example-robot-data/robots/pr2_description/urdf/pr2.urdf"
      "arms.left.gripper.pad_links[0]", "does not move with the left arm"),
     ("joint: l_gripper_l_finger_joint", "joint: l_gripper_palm_joint", "arms.left.gripper.joint", "cannot move"),
     ("base_link: base_footprint", "base_link: base_plate", "base_link", "'base_plate' is no link"),
+    ("base_link: base_footprint", "base_link: torso_lift_link", "base_link",
+     "torso_lift_link is not the root link of pr2.urdf (base_footprint)"),
     ("tool_axes: {approach: x, closing: y}\n    home: [1.6", "tool_axes: {approach: x, closing: x}\n    home: [1.6",
      "arms.left.tool_axes", "approach and closing must be different axes"),
     ("tool_axes: {approach: x, closing: y}\n    home: [1.6", "tool_axes: {approach: w}\n    home: [1.6",
@@ -250,8 +254,7 @@ def _robot_names() -> set[str]:
 
         def strings(x):
             if isinstance(x, dict):
-                for k, v in x.items():
-                    yield from strings(k)
+                for v in x.values():  # the keys are the schema's (and locked joints, named above)
                     yield from strings(v)
             elif isinstance(x, list):
                 for v in x:
