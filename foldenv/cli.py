@@ -17,7 +17,11 @@ def _plan_args(p: argparse.ArgumentParser) -> None:
     from foldenv.config import DEFAULT_TASK
 
     p.add_argument("--task", default=str(DEFAULT_TASK), help="task file (default: %(default)s)")
-    p.add_argument("--planner", default="bfs", choices=["bfs", "learned"], help="frontier order (default: bfs)")
+    from foldenv.planning import PLANNERS
+
+    p.add_argument("--planner", default="bfs", choices=PLANNERS,
+                   help="frontier order: breadth-first, the hand-written heuristic (A*) or the learned policy "
+                        "(default: bfs)")
     p.add_argument("--model", default=None, help="learned planner's model (default: the shipped models/fold_chair_policy.zip)")
     p.add_argument("--seed", type=flags.seed, default=None, help="seed (default: the task file's)")
     p.add_argument("--time-limit", type=flags.seconds, default=None,
@@ -157,7 +161,7 @@ def _sweep_args(p: argparse.ArgumentParser, what: str, default: str) -> None:
 def _eval_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", default="configs/eval/default.yaml", help="evaluation config (default: %(default)s)")
     p.add_argument("--tasks", default=None, help="task suite file (default: the config's)")
-    p.add_argument("--planners", default=None, help="comma-separated planners, e.g. bfs,learned (default: the config's)")
+    p.add_argument("--planners", default=None, help="comma-separated planners of bfs, hand, learned, e.g. bfs,hand (default: the config's)")
     p.add_argument("--model", default=None, help="learned planner's model (default: the config's)")
     p.add_argument("--out", type=flags.output_dir, default=None, help="output folder (default: the config's)")
     p.add_argument("--resume", default=None, metavar="DIR",
@@ -233,7 +237,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("train", help="train the learned frontier heuristic (Stable-Baselines3) from a config")
     _train_args(p)
     p.set_defaults(func=cmd_train)
-    p = sub.add_parser("eval", help="compare BFS and the learned planner on a task suite")
+    p = sub.add_parser("eval", help="compare BFS, the hand-written heuristic and the learned planner on a task suite")
     _eval_args(p)
     p.set_defaults(func=cmd_eval)
     p = sub.add_parser("suite", help="draw a task suite over objects, placements and start/goal pairs")

@@ -13,7 +13,10 @@ from foldenv.world import World
 from planners.arm_motion import ArmMotionSettings
 from planners.search import FifoFrontier, Frontier, SearchResult, SearchStats, search
 
-PLANNERS = ("bfs", "learned")
+PLANNERS = ("bfs", "hand", "learned")
+# The hand planner's frontier order (g_weight, h_weight) of planners.best_first: the variant
+# with the fewest reachability checks for plans of reasonable length (benchmarks/hand.py).
+HAND_WEIGHTS = (1.0, 1.0)
 
 
 @dataclass
@@ -54,9 +57,16 @@ class PlanResult:
         }
 
 
-def make_frontier(planner: str, graph: StanceGraph, model: str | None = None) -> Frontier:
+def make_frontier(planner: str, graph: StanceGraph, model: str | None = None,
+                  hand_weights: tuple[float, float] = HAND_WEIGHTS) -> Frontier:
     if planner == "bfs":
         return FifoFrontier()
+    if planner == "hand":
+        from foldenv.hand_heuristic import HandHeuristic
+        from planners.best_first import heuristic_frontier
+
+        g_weight, h_weight = hand_weights
+        return heuristic_frontier(HandHeuristic(graph), h_weight=h_weight, g_weight=g_weight)
     if planner == "learned":
         from foldenv.heuristic import PolicyHeuristic
         from planners.learned import policy_frontier
@@ -69,10 +79,11 @@ def make_frontier(planner: str, graph: StanceGraph, model: str | None = None) ->
 def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
               on_progress: Callable[[SearchStats], None] | None = None,
               time_limit: float | None = None, world: World | None = None,
-              max_checks: int | None = None) -> PlanResult:
+              max_checks: int | None = None, hand_weights: tuple[float, float] = HAND_WEIGHTS) -> PlanResult:
     """Search the task's stance graph; the world is built here unless one is given.
 
     `max_checks` bounds the search by reachability checks (work, not time), as training does.
+    `hand_weights`: the hand planner's (g_weight, h_weight), for comparing its variants.
     """
     t0 = time.monotonic()
     own = world is None
@@ -85,7 +96,7 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
         deadline = t0 + limit
         arm = ArmMotionSettings.for_time_limit(task.budget.arm_time_limit, deadline=deadline)
         graph = StanceGraph(task, Reachability(world, seed=task.budget.seed, settings=ReachSettings(arm=arm)))
-        frontier = make_frontier(planner, graph, model)
+        frontier = make_frontier(planner, graph, model, hand_weights)
         graph.deadline = deadline
         result = search(graph, frontier, max_expansions=task.budget.max_expansions, max_checks=max_checks,
                         time_limit=limit, started=t0, on_progress=on_progress)

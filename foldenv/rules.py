@@ -15,3 +15,11 @@ def holds_both_links(held: Mapping[str, str], grasps: Mapping[str, GraspPoint], 
     """Whether the held grasps (arm -> grasp id) let `joint` move: one gripper on each of its links."""
     links = {grasps[g].link for g in held.values()}
     return len(held) == 2 and links == {joint.parent, joint.child}
+
+
+def links_to_hold(joints) -> set[str]:
+    """The links the joints' rule needs held (today both links of each)."""
+    out = set()
+    for j in joints:
+        out |= {j.parent, j.child}
+    return out

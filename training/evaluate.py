@@ -1,11 +1,11 @@
-"""Compare planners on a task suite: BFS against the learned frontier, by work done and time.
+"""Compare planners on a task suite: BFS, the hand-written heuristic and the learned frontier, by work done and time.
 
 Each (task, planner) plan is one job of `training.sweep.run_jobs`: in-process with one worker,
 a Ray task with more (or on a cluster). A job plans with a cold reachability cache (a new world
 per plan) and validates its plan with `foldenv.validate` before reporting it: only a plan that
 validates counts as solved. Rows stream to results.csv as jobs finish (a resumed run skips the
 rows already there); at the end results.csv is rewritten in task order, and summary.md (medians
-and learned/BFS ratios) and a plot are written. eval.yaml beside them records the settings.
+and each planner/BFS ratio) and a plot are written. eval.yaml beside them records the settings.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ ERROR = "error"  # the status of a job that failed on every attempt (its worker 
 class EvalConfig:
     __pydantic_config__ = FORBID
     tasks: Name = "configs/eval/heldout.yaml"
-    planners: Annotated[tuple[Name, ...], Field(min_length=1)] = ("bfs", "learned")  # checked by check_planners
+    planners: Annotated[tuple[Name, ...], Field(min_length=1)] = ("bfs", "hand", "learned")  # checked by check_planners
     model: Name | None = None  # None: the shipped model
     time_limit: PositiveFloat = 120.0
     max_tasks: PositiveInt | None = None  # None: all
@@ -220,29 +220,37 @@ def summarize(rows: list[dict], planners) -> dict:
     solved = {p: sum(r["solved"] for r in rs) for p, rs in by.items()}
     invalid = {p: sum(r["found"] and not r["solved"] for r in rs) for p, rs in by.items()}
     errors = {p: len(by[p]) - len(ran[p]) for p in planners}
-    lines = ["| planner | solved | found but invalid | errors | " + " | ".join(f"median {m}" for m in METRICS) + " |",
-             "|---|---|---|---|" + "---|" * len(METRICS)]
+    steps = {p: float(np.median([r["steps"] for r in rs if r["solved"]])) if solved[p] else float("nan")
+             for p, rs in by.items()}  # plan length: of solved plans only
+    lines = ["| planner | solved | found but invalid | errors | " + " | ".join(f"median {m}" for m in METRICS)
+             + " | median steps (solved) |", "|---|---|---|---|" + "---|" * (len(METRICS) + 1)]
     n = len(next(iter(by.values()), []))
     for p in planners:
         lines.append(f"| {p} | {solved[p]}/{n} | {invalid[p]} | {errors[p]} | "
-                     + " | ".join(f"{med[p][m]:.4g}" for m in METRICS) + " |")
-    out = {"medians": med, "solved": solved, "invalid": invalid, "errors": errors}
-    if "bfs" in by and "learned" in by:
-        ratio = {m: med["learned"][m] / med["bfs"][m] if med["bfs"][m] else float("nan") for m in METRICS}
-        lines.append("| learned/bfs | | | | " + " | ".join(f"{ratio[m]:.3f}" for m in METRICS) + " |")
-        bfs_solved = {r["task"] for r in by["bfs"] if r["solved"]}
-        learned_solved = {r["task"] for r in by["learned"] if r["solved"]}
-        missed = sorted(bfs_solved - learned_solved)
-        lines.append("")
-        lines.append(f"Tasks BFS solves that the learned planner does not: {missed or 'none'}.")
-        # Per-task ratios: the median of learned/BFS over tasks both solve.
-        both = sorted(bfs_solved & learned_solved)
-        per = {m: float(np.median([next(r[m] for r in by["learned"] if r["task"] == t) /
+                     + " | ".join(f"{med[p][m]:.4g}" for m in METRICS) + f" | {steps[p]:.3g} |")
+    out = {"medians": med, "steps": steps, "solved": solved, "invalid": invalid, "errors": errors,
+           "ratio": {}, "per_task_ratio": {}, "missed": {}}
+    others = [p for p in planners if p != "bfs"] if "bfs" in by else []
+    for p in others:
+        out["ratio"][p] = {m: med[p][m] / med["bfs"][m] if med["bfs"][m] else float("nan") for m in METRICS}
+        lines.append(f"| {p}/bfs | | | | " + " | ".join(f"{out['ratio'][p][m]:.3f}" for m in METRICS)
+                     + f" | {steps[p] / steps['bfs'] if steps['bfs'] else float('nan'):.3f} |")
+    bfs_solved = {r["task"] for r in by.get("bfs", []) if r["solved"]}
+    for p in others:
+        p_solved = {r["task"] for r in by[p] if r["solved"]}
+        missed = sorted(bfs_solved - p_solved)
+        # Per-task ratios: the median of planner/BFS over tasks both solve.
+        both = sorted(bfs_solved & p_solved)
+        per = {m: float(np.median([next(r[m] for r in by[p] if r["task"] == t) /
                                    max(1e-9, next(r[m] for r in by["bfs"] if r["task"] == t)) for t in both]))
                if both else float("nan") for m in METRICS}
-        lines.append("Median per-task ratio learned/BFS over tasks both solve: " +
+        lines.append("")
+        lines.append(f"Tasks BFS solves that {p} does not: {missed or 'none'}.")
+        lines.append(f"Median per-task ratio {p}/BFS over tasks both solve: " +
                      ", ".join(f"{m} {per[m]:.3f}" for m in METRICS) + ".")
-        out.update(ratio=ratio, per_task_ratio=per, missed=missed)
+        out["per_task_ratio"][p] = per
+        if missed:
+            out["missed"][p] = missed
     lines.append("")
     lines.append("Plans found but rejected by `foldenv validate` (not counted as solved): "
                  + ", ".join(f"{p} {invalid[p]}" for p in planners) + ".")
