@@ -1,6 +1,6 @@
 """The hand planner's variants compared: A*, weighted A* and greedy best-first (and BFS).
 
-    python benchmarks/hand.py [--tasks F] [--max-tasks N] [--variants astar,w2,w4,greedy,bfs]
+    python benchmarks/hand.py [--tasks F] [--max-tasks N] [--variants astar,astar_deep,w2,greedy,bfs]
 
 Each (task, variant) plans with a cold reachability cache; prints reachability checks, plan
 steps and wall time per plan, then medians per variant over the tasks every variant solved.
@@ -25,7 +25,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--tasks", default=str(DEFAULT_TASK), help="a task file or suite (default: %(default)s)")
     ap.add_argument("--max-tasks", type=int, default=None)
-    ap.add_argument("--variants", default="astar,w2,w4,greedy,bfs")
+    ap.add_argument("--variants", default="astar,astar_deep,w2,greedy,bfs", help=f"of {','.join(VARIANTS)},bfs")
     args = ap.parse_args()
     suite = isinstance(read_yaml(args.tasks), list) or "tasks" in read_yaml(args.tasks)
     tasks = (load_tasks(args.tasks) if suite else [load_task(args.tasks)])[:args.max_tasks]

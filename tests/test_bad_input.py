@@ -65,7 +65,7 @@ def test_train_config_errors(tmp_path, text, field, what):
 @pytest.mark.parametrize("text, field, what", [
     ("max_tasks: all\n", "max_tasks", "must be an integer, got 'all'"),
     ("max_tasks: 0\n", "max_tasks", "must be > 0, got 0"),
-    ("planners: [bfs, dfs]\n", "planners", "unknown planner(s) ['dfs']; choose from bfs, learned"),
+    ("planners: [bfs, dfs]\n", "planners", "unknown planner(s) ['dfs']; choose from bfs, hand, learned"),
     ("planners: []\n", "planners", "must have at least 1 item(s)"),
     ("time_limit: 0\n", "time_limit", "must be > 0, got 0"),
     ("time_limit: -1\n", "time_limit", "must be > 0, got -1"),
@@ -80,7 +80,7 @@ def test_eval_config_errors(tmp_path, text, field, what):
 def test_eval_config_yaml_syntax_error(tmp_path):
     path = write(tmp_path, "tasks: configs/eval/heldout.yaml\nplanners: [bfs\n")
     assert one_line_error(load_eval_config, path).startswith(f"{path}: not valid YAML at line 3")
-    assert load_eval_config(write(tmp_path, "", "empty.yaml")).planners == ("bfs", "learned")
+    assert load_eval_config(write(tmp_path, "", "empty.yaml")).planners == ("bfs", "hand", "learned")
 
 
 # The command line --------------------------------------------------------------------

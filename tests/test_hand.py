@@ -4,8 +4,11 @@ the `hand` planner on the default task, and `--planner`/`--planners` on the comm
 import csv
 
 import pytest
+import yaml
 
+from foldenv.assets import CONFIG_DIR
 from foldenv.cli import main
+from foldenv.config import load_tasks
 from foldenv.hand_heuristic import HandHeuristic, Remaining
 from foldenv.plan_io import read_plan
 from foldenv.planning import plan_task
@@ -14,6 +17,7 @@ from foldenv.stance_graph import StanceGraph
 from planners.best_first import heuristic_frontier
 from planners.search import search
 from test_learned import Chain
+from training.tasks import task_document
 
 REAR, SEAT = 0, 1  # the default chair's joints: rear_leg_hinge (0 -> 2.0), seat_hinge (0 -> 1.7108)
 BACK, SEAT_G, REAR_G = "back_right_tube_55", "seat_right_edge_26", "rear_right_leg_16"
@@ -83,7 +87,10 @@ def test_hand_plan_validates_with_far_fewer_checks_than_bfs(tmp_path, task, caps
 
 @pytest.mark.slow
 def test_eval_writes_a_row_per_planner(tmp_path):
-    code = main(["eval", "--tasks", "configs/eval/smoke.yaml", "--planners", "bfs,hand", "--out", str(tmp_path)])
+    # One held-out task with a single seat fold (BFS solves it in ~130 checks, a few seconds).
+    one = load_tasks(CONFIG_DIR / "eval" / "heldout.yaml")[2]
+    (tmp_path / "one.yaml").write_text(yaml.safe_dump([task_document(one)]))
+    code = main(["eval", "--tasks", str(tmp_path / "one.yaml"), "--planners", "bfs,hand", "--out", str(tmp_path)])
     rows = list(csv.DictReader(open(tmp_path / "results.csv")))
     assert code == 0 and [(r["planner"], r["solved"]) for r in rows] == [("bfs", "1"), ("hand", "1")]
     summary = (tmp_path / "summary.md").read_text()

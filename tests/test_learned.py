@@ -119,12 +119,12 @@ def test_tiny_training_is_deterministic(tiny_model, tmp_path):
 def test_one_task_evaluation(tiny_model, tmp_path):
     code = main(["eval", "--tasks", "configs/eval/smoke.yaml", "--model", str(tiny_model), "--out", str(tmp_path)])
     rows = list(csv.DictReader(open(tmp_path / "results.csv")))
-    assert [r["planner"] for r in rows] == ["bfs", "learned"]
+    assert [r["planner"] for r in rows] == ["bfs", "hand", "learned"]  # the default config's
     assert list(rows[0]) == ["task", "planner", "solved", "found", "valid", "steps", "reachability_checks",
                              "ik_solves", "collision_checks", "wall_s", "status", "reason"]
-    # Both planners solve the smoke task (the learned search is complete) with plans that
+    # Every planner solves the smoke task (the guided searches are complete) with plans that
     # validate, so eval exits 0.
-    assert code == 0 and [r["solved"] for r in rows] == ["1", "1"] and [r["valid"] for r in rows] == ["1", "1"]
+    assert code == 0 and [r["solved"] for r in rows] == ["1"] * 3 and [r["valid"] for r in rows] == ["1"] * 3
     assert all(int(r["steps"]) > 0 for r in rows)
     assert "learned/bfs" in (tmp_path / "summary.md").read_text()
     assert (tmp_path / "checks.png").stat().st_size > 5000
