@@ -145,6 +145,27 @@ def named_configurations(dims: ChairDims) -> dict[str, dict[str, float]]:
     return {"unfolded": {SEAT_JOINT: 0.0, REAR_LEG_JOINT: 0.0}, "folded": dims.folded()}
 
 
+def chair_facts(dims: ChairDims) -> dict:
+    """What a task's `object:` section would say about the generated chair: its named
+    configurations; every pair of its links is checked for contact, hinged ones too (its
+    parts are built clear of each other, and a folding part must not pass through the frame).
+    The other facts keep their defaults (both links held to fold; seat and legs on the floor)."""
+    return {"named": named_configurations(dims), "may_touch": ()}
+
+
+# Training problems for the chair (training.tasks): (start, goal) pairs of named
+# configurations or joint values.
+TRAINING_PROBLEMS = (
+    ("unfolded", "folded"),
+    ("unfolded", "folded"),
+    ("folded", "unfolded"),
+    ({SEAT_JOINT: 0.5}, "folded"),
+    ("unfolded", {SEAT_JOINT: 1.0}),
+    ("unfolded", {REAR_LEG_JOINT: 1.0}),
+    ({REAR_LEG_JOINT: 1.0}, {SEAT_JOINT: 1.0, REAR_LEG_JOINT: 1.0}),
+)
+
+
 # Materials: (density of the box as modelled, kg/m^3, colour). The steel parts are square
 # tubes of STEEL_WALL walls, modelled as solid boxes: their density is the tube's mass over
 # its solid volume (an inertia error of a few per cent about the tube's own axis, nothing

@@ -11,14 +11,14 @@ import math
 from dataclasses import dataclass, field, fields, replace
 from functools import cached_property
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, Field, PlainValidator, Strict, create_model
 
-from foldenv.articulated import ArticulatedObject
+from foldenv.articulated import ArticulatedObject, ObjectError
 from foldenv.assets import CONFIG_DIR, REPO_ROOT
-from foldenv.chair import ChairDims, chair_urdf, named_configurations
+from foldenv.chair import ChairDims, chair_facts, chair_urdf
 from foldenv.grasps import GraspPoint, load_grasps
 from foldenv.loader import (FORBID, ConfigError, Name, PositiveFloat, PositiveInt, Seed, Str, field_path,
                             read_yaml, validate)
@@ -38,22 +38,58 @@ class PlannerBudget:
     time_limit: PositiveFloat = 120.0  # s
     max_expansions: PositiveInt = 5000
     seed: Seed = 0
-    fold_step: PositiveFloat = 0.5  # rad between object values a fold may stop at
+    fold_step: PositiveFloat = 0.5  # rad between values a revolute/continuous joint's fold may stop at
+    prismatic_fold_step: PositiveFloat = 0.1  # m, the same for a prismatic joint
     samples_per_intersection: PositiveInt = 1
     arm_time_limit: PositiveFloat = 1.0  # s per OMPL query
 
 
+HOLD_RULES = ("both_links", "child")  # see foldenv.rules
+
+
 @dataclass(frozen=True)
 class ObjectSpec:
-    grasps_file: Path
+    """The task's `object:` section: which URDF, where its root stands, and its facts.
+
+    A URDF file is loaded where it lies (its meshes relative to it, `package://` paths
+    resolved by walking up from its folder); without one, the chair generator builds the
+    URDF from `dims` and supplies the chair's facts (`foldenv.chair.chair_facts`), which the
+    task's own entries override.
+    """
+
+    grasps_file: Path | None  # None: `grasps: auto`, generated from the links' geometry
     dims: ChairDims = ChairDims()
     urdf_file: Path | None = None  # None: the chair built from `dims`
     named: dict = field(default_factory=dict, hash=False, compare=False)
+    pose: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)  # x, y, z, yaw of the root link in the world
+    on_floor: tuple[str, ...] | None = None  # None: every link but the root
+    hold: tuple[tuple[str, str], ...] = ()  # (joint, rule) where the rule is not both_links
+    may_touch: tuple[tuple[str, str], ...] | None = None  # None: links joined by a joint
+    fold_step: tuple[tuple[str, float], ...] = ()  # (joint, step) overriding the planner's per-type step
 
     def urdf_text(self) -> str:
         if self.urdf_file is None:
             return chair_urdf(self.dims)
         return self.urdf_file.read_text()
+
+    def pose_matrix(self) -> np.ndarray:
+        x, y, z, yaw = self.pose
+        T = np.eye(4)
+        T[:2, :2] = [[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]]
+        T[:3, 3] = (x, y, z)
+        return T
+
+    def facts(self) -> dict:
+        """The object's facts: the generator's (for the chair), overridden by the task's entries."""
+        out = chair_facts(self.dims) if self.urdf_file is None else {}
+        out["named"] = {**out.get("named", {}), **self.named}
+        if self.on_floor is not None:
+            out["on_floor"] = self.on_floor
+        out["hold"] = {**out.get("hold", {}), **dict(self.hold)}
+        if self.may_touch is not None:
+            out["may_touch"] = self.may_touch
+        out["fold_step"] = dict(self.fold_step)
+        return out
 
 
 @dataclass(frozen=True)
@@ -61,7 +97,7 @@ class Scene:
     """What the world is made of: the object, its grasp points and where the robot stands."""
 
     object: ObjectSpec
-    robot: RobotPose = RobotPose()
+    robot: RobotPose = RobotPose()  # in the world frame (the floor below the chair's origin by default)
 
     def robot_base_position(self) -> list[float]:
         return [self.robot.x, self.robot.y, 0.0]
@@ -71,13 +107,24 @@ class Scene:
 
     @cached_property
     def articulated(self) -> ArticulatedObject:
-        named = named_configurations(self.object.dims) if self.object.urdf_file is None else {}
-        named.update(self.object.named)
-        return ArticulatedObject(self.object.urdf_text(), named)
+        f = self.object.facts()
+        return ArticulatedObject(self.object.urdf_text(), f["named"], self.object.pose_matrix(), on_floor=f.get("on_floor"),
+                                 hold=f["hold"], may_touch=f.get("may_touch"), fold_step=f["fold_step"])
 
     @cached_property
     def grasps(self) -> dict[str, GraspPoint]:
+        if self.object.grasps_file is None:
+            return auto_grasps(self)
         return load_grasps(self.object.grasps_file, self.articulated.link_names)
+
+
+def auto_grasps(scene: Scene) -> dict[str, GraspPoint]:
+    """`grasps: auto`: candidates generated from the links' collision geometry."""
+    try:
+        from foldenv.grasp_generation import generate_grasps  # type: ignore[import-not-found]
+    except ImportError:
+        raise ConfigError("object.grasps: grasps: auto is not available yet (no foldenv.grasp_generation)") from None
+    return generate_grasps(scene)
 
 
 @dataclass(frozen=True)
@@ -89,19 +136,37 @@ class Task:
     budget: PlannerBudget = PlannerBudget()
     source: str = "<memory>"
 
+    def fold_steps(self) -> tuple[float, ...]:
+        """Per object joint, the lattice step of its folds: its own, else the planner's for its type."""
+        obj = self.scene.articulated
+        b = self.budget
+        return tuple(j.fold_step or (b.prismatic_fold_step if j.prismatic else b.fold_step) for j in obj.joints)
+
     def with_seed(self, seed: int) -> "Task":
         return replace(self, budget=replace(self.budget, seed=seed))
 
     def to_dict(self) -> dict[str, Any]:
         obj = self.scene.articulated
         spec = self.scene.object
+        section: dict[str, Any] = {
+            "grasps": "auto" if spec.grasps_file is None else str(spec.grasps_file),
+            "urdf": None if spec.urdf_file is None else str(spec.urdf_file),
+        }
+        if spec.urdf_file is None:
+            section["dims"] = spec.dims.to_dict()
+        if spec.pose != ObjectSpec.pose:
+            section["pose"] = dict(zip(("x", "y", "z", "yaw"), spec.pose))
+        for key in ("on_floor", "may_touch"):
+            if getattr(spec, key) is not None:
+                section[key] = [list(v) if isinstance(v, tuple) else v for v in getattr(spec, key)]
+        for key in ("hold", "fold_step"):
+            if getattr(spec, key):
+                section[key] = dict(getattr(spec, key))
+        if spec.named:
+            section["named"] = dict(spec.named)
         return {
             "name": self.name,
-            "object": {
-                "grasps": str(spec.grasps_file),
-                "urdf": None if spec.urdf_file is None else str(spec.urdf_file),
-                "dims": spec.dims.to_dict(),
-            },
+            "object": section,
             "robot": {"base": {"x": self.scene.robot.x, "y": self.scene.robot.y, "yaw": self.scene.robot.yaw},
                       "torso": self.scene.robot.torso},
             "start": obj.as_dict(self.start),
@@ -165,10 +230,22 @@ class _Robot(_File):
     torso: Annotated[float, Strict(), Field(ge=0.0, le=0.31, allow_inf_nan=False)] = RobotPose.torso  # the PR2's lift
 
 
+class _Pose(_File):
+    x: Placement = 0.0
+    y: Placement = 0.0
+    z: Placement = 0.0
+    yaw: Annotated[float, Strict(), Field(ge=-2 * math.pi, le=2 * math.pi, allow_inf_nan=False)] = 0.0
+
+
 class _Object(_File):
-    grasps: Str | None = None
+    grasps: Str | None = None  # a grasp file, or "auto"
     urdf: Str | None = None
-    dims: _Dims = _Dims()
+    dims: _Dims = _Dims()  # the generated chair's (when there is no urdf)
+    pose: _Pose = _Pose()
+    on_floor: list[Name] | None = None
+    hold: dict[Name, Literal[HOLD_RULES]] = {}  # type: ignore[valid-type]
+    may_touch: list[Annotated[tuple[Name, Name], Field()]] | None = None
+    fold_step: dict[Name, PositiveFloat] = {}
     named: dict[Name, JointMap] = {}
 
 
@@ -208,21 +285,30 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc
     """A Task from a task file's contents; ConfigError names `where` and the field."""
     f = validate(_TaskFile, data, where, loc)
     at = f"{where}: {field_path(loc)}" if loc else where
+    o = f.object
     urdf = None
-    if f.object.urdf:
-        urdf = _resolve(f.object.urdf, base)
+    if o.urdf:
+        urdf = _resolve(o.urdf, base)
         if not urdf.is_file():
             raise ConfigError(f"{at}: object.urdf: file not found: {urdf}")
-    grasps = _resolve(f.object.grasps or str(DEFAULT_GRASPS), base)
-    if not grasps.is_file():
-        raise ConfigError(f"{at}: object.grasps: file not found: {grasps}")
-    dims = chair_dims(f.object.dims.model_dump(), where, loc + ("object", "dims"))
-    scene = Scene(ObjectSpec(grasps, dims, urdf, f.object.named),
-                  RobotPose(f.robot.base.x, f.robot.base.y, f.robot.base.yaw, f.robot.torso))
+        if o.dims != _Dims():
+            raise ConfigError(f"{at}: object.dims: only for the generated chair, not with object.urdf")
+    grasps = None
+    if o.grasps != "auto":
+        grasps = _resolve(o.grasps or str(DEFAULT_GRASPS), base)
+        if not grasps.is_file():
+            raise ConfigError(f"{at}: object.grasps: file not found: {grasps}")
+    dims = chair_dims(o.dims.model_dump(), where, loc + ("object", "dims"))
+    spec = ObjectSpec(grasps, dims, urdf, o.named, (o.pose.x, o.pose.y, o.pose.z, o.pose.yaw),
+                      None if o.on_floor is None else tuple(o.on_floor), tuple(sorted(o.hold.items())),
+                      None if o.may_touch is None else tuple(tuple(p) for p in o.may_touch),
+                      tuple(sorted(o.fold_step.items())))
+    scene = Scene(spec, RobotPose(f.robot.base.x, f.robot.base.y, f.robot.base.yaw, f.robot.torso))
     try:
         obj = scene.articulated
-    except ValueError as exc:
-        raise ConfigError(f"{at}: object: {exc}") from None
+    except ObjectError as exc:
+        what = f"urdf ({urdf})" if exc.field == "urdf" and urdf is not None else exc.field
+        raise ConfigError(f"{at}: object.{what}: {exc.message}") from None
     try:
         scene.grasps  # validate now, not mid-search
         start = obj.values(f.start, f"{at}: start")

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from foldenv.robot import ARMS, ArmKinematics
-from foldenv.rules import holds_both_links
+from foldenv.rules import hold_needs, may_move
 from foldenv.stance import Configuration, WorldState
 from foldenv.world import PENETRATION_TOL, PLAN_MARGIN, World
 from planners.arm_motion import ArmMotionPlanner, ArmMotionSettings, densify
@@ -111,6 +111,9 @@ class Reachability:
         full = pin.buildModelFromUrdf(str(pr2_urdf()))
         self.arms = {arm: ArmKinematics(arm, world.scene.robot, full) for arm in ARMS}
         self._grasp_pose = {g: gp.pose() for g, gp in self.grasps.items()}
+        # A fold's waypoints are `chain.object_step` rad apart, and `chain.prismatic_step` m for a prismatic joint.
+        c = settings.chain
+        self._chain_scale = np.array([c.object_step / c.prismatic_step if j.prismatic else 1.0 for j in self.obj.joints])
 
     # Building blocks ---------------------------------------------------------------
     def grasp_target(self, grasp: str, object_q) -> np.ndarray:
@@ -397,11 +400,9 @@ class Reachability:
             return Failure(f"illegal: a fold moves one object joint at a time, not {names}", "illegal")
         joint = self.obj.joints[moving[0]]
         held = a.stance.held()
-        if not holds_both_links(held, self.grasps, joint):
+        if not may_move(held, self.grasps, joint):
             links = {self.grasps[g].link for g in held.values()}
-            return Failure(
-                f"illegal: {joint.name} moves only while held on {joint.parent} and {joint.child} "
-                f"(held: {sorted(links) or 'nothing'})", "illegal")
+            return Failure(f"illegal: {hold_needs(joint)} (held: {sorted(links) or 'nothing'})", "illegal")
 
         # Seeded by the previous waypoint and never restarted: a random restart would land
         # on another IK branch, which the chain rejects as a jump anyway.
@@ -420,7 +421,7 @@ class Reachability:
             return self.state_collision(WorldState(Configuration(a.stance, tuple(q)), tuple(robot)))
 
         stops = [np.array(a.object_q)] + [np.array(x) for x in (stops or [])] + [np.array(b.object_q)]
-        path = interpolate_closed_chain(stops, np.array(a.robot_q), solve, check, self.settings.chain)
+        path = interpolate_closed_chain(stops, np.array(a.robot_q), solve, check, self.settings.chain, self._chain_scale)
         if path.failure is not None:
             if path.reached == 0:
                 return path.failure

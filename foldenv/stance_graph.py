@@ -7,9 +7,10 @@ transition logic.
 - Regrasps change one gripper at a time: release, or grasp a point the other gripper is
   not holding. World states valid in both stances of a regrasp are sampled (IK for the
   new grasp, the rest of the robot unchanged) and kept in an `IntersectionIndex`.
-- Fold motions move one object joint while both grippers hold its two links. Object
-  values live on a lattice of `fold_step` from the start that also holds the goal and the
-  limits; a fold goes toward a target and stops at the last lattice value it can reach.
+- Fold motions move one object joint while it is held as its rule says (`foldenv.rules`:
+  both its links, or its child link). Object values live on a lattice of the joint's
+  fold step (`Task.fold_steps`: rad or m by joint type) from the start that also holds the
+  goal and the limits; a fold goes toward a target and stops at the last lattice value it can reach.
 - Sampling is capped (`samples_per_intersection`), so a refused grasp is refused only as
   far as its samples went: it comes back as a capped Failure, and `relax()` doubles the
   cap when the search runs out of other edges (`planners.search`). A grasp point beyond
@@ -28,7 +29,7 @@ import numpy as np
 from foldenv.config import Task
 from foldenv.reachability import HOME, Reachability, Transition
 from foldenv.robot import ARMS
-from foldenv.rules import holds_both_links
+from foldenv.rules import may_move
 from foldenv.stance import Configuration, Stance, WorldState
 from planners.search import Failure, SearchStats, Success, summarize_failures
 
@@ -101,7 +102,7 @@ class StanceGraph:
         self.reach = reach
         self.obj = reach.obj
         self.grasp_ids = list(reach.grasps)
-        self.step_size = float(task.budget.fold_step)
+        self.steps = task.fold_steps()  # per joint
         self.index = IntersectionIndex(task.budget.samples_per_intersection)
         self.goal = np.array(task.goal)
         self.resolution = Configuration(Stance(), task.start).resolution
@@ -164,24 +165,27 @@ class StanceGraph:
                 other = stance.grasp("left" if arm == "right" else "right")
                 out += [Action("grasp", arm, g) for g in self.grasp_ids if g != other]
         for j, joint in enumerate(self.obj.joints):
-            if self.holds_both_links(stance, j):
+            if self.may_move(stance, j):
                 v = state.object_q[j]
                 for target in self.fold_targets(j, v):
                     out.append(Action("fold", joint=joint.name, target=target))
         return out
 
-    def holds_both_links(self, stance: Stance, j: int) -> bool:
-        return holds_both_links(stance.held(), self.reach.grasps, self.obj.joints[j])
+    def may_move(self, stance: Stance, j: int) -> bool:
+        """Whether joint j may fold in this stance (its hold rule, `foldenv.rules.may_move`)."""
+        return may_move(stance.held(), self.reach.grasps, self.obj.joints[j])
+
+    holds_both_links = may_move  # the name the environment's masks call it by
 
     def lattice(self, j: int) -> np.ndarray:
-        """The values joint j may take: start + k*step, plus its goal value and limits."""
+        """The values joint j may take: start + k*step (its own step), plus its goal value and limits."""
         return self._lattices[j]
 
     def _lattice(self, j: int) -> np.ndarray:
         joint = self.obj.joints[j]
-        s = self.task.start[j]
-        ks = np.arange(np.floor((joint.lower - s) / self.step_size), np.ceil((joint.upper - s) / self.step_size) + 1)
-        vals = np.round((s + ks * self.step_size) / self.resolution) * self.resolution
+        s, step = self.task.start[j], self.steps[j]
+        ks = np.arange(np.floor((joint.lower - s) / step), np.ceil((joint.upper - s) / step) + 1)
+        vals = np.round((s + ks * step) / self.resolution) * self.resolution
         # Rounded first, then clipped: a value rounded past a limit (1.711 > 1.7108) is the limit.
         vals = np.concatenate([vals, [joint.lower, joint.upper, self.goal[j]]])
         return np.unique(np.clip(vals, joint.lower, joint.upper))

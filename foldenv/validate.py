@@ -8,10 +8,11 @@ The first broken rule is reported as a `Violation(step, what)`:
 - stances change only through their steps: a grasp step adds a grasp on its arm and closes
   that gripper, a release step removes it and opens it, move and fold steps change nothing;
   in a grasp, move or release step only the step's arm moves, and a move's arm holds nothing;
-- the object moves only in a fold, one joint at a time, held on both of that joint's links
-  (foldenv.rules.holds_both_links);
+- the object moves only in a fold, one joint at a time, held as that joint's rule says
+  (foldenv.rules.may_move);
 - replayed densely: joint limits (arms, object), no collision (World.collision: any robot
-  link against any object link not held, the floor, itself; the object against itself), and
+  link against any object link not held, the floor, itself; the object against itself and
+  its on_floor links against the floor), and
   every held gripper on its grasp point (within 5 mm and 2 degrees);
 - a grasp step's approach is replayed with that gripper open and not yet holding (contact
   with the link is allowed only at its last, closing state); a release step, opening at its
@@ -33,7 +34,7 @@ from foldenv.config import Task, task_from_dict
 from foldenv.plan_io import PlanFileError, check_plan
 from foldenv.reachability import HOME
 from foldenv.robot import ARMS, ArmKinematics, arm_joint_names
-from foldenv.rules import holds_both_links
+from foldenv.rules import hold_needs, may_move
 from foldenv.stance import RESOLUTION, Stance
 from foldenv.world import World
 
@@ -240,9 +241,9 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
                 fail("a fold step must move exactly one object joint, it moves "
                      f"{[obj.joint_names[j] for j in moving] or 'none'}")
             joint = obj.joints[moving[0]]
-            if not holds_both_links(before, grasps, joint):
+            if not may_move(before, grasps, joint):
                 held_links = sorted({grasps[g].link for g in before.values()}) or "nothing"
-                fail(f"{joint.name} moves without both {joint.parent} and {joint.child} held (held: {held_links})")
+                fail(f"{hold_needs(joint)}; held: {held_links}")
 
         # Joint limits at the waypoints: the limits are a box, so the lines between them stay inside.
         for r, f, o in zip(robot, fingers, objq if len(objq) == len(robot) else objq * len(robot)):

@@ -1,4 +1,4 @@
-"""The world: the PR2, the chair and the floor in a pybullet client this object owns.
+"""The world: the PR2, the articulated object and the floor in a pybullet client this object owns.
 
 pybullet is used for what it does well: collision checking and rendering. Kinematics
 for IK come from pinocchio (foldenv.robot); a test checks the two agree.
@@ -7,6 +7,7 @@ for IK come from pinocchio (foldenv.robot); a test checks the two agree.
 from __future__ import annotations
 
 import contextlib
+import math
 import xml.etree.ElementTree as ET
 from collections import Counter
 from pathlib import Path
@@ -51,20 +52,16 @@ class World(BulletClient):
         if self.client < 0:
             raise RuntimeError("pybullet could not open a GUI: is there a display? (use render_mode='rgb_array')")
         c = self.client
-        plane_col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[3, 3, 0.05], physicsClientId=c)
-        plane_vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[3, 3, 0.05], rgbaColor=[0.85, 0.85, 0.8, 1], physicsClientId=c)
-        self.floor = p.createMultiBody(0, plane_col, plane_vis, [0, 0, -0.05], physicsClientId=c)
+        # The floor: a slab whose top is z = 0, thick enough that no link can pass below it unseen.
+        plane_col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[3, 3, 0.5], physicsClientId=c)
+        plane_vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[3, 3, 0.5], rgbaColor=[0.85, 0.85, 0.8, 1], physicsClientId=c)
+        self.floor = p.createMultiBody(0, plane_col, plane_vis, [0, 0, -0.5], physicsClientId=c)
         with suppress_stdout():
             self.robot = p.loadURDF(
                 str(pr2_urdf()), scene.robot_base_position(), scene.robot_base_orientation(),
                 useFixedBase=True, flags=p.URDF_USE_SELF_COLLISION, physicsClientId=c,
             )
-            with tempfile.TemporaryDirectory() as tmp:
-                path = Path(tmp) / "object.urdf"
-                path.write_text(scene.object.urdf_text())
-                # Parent-child pairs too: a folding link must not pass through its parent.
-                flags = p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_INCLUDE_PARENT
-                self.chair = p.loadURDF(str(path), [0, 0, 0], useFixedBase=True, flags=flags, physicsClientId=c)
+            self.chair = self._load_object(scene)
         self.robot_links = self._links(self.robot)
         self.chair_links = self._links(self.chair)
         self.robot_link_name = {i: n for n, i in self.robot_links.items()}
@@ -90,14 +87,42 @@ class World(BulletClient):
         for n, i in self.robot_links.items():
             if i not in self.arm_links:
                 p.setCollisionFilterPair(self.robot, self.floor, i, -1, 0, physicsClientId=c)
-        # The object's base link stands on the floor.
-        p.setCollisionFilterPair(self.chair, self.floor, -1, -1, 0, physicsClientId=c)
+        self._object_filters()
         p.resetJointState(self.robot, joints["torso_lift_joint"], scene.robot.torso, physicsClientId=c)
         self.fingers: dict[str, float] = {}
         for arm in ARMS:
             self.set_fingers(arm, self.calibration.open)
         self.grasped: dict[str, str] = {}  # arm -> what it holds (a grasp id or a chair link), from set_grasped
         self._pads_on: frozenset = frozenset()  # (pad link, held chair link) index pairs that may touch
+
+    def _load_object(self, scene: Scene) -> int:
+        """The object's body, its root fixed at the task's pose. A URDF file is loaded where it
+        lies (pybullet finds its meshes from there); the generated chair through a temporary file."""
+        x, y, z, yaw = scene.object.pose
+        orn = [0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)]
+        # Every pair of links is checked (parent-child too); _object_filters allows the ones that may touch.
+        flags = p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_INCLUDE_PARENT
+        with contextlib.ExitStack() as stack:
+            path = scene.object.urdf_file
+            if path is None:
+                path = Path(stack.enter_context(tempfile.TemporaryDirectory())) / "object.urdf"
+                path.write_text(scene.object.urdf_text())
+            try:
+                return p.loadURDF(str(path), [x, y, z], orn, useFixedBase=True, flags=flags, physicsClientId=self.client)
+            except p.error as exc:
+                raise ValueError(f"pybullet cannot load the object's URDF {path}: {exc}") from None
+
+    def _object_filters(self) -> None:
+        """Object contacts that are not collisions: pairs of its links that may touch (the task's
+        `may_touch`), and links not in `on_floor` against the floor (the root, by default)."""
+        c = self.client
+        for pair in self.obj.may_touch:
+            a, b = sorted(pair)
+            p.setCollisionFilterPair(self.chair, self.chair, self.chair_links[a], self.chair_links[b], 0,
+                                     physicsClientId=c)
+        for name, i in self.chair_links.items():
+            if name not in self.obj.on_floor:
+                p.setCollisionFilterPair(self.chair, self.floor, i, -1, 0, physicsClientId=c)
 
     def _links(self, body: int) -> dict[str, int]:
         c = self.client
@@ -209,7 +234,7 @@ class World(BulletClient):
             if pt[8] >= (-PENETRATION_TOL if other == self.chair and (la, lb) in pads_on else limit):
                 continue
             if other == self.chair:
-                hits.append(f"robot {self.robot_link_name[la]} hits chair {self.chair_link_name[lb]}"
+                hits.append(f"robot {self.robot_link_name[la]} hits object {self.chair_link_name[lb]}"
                             + (f" ({-pt[8] * 1000:.1f} mm deep)" if (la, lb) in pads_on else ""))
             elif other == self.robot:
                 a, b = sorted((self.robot_link_name[la], self.robot_link_name[lb]))
@@ -223,9 +248,11 @@ class World(BulletClient):
                 continue
             if pt[2] == self.chair:
                 a, b = sorted((self.chair_link_name[pt[3]], self.chair_link_name[pt[4]]))
-                hits.append(f"chair self-collision {a} / {b}")
+                hits.append(f"object self-collision {a} / {b}")
+            elif pt[2] == self.floor:
+                hits.append(f"object {self.chair_link_name[pt[3]]} below the floor ({-pt[8] * 1000:.1f} mm)")
             else:
-                hits.append(f"chair {self.chair_link_name[pt[3]]} hits {self._body_name(pt[2])}")
+                hits.append(f"object {self.chair_link_name[pt[3]]} hits {self._body_name(pt[2])}")
         return min(hits) if hits else None
 
     def _body_name(self, body: int) -> str:

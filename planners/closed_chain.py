@@ -22,6 +22,7 @@ from planners.search import Failure
 @dataclass(frozen=True)
 class ClosedChainSettings:
     object_step: float = 0.02  # rad of the moving object joint between waypoints
+    prismatic_step: float = 0.01  # m, the same for a prismatic joint (scaled in by the caller)
     max_joint_step: float = 0.2  # rad, largest change of any arm joint between waypoints
 
 
@@ -45,18 +46,22 @@ def interpolate_closed_chain(
     solve: Callable[[np.ndarray, np.ndarray], "np.ndarray | Failure"],
     check: Callable[[np.ndarray, np.ndarray], str | None],
     settings: ClosedChainSettings = ClosedChainSettings(),
+    scale: np.ndarray | None = None,
 ) -> ChainPath:
     """Follow the object through `stops` (stops[0] is where it is now) with the robot attached.
 
     solve(object_q, robot_seed) -> robot_q or Failure; check(object_q, robot_q) -> reason or None.
+    `scale` (per object joint, default 1) multiplies a joint's change before it is measured
+    against `object_step`: joints of any type (rad, m) are interpolated at their own step.
     On failure the path so far is kept, so a caller can stop at the last stop passed.
     """
+    scale = np.ones(len(stops[0])) if scale is None else np.asarray(scale, float)
     robots = [np.asarray(robot_from, float)]
     objects = [np.asarray(stops[0], float)]
     passed = [0]
     for a, b in zip(stops, stops[1:]):
         a, b = np.asarray(a, float), np.asarray(b, float)
-        n = max(1, int(np.ceil(np.abs(b - a).max() / settings.object_step)))
+        n = max(1, int(np.ceil((np.abs(b - a) * scale).max() / settings.object_step)))
         for k in range(1, n + 1):
             q = a + (b - a) * (k / n)
             failure = _waypoint(q, robots[-1], solve, check, settings)

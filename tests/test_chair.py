@@ -155,7 +155,7 @@ def test_seat_forced_past_its_limit_hits_the_back_frame(world):
     q = list(obj.values("unfolded"))
     q[seat] = obj.upper[seat] + 0.3
     world.set_object(q)  # pybullet's reset ignores the limit
-    assert world.collision() == "chair self-collision back_frame / seat"
+    assert world.collision() == "object self-collision back_frame / seat"
     q[seat] = obj.upper[seat]
     world.set_object(q)
     assert world.collision() is None
@@ -167,10 +167,11 @@ def test_rear_legs_forced_past_limits(world):
     q = list(obj.values("unfolded"))
     q[legs] = -0.3  # swung forward below zero: the rear feet go through the floor
     world.set_object(q)
-    assert world.collision() == "chair rear_legs hits the floor"
+    r = world.collision()
+    assert r is not None and r.startswith("object rear_legs below the floor ("), r
     q[legs] = 2.6  # past the stop, into the back frame
     world.set_object(q)
-    assert world.collision() == "chair self-collision back_frame / rear_legs"
+    assert world.collision() == "object self-collision back_frame / rear_legs"
 
 
 def test_masses_and_centres_of_mass_from_the_geometry(world):

@@ -68,7 +68,7 @@ def one_line_error(path, loader=load_task) -> str:
     return msg
 
 
-PLANNER_FIELDS = "arm_time_limit, fold_step, max_expansions, samples_per_intersection, seed, time_limit"
+PLANNER_FIELDS = "arm_time_limit, fold_step, max_expansions, prismatic_fold_step, samples_per_intersection, seed, time_limit"
 
 
 @pytest.mark.parametrize("extra, field, what", [

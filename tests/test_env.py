@@ -158,7 +158,7 @@ def test_scripted_grasps_and_two_fold_steps(shared_cache):
     obs1, reward, term, trunc, info = env.step(index(env, "left gripper: grasp back_right_tube_55"))
     assert info["failure"] is not None and info["failure"].startswith(
         "collision approaching back_right_tube_55 with the left gripper: robot l_") and \
-        "hits chair back_frame" in info["failure"], info["failure"]
+        "hits object back_frame" in info["failure"], info["failure"]
     assert reward == -2.0 and u.state == u.graph.start() and np.array_equal(obs1[:-1], obs[:-1])
     obs, _ = env.reset(seed=0)
 

@@ -250,14 +250,14 @@ def test_gripper_pushed_through_the_seat_while_approaching(doc, world, reach, de
     i = first(doc, "grasp", "right")
     insert_waypoint(doc["steps"][i], 1, _pushed(reach, doc, i, depth))
     v = broken(doc, world)
-    assert v.step == i and v.what.startswith("collision: robot r_gripper") and "hits chair seat" in v.what
+    assert v.step == i and v.what.startswith("collision: robot r_gripper") and "hits object seat" in v.what
 
 
 def test_gripper_pushed_through_the_seat_while_retreating(doc, world, reach):
     i = first(doc, "release", "right")
     insert_waypoint(doc["steps"][i], 1, _pushed(reach, doc, i, 0.06))
     v = broken(doc, world)
-    assert v.step == i and v.what.startswith("collision: robot r_gripper") and "hits chair seat" in v.what
+    assert v.step == i and v.what.startswith("collision: robot r_gripper") and "hits object seat" in v.what
 
 
 def test_grasp_closing_away_from_its_grasp_point(doc, world):

@@ -102,7 +102,7 @@ def test_arm_pushed_into_the_chair(world, shared_reach, rng):
         world.set_arm("right", q)
         reasons.append(world.collision())
     for r in reasons:
-        assert r is not None and r.startswith("robot r_gripper_") and r.endswith("hits chair seat"), r
+        assert r is not None and r.startswith("robot r_gripper_") and r.endswith("hits object seat"), r
 
 
 def test_self_collision_is_named(world, arms):
@@ -181,12 +181,12 @@ def test_only_the_pads_may_touch_and_only_the_held_link(world, shared_reach, tas
     closed = world.fits[tube].closed
     world.set_fingers("left", closed - 0.02)  # a little past the tube's surface, not declared held
     r = world.collision()
-    assert r is not None and r.startswith("robot l_gripper_") and r.endswith("hits chair back_frame"), r
+    assert r is not None and r.startswith("robot l_gripper_") and r.endswith("hits object back_frame"), r
     world.set_grasped({"left": tube})
     assert world.fingers["left"] == pytest.approx(closed) and world.collision() is None, "pads on the surface"
     world.set_fingers("left", closed - 0.02)
     r = world.collision()
-    assert r is not None and "finger_tip_link hits chair back_frame" in r and "mm deep" in r, r
+    assert r is not None and "finger_tip_link hits object back_frame" in r and "mm deep" in r, r
     world.set_grasped({"left": "seat_right_edge_12"})  # the wrong link held: the pads may not enter the tube
     world.set_fingers("left", closed - 0.02)
     assert world.collision() is not None
@@ -201,7 +201,7 @@ def test_only_the_pads_may_touch_and_only_the_held_link(world, shared_reach, tas
     assert deep is not None
     world.set_arm("left", deep)
     r = world.collision()
-    assert r is not None and "hits chair back_frame" in r and "finger_tip" not in r, r
+    assert r is not None and "hits object back_frame" in r and "finger_tip" not in r, r
 
 
 def test_set_grasped_takes_grasps_or_links(world):
