@@ -19,7 +19,7 @@ import math
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 
-import numpy as np
+from foldenv.urdf_boxes import Box, inertial, link_xml  # noqa: F401 (inertial: for the tests)
 
 SEAT_JOINT = "seat_hinge"
 REAR_LEG_JOINT = "rear_leg_hinge"
@@ -176,65 +176,12 @@ WOOD_DENSITY = 600.0  # plywood
 STEEL_RGBA, WOOD_RGBA = "0.55 0.57 0.6 1", "0.62 0.42 0.25 1"
 
 
-@dataclass(frozen=True)
-class _Box:
-    name: str
-    size: tuple[float, float, float]
-    xyz: tuple[float, float, float]
-    rpy: tuple[float, float, float]
-    density: float
-    rgba: str
-
-    def xml(self) -> str:
-        s = " ".join(f"{v:.5f}" for v in self.size)
-        o = f'xyz="{" ".join(f"{v:.5f}" for v in self.xyz)}" rpy="{" ".join(f"{v:.5f}" for v in self.rpy)}"'
-        geo = f"<origin {o}/><geometry><box size=\"{s}\"/></geometry>"
-        return (
-            f'    <visual name="{self.name}">{geo}<material name="m_{self.name}"><color rgba="{self.rgba}"/></material></visual>\n'
-            f'    <collision name="{self.name}">{geo}</collision>\n'
-        )
-
-
-def _tube(name: str, size, xyz, rpy=(0.0, 0.0, 0.0)) -> _Box:
+def _tube(name: str, size, xyz, rpy=(0.0, 0.0, 0.0)) -> Box:
     """A square steel tube: the box's two shortest sides are its section."""
     side = sorted(size)[0]
     solid = side * side
     hollow = solid - max(0.0, side - 2 * STEEL_WALL) ** 2
-    return _Box(name, tuple(size), tuple(xyz), tuple(rpy), STEEL_DENSITY * hollow / solid, STEEL_RGBA)
-
-
-def _rotation(rpy) -> np.ndarray:
-    r, p, y = rpy
-    rx = np.array([[1, 0, 0], [0, math.cos(r), -math.sin(r)], [0, math.sin(r), math.cos(r)]])
-    ry = np.array([[math.cos(p), 0, math.sin(p)], [0, 1, 0], [-math.sin(p), 0, math.cos(p)]])
-    rz = np.array([[math.cos(y), -math.sin(y), 0], [math.sin(y), math.cos(y), 0], [0, 0, 1]])
-    return rz @ ry @ rx
-
-
-def inertial(boxes: list[_Box]) -> tuple[float, np.ndarray, np.ndarray]:
-    """Mass, centre of mass and inertia tensor about it (link frame) of solid boxes."""
-    masses = [b.density * float(np.prod(b.size)) for b in boxes]
-    m = sum(masses)
-    com = sum(mi * np.array(b.xyz) for mi, b in zip(masses, boxes)) / m
-    inertia = np.zeros((3, 3))
-    for mi, b in zip(masses, boxes):
-        x, y, z = b.size
-        R = _rotation(b.rpy)
-        d = np.array(b.xyz) - com
-        inertia += R @ np.diag([y * y + z * z, x * x + z * z, x * x + y * y]) * (mi / 12) @ R.T
-        inertia += mi * (d @ d * np.eye(3) - np.outer(d, d))  # parallel axes
-    return m, com, inertia
-
-
-def _link(name: str, boxes: list[_Box]) -> str:
-    m, c, i = inertial(boxes)
-    tensor = (f'ixx="{i[0, 0]:.6g}" ixy="{i[0, 1]:.6g}" ixz="{i[0, 2]:.6g}" '
-              f'iyy="{i[1, 1]:.6g}" iyz="{i[1, 2]:.6g}" izz="{i[2, 2]:.6g}"')
-    return (
-        f'  <link name="{name}">\n    <inertial><origin xyz="{c[0]:.5f} {c[1]:.5f} {c[2]:.5f}" rpy="0 0 0"/>'
-        f'<mass value="{m:.5f}"/><inertia {tensor}/></inertial>\n'
-        + "".join(b.xml() for b in boxes) + "  </link>\n"
-    )
+    return Box(name, tuple(size), tuple(xyz), tuple(rpy), STEEL_DENSITY * hollow / solid, STEEL_RGBA)
 
 
 def chair_urdf(dims: ChairDims = ChairDims()) -> str:
@@ -247,12 +194,12 @@ def chair_urdf(dims: ChairDims = ChairDims()) -> str:
     back = [_tube(f"{side}_tube", (t, t, tube_len), (mid[0], y, mid[1]), (0, -d.back_tilt, 0))
             for side, y in (("left", yo), ("right", -yo))]
     top, pad = d.back_height - 0.02, 0.18
-    back.append(_Box("backrest", (0.02, d.frame_width - 2 * t, pad), (d.frame_x(top - pad / 2), 0, top - pad / 2),
+    back.append(Box("backrest", (0.02, d.frame_width - 2 * t, pad), (d.frame_x(top - pad / 2), 0, top - pad / 2),
                      (0, -d.back_tilt, 0), WOOD_DENSITY, WOOD_RGBA))
     back.append(_tube("cross_bar", (t, d.frame_width - 2 * t, t), (d.frame_x(0.15), 0, 0.15)))
 
     sx, sy = d.seat_depth, d.seat_width
-    seat = [_Box("panel", (sx, sy, d.seat_thickness), (sx / 2 + 0.01, 0, -d.seat_thickness / 2), (0.0, 0.0, 0.0),
+    seat = [Box("panel", (sx, sy, d.seat_thickness), (sx / 2 + 0.01, 0, -d.seat_thickness / 2), (0.0, 0.0, 0.0),
                  WOOD_DENSITY, WOOD_RGBA)]
 
     # The rear legs' frame is turned so the legs run along its -z: grasp points along
@@ -275,9 +222,9 @@ def chair_urdf(dims: ChairDims = ChairDims()) -> str:
 
     return (
         '<?xml version="1.0"?>\n<robot name="folding_chair">\n'
-        + _link("back_frame", back)
-        + _link("seat", seat)
-        + _link("rear_legs", legs)
+        + link_xml("back_frame", back)
+        + link_xml("seat", seat)
+        + link_xml("rear_legs", legs)
         + joint(SEAT_JOINT, "seat", d.seat_hinge_xyz, "0 -1 0")
         + joint(REAR_LEG_JOINT, "rear_legs", d.rear_hinge_xyz, "0 1 0", d.rear_leg_angle)
         + "</robot>\n"

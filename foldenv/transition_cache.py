@@ -72,7 +72,8 @@ def reach_identity(task: Task) -> str:
     parts = [
         code_fingerprint(),
         scene.object.urdf_text(),
-        Path(scene.object.grasps_file).read_text(),
+        repr((scene.object.pose, scene.object.on_floor, scene.object.hold, scene.object.may_touch)),
+        "auto" if scene.object.grasps_file is None else Path(scene.object.grasps_file).read_text(),
         repr(scene.robot),
         repr((b.seed, b.samples_per_intersection, b.arm_time_limit)),
         repr(ReachSettings()),

@@ -1,13 +1,18 @@
-"""Task distributions for training and evaluation: chair variants, robot placements, start/goal.
+"""Task distributions for training and evaluation: robot placements, start/goal, object variants.
 
 Tasks are drawn from continuous ranges with a seeded generator, so a held-out suite drawn
 with other seeds shares no task with training. A suite is written out as a task list
 (the task-file schema) so evaluation does not depend on this code staying the same.
+
+Nothing here names an object's parts: start/goal pairs are the object's named
+configurations or joint values given in the config, and the generated chair's dimensions
+(and its own training problems, `foldenv.chair.TRAINING_PROBLEMS`) apply only to a task whose
+object is the generated chair.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Annotated
 
@@ -16,6 +21,7 @@ import yaml
 from pydantic import AfterValidator
 
 from foldenv.assets import REPO_ROOT
+from foldenv.chair import TRAINING_PROBLEMS
 from foldenv.config import JointValues, Task, load_task
 from foldenv.loader import FORBID, Float
 from foldenv.robot import RobotPose
@@ -35,6 +41,7 @@ class TaskRanges:
     """Ranges (low, high) to draw from; a missing range keeps the base task's value."""
 
     __pydantic_config__ = FORBID
+    # The generated chair's dimensions (ignored for an object from a URDF file).
     seat_height: Range = (0.43, 0.47)
     rear_hinge_height: Range = (0.41, 0.43)
     rear_leg_spread: Range = (0.38, 0.42)
@@ -42,20 +49,31 @@ class TaskRanges:
     base_dy: Range = (-0.03, 0.03)
     base_dyaw: Range = (-0.06, 0.06)
     torso: Range = (0.13, 0.17)
-    # (start, goal) pairs: a named configuration, or {joint: value in rad} (others 0).
-    problems: tuple[tuple[JointValues, JointValues], ...] = field(default_factory=lambda: (
-        ("unfolded", "folded"),
-        ("unfolded", "folded"),
-        ("folded", "unfolded"),
-        ({"seat_hinge": 0.5}, "folded"),
-        ("unfolded", {"seat_hinge": 1.0}),
-        ("unfolded", {"rear_leg_hinge": 1.0}),
-        ({"rear_leg_hinge": 1.0}, {"seat_hinge": 1.0, "rear_leg_hinge": 1.0}),
-    ))
+    # (start, goal) pairs: a named configuration, or {joint: value} (others 0), clipped to limits.
+    # Empty: the object's own (the chair's TRAINING_PROBLEMS), else `default_problems`.
+    problems: tuple[tuple[JointValues, JointValues], ...] = ()
+
+
+def default_problems(task: Task) -> tuple:
+    """Start/goal pairs for any object: the task's own both ways, and each joint alone moved from
+    the start halfway to its goal value (a partial task)."""
+    obj = task.scene.articulated
+    start, goal = obj.as_dict(task.start), obj.as_dict(task.goal)
+    out = [(start, goal), (start, goal), (goal, start)]
+    for name in obj.joint_names:
+        if abs(goal[name] - start[name]) > 1e-6:
+            out.append((start, {**start, name: round((start[name] + goal[name]) / 2, 4)}))
+    return tuple(out)
+
+
+def problems_for(task: Task, ranges: "TaskRanges") -> tuple:
+    if ranges.problems:
+        return ranges.problems
+    return TRAINING_PROBLEMS if task.scene.object.urdf_file is None else default_problems(task)
 
 
 def _joint_values(task: Task, spec) -> tuple[float, ...]:
-    """A named configuration of the task's chair, or {joint: value in rad} (others 0), within limits."""
+    """A named configuration of the task's object, or {joint: value} (others 0), within limits."""
     obj = task.scene.articulated
     if isinstance(spec, str):
         return obj.values(spec)
@@ -68,15 +86,18 @@ def draw_task(base: Task, ranges: TaskRanges, rng: np.random.Generator, name: st
     def u(r):
         return float(rng.uniform(*r))
 
-    dims = replace(base.scene.object.dims, seat_height=round(u(ranges.seat_height), 4),
-                   rear_hinge_height=round(u(ranges.rear_hinge_height), 4),
-                   rear_leg_spread=round(u(ranges.rear_leg_spread), 4))
+    spec = base.scene.object
+    if spec.urdf_file is None:  # the generated chair: its dimensions vary too
+        spec = replace(spec, dims=replace(spec.dims, seat_height=round(u(ranges.seat_height), 4),
+                                          rear_hinge_height=round(u(ranges.rear_hinge_height), 4),
+                                          rear_leg_spread=round(u(ranges.rear_leg_spread), 4)))
     r = base.scene.robot
     robot = RobotPose(round(r.x + u(ranges.base_dx), 4), round(r.y + u(ranges.base_dy), 4),
                       round(r.yaw + u(ranges.base_dyaw), 4), round(u(ranges.torso), 4))
-    scene = replace(base.scene, object=replace(base.scene.object, dims=dims), robot=robot)
+    scene = replace(base.scene, object=spec, robot=robot)
     task = replace(base, scene=scene, name=name)
-    start_spec, goal_spec = ranges.problems[int(rng.integers(len(ranges.problems)))]
+    problems = problems_for(base, ranges)
+    start_spec, goal_spec = problems[int(rng.integers(len(problems)))]
     return replace(task, start=_joint_values(task, start_spec), goal=_joint_values(task, goal_spec))
 
 
