@@ -1,7 +1,9 @@
-"""Plan the default task with BFS and print wall time and the work done.
+"""Plan tasks with BFS and print wall time and the work done.
 
-Last line: one JSON object (wall_s, steps, expansions, reachability_checks, ik_solves,
-collision_checks, valid: the plan passes foldenv.validate). Run: python benchmarks/plan.py [--profile]
+Per task, last line: one JSON object (task, wall_s, steps, expansions, reachability_checks,
+ik_solves, collision_checks, valid: the plan passes foldenv.validate).
+Run: python benchmarks/plan.py [--task FILE ...] [--all] [--profile] (default: the default task;
+--all: every task file in configs/tasks/).
 """
 
 import argparse
@@ -9,7 +11,8 @@ import cProfile
 import json
 import pstats
 
-from foldenv.config import load_task
+from foldenv.assets import CONFIG_DIR
+from foldenv.config import DEFAULT_TASK, load_task
 from foldenv.plan_io import plan_document
 from foldenv.planning import plan_task
 from foldenv.validate import validate_plan
@@ -18,21 +21,29 @@ from foldenv.validate import validate_plan
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--profile", action="store_true", help="print where the time goes")
+    ap.add_argument("--task", nargs="+", default=[str(DEFAULT_TASK)], help="task files (default: the default task)")
+    ap.add_argument("--all", action="store_true", help="every task file in configs/tasks/")
     args = ap.parse_args()
-    prof = cProfile.Profile() if args.profile else None
+    for path in sorted((CONFIG_DIR / "tasks").glob("*.yaml")) if args.all else args.task:
+        run(str(path), args.profile)
+
+
+def run(path: str, profile: bool) -> None:
+    prof = cProfile.Profile() if profile else None
     if prof:
         prof.enable()
-    result = plan_task(load_task())
+    task = load_task(path)
+    result = plan_task(task)
     if prof:
         prof.disable()
         pstats.Stats(prof).sort_stats("tottime").print_stats(12)
     s = result.stats()
     doc = plan_document(result)
     violations = validate_plan(doc) if result.solved else ["not solved"]
-    print(f"{s['status']}: {s['reason']}; {'valid' if not violations else f'INVALID: {violations[0]}'}")
+    print(f"{task.name}: {s['status']}: {s['reason']}; {'valid' if not violations else f'INVALID: {violations[0]}'}")
     print(f"transitions {s['steps']}, plan steps {len(doc['steps'])}, checks {s['checks_by_outcome']}")
     print(json.dumps({
-        "wall_s": s["wall_s"], "steps": len(doc["steps"]), "expansions": s["expansions"],
+        "task": task.name, "wall_s": s["wall_s"], "steps": len(doc["steps"]), "expansions": s["expansions"],
         "reachability_checks": s["reachability_checks"], "ik_solves": s["ik_solves"],
         "collision_checks": s["collision_checks"], "valid": not violations,
     }))

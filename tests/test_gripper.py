@@ -73,7 +73,7 @@ def test_pads_close_on_the_part_surface(world, shared_reach, task, gid, arm, wid
     assert len(depth) >= 2 and max(abs(d) for d in depth) < 5e-4, "both pads on the part's surface"
     world.set_fingers(arm, world.calibration.angle_for_gap(width - 2 * 1.5e-3))  # 1.5 mm into each face
     r = world.collision()
-    assert r is not None and "finger_tip_link hits chair" in r and "mm deep" in r, r
+    assert r is not None and "finger_tip_link hits object" in r and "mm deep" in r, r
     world.set_fingers(arm, 0.12)  # the old fixed closing angle
     assert world.collision() is not None
 

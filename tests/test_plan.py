@@ -58,7 +58,7 @@ def test_grasp_moved_fails_validation(solved):
     fold["robot_waypoints"][mid][3] += 0.3  # right elbow: the gripper leaves its grasp point
     v = validate_plan(bad)
     # Held at the part's real width, a pad pushes into the part before the gripper has slipped 5 mm.
-    assert v and v[0].step == fold["index"] and ("slips off" in v[0].what or "finger_tip_link hits chair" in v[0].what), v
+    assert v and v[0].step == fold["index"] and ("slips off" in v[0].what or "finger_tip_link hits object" in v[0].what), v
 
 
 @pytest.mark.slow

@@ -285,7 +285,7 @@ def test_fold_with_one_link_not_held(doc, world):
     for f in fold["finger_waypoints"]:
         f[1] = world.holding_angle(None)  # the left gripper free and open
     v = broken(doc, world)
-    assert v.step == i and "seat_hinge moves without both back_frame and seat held (held: ['seat'])" in v.what
+    assert v.step == i and "seat_hinge moves only while held on back_frame and seat; held: ['seat']" in v.what
 
 
 def test_object_moves_in_a_move_step(doc, world):

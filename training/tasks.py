@@ -48,7 +48,7 @@ class TaskRanges:
     base_dx: Range = (-0.04, 0.04)
     base_dy: Range = (-0.03, 0.03)
     base_dyaw: Range = (-0.06, 0.06)
-    torso: Range = (0.13, 0.17)
+    torso: Range = (0.13, 0.17)  # about the task's own torso height, shifted by it less the range's middle
     # (start, goal) pairs: a named configuration, or {joint: value} (others 0), clipped to limits.
     # Empty: the object's own (the chair's TRAINING_PROBLEMS), else `default_problems`.
     problems: tuple[tuple[JointValues, JointValues], ...] = ()
@@ -93,7 +93,8 @@ def draw_task(base: Task, ranges: TaskRanges, rng: np.random.Generator, name: st
                                           rear_leg_spread=round(u(ranges.rear_leg_spread), 4)))
     r = base.scene.robot
     robot = RobotPose(round(r.x + u(ranges.base_dx), 4), round(r.y + u(ranges.base_dy), 4),
-                      round(r.yaw + u(ranges.base_dyaw), 4), round(u(ranges.torso), 4))
+                      round(r.yaw + u(ranges.base_dyaw), 4),
+                      round(r.torso + u(ranges.torso) - sum(ranges.torso) / 2, 4))
     scene = replace(base.scene, object=spec, robot=robot)
     task = replace(base, scene=scene, name=name)
     problems = problems_for(base, ranges)

@@ -261,8 +261,7 @@ class FoldChairEnv(gym.Env):
     ## Action Space
 
     `Discrete(2 * (1 + G) + 2 * J)`, G the grasp points (the task's grasp list in file
-    order, or the `grasps` argument), J the object joints (the object's joint order;
-    the default chair's are rear_leg_hinge, seat_hinge).
+    order, or the `grasps` argument), J the object joints (in the object's joint order).
 
     | index                 | action                                                  |
     |-----------------------|---------------------------------------------------------|
