@@ -1,4 +1,4 @@
-"""The `foldenv` console script: plan, validate, execute, observe, play, train, eval, suite."""
+"""The `foldenv` console script: plan, validate, execute, observe, play, grasps, train, eval, suite."""
 
 from __future__ import annotations
 
@@ -230,6 +230,11 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("execute", help="run a plan in pybullet dynamics under perturbations, replanning from markers")
     execute_cli.add_arguments(p)
     p.set_defaults(func=execute_cli.run)
+    from foldenv import grasps_cli
+
+    p = sub.add_parser("grasps", help="generate the task object's grasps from its geometry; draw which the robot reaches")
+    grasps_cli.add_arguments(p)
+    p.set_defaults(func=grasps_cli.run)
     p = sub.add_parser("train", help="train the learned frontier heuristic (Stable-Baselines3) from a config")
     _train_args(p)
     p.set_defaults(func=cmd_train)

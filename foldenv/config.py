@@ -19,13 +19,14 @@ from pydantic import BaseModel, Field, PlainValidator, Strict, create_model
 from foldenv.articulated import ArticulatedObject
 from foldenv.assets import CONFIG_DIR, REPO_ROOT
 from foldenv.chair import ChairDims, chair_urdf, named_configurations
+from foldenv.grasp_generation import NoGraspError
 from foldenv.grasps import GraspPoint, load_grasps
 from foldenv.loader import (FORBID, ConfigError, Name, PositiveFloat, PositiveInt, Seed, Str, field_path,
                             read_yaml, validate)
 from foldenv.robot import RobotPose
 from foldenv.stance import RESOLUTION
 
-__all__ = ["ConfigError", "DEFAULT_GRASPS", "DEFAULT_TASK", "ObjectSpec", "PlannerBudget", "Scene", "Task",
+__all__ = ["AUTO", "ConfigError", "DEFAULT_GRASPS", "DEFAULT_TASK", "ObjectSpec", "PlannerBudget", "Scene", "Task",
            "chair_dims", "load_task", "load_tasks", "start_is_goal", "task_from_dict"]
 
 DEFAULT_TASK = CONFIG_DIR / "tasks" / "fold_chair.yaml"
@@ -43,9 +44,12 @@ class PlannerBudget:
     arm_time_limit: PositiveFloat = 1.0  # s per OMPL query
 
 
+AUTO = "auto"  # `object.grasps: auto`: grasps generated from the links' collision geometry
+
+
 @dataclass(frozen=True)
 class ObjectSpec:
-    grasps_file: Path
+    grasps_file: Path | str  # a grasp file, or AUTO
     dims: ChairDims = ChairDims()
     urdf_file: Path | None = None  # None: the chair built from `dims`
     named: dict = field(default_factory=dict, hash=False, compare=False)
@@ -54,6 +58,15 @@ class ObjectSpec:
         if self.urdf_file is None:
             return chair_urdf(self.dims)
         return self.urdf_file.read_text()
+
+    @property
+    def auto_grasps(self) -> bool:
+        return self.grasps_file == AUTO
+
+    @property
+    def urdf_dir(self) -> Path | None:
+        """Where the URDF's relative mesh paths start (None for a generated chair)."""
+        return None if self.urdf_file is None else self.urdf_file.parent
 
 
 @dataclass(frozen=True)
@@ -77,6 +90,11 @@ class Scene:
 
     @cached_property
     def grasps(self) -> dict[str, GraspPoint]:
+        if self.object.auto_grasps:
+            from foldenv.grasp_generation import generate_grasps, gripper_geometry
+
+            return generate_grasps(self.object.urdf_text(), gripper_geometry(), obj=self.articulated,
+                                   base=self.object.urdf_dir)
         return load_grasps(self.object.grasps_file, self.articulated.link_names)
 
 
@@ -213,9 +231,12 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc
         urdf = _resolve(f.object.urdf, base)
         if not urdf.is_file():
             raise ConfigError(f"{at}: object.urdf: file not found: {urdf}")
-    grasps = _resolve(f.object.grasps or str(DEFAULT_GRASPS), base)
-    if not grasps.is_file():
-        raise ConfigError(f"{at}: object.grasps: file not found: {grasps}")
+    if f.object.grasps == AUTO:
+        grasps: Path | str = AUTO
+    else:
+        grasps = _resolve(f.object.grasps or str(DEFAULT_GRASPS), base)
+        if not grasps.is_file():
+            raise ConfigError(f"{at}: object.grasps: file not found: {grasps} (or `auto` to generate them)")
     dims = chair_dims(f.object.dims.model_dump(), where, loc + ("object", "dims"))
     scene = Scene(ObjectSpec(grasps, dims, urdf, f.object.named),
                   RobotPose(f.robot.base.x, f.robot.base.y, f.robot.base.yaw, f.robot.torso))
@@ -224,7 +245,10 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc
     except ValueError as exc:
         raise ConfigError(f"{at}: object: {exc}") from None
     try:
-        scene.grasps  # validate now, not mid-search
+        scene.grasps  # validate (or generate) now, not mid-search
+    except NoGraspError as exc:
+        raise ConfigError(f"{at}: object.{exc}") from None
+    try:
         start = obj.values(f.start, f"{at}: start")
         goal = obj.values(f.goal, f"{at}: goal")
     except ValueError as exc:

@@ -15,7 +15,7 @@ from pydantic import Field
 
 from foldenv.loader import FORBID, ConfigError, Float, Name, Str, load
 
-__all__ = ["ConfigError", "GraspPoint", "load_grasps", "pose_matrix"]
+__all__ = ["ConfigError", "GraspPoint", "load_grasps", "pose_matrix", "write_grasps"]
 
 
 @dataclass(frozen=True)
@@ -78,3 +78,26 @@ def load_grasps(path: str | Path, link_names: set[str] | frozenset[str]) -> dict
             raise ConfigError(f"{where}: link: unknown link {e.link!r}; the object's links are {sorted(link_names)}")
         grasps[e.id] = GraspPoint(e.id, e.link, tuple(e.xyz), tuple(e.rpy))
     return grasps
+
+
+def write_grasps(path: str | Path, grasps: list[tuple[GraspPoint, str]], object_name: str | None = None,
+                 header: str = "") -> Path:
+    """Write a grasp file that `load_grasps` (and a task's `object.grasps:`) reads back.
+
+    `grasps`: each grasp with a note (kept in the file). `header`: comment lines for the top.
+    """
+    import yaml
+
+    path = Path(path)
+    lines = [f"# {h}" for h in header.splitlines()]
+    if object_name:
+        lines.append(f"object: {yaml.safe_dump(object_name, default_style=None).splitlines()[0]}")
+    lines.append("grasps:")
+    for g, note in grasps:
+        entry = {"id": g.id, "link": g.link, "xyz": [float(v) for v in g.xyz], "rpy": [float(v) for v in g.rpy]}
+        if note:
+            entry["note"] = note
+        lines.append("  - " + yaml.safe_dump(entry, default_flow_style=True, sort_keys=False, width=10**6).strip())
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(lines) + "\n")
+    return path

@@ -6,7 +6,7 @@ from the real meshes in pybullet (rays from the tool frame's centre line onto th
 fingertips), not taken from a constant.
 
 A grasp fits when the pads close flat on a face of the held link: `fit_grasp` measures the
-part between the pads from the link's collision boxes (along the closing axis, tool y) and
+part between the pads from the link's collision shapes (foldenv.geometry) (along the closing axis, tool y) and
 gives the closing angle (pads on the part's surface), the opening that clears the part,
 and what is wrong with the grasp (shallow, across a tube's diagonal, wider than the
 gripper opens, off-centre).
@@ -16,12 +16,15 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
+from pathlib import Path
 from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
 
-from foldenv.grasps import GraspPoint, pose_matrix
+from foldenv import geometry
+from foldenv.geometry import Box, Shape
+from foldenv.grasps import GraspPoint
 from foldenv.robot import PREFIX
 
 MIN_COVERAGE = 0.5  # the part must lie between the pads over at least this share of their area
@@ -29,6 +32,13 @@ FACE_TOL = math.radians(10.0)  # pads closing more than this off a face's normal
 CENTRE_TOL = 2e-3  # m: a part further off the tool frame's centre is pushed by one pad first
 CLEARANCE = 0.01  # m each side between pad and part when approaching or retreating
 DRIVER = "l_finger_joint"  # the joint the others mimic
+# The hand behind the pads, a box (lo, hi) in the tool frame: the palm (gripper_palm.stl spans
+# x -0.151..-0.055, y +-0.05, z +-0.024 there) and the wrist behind it, to 0.30 m back.
+# Grasp generation keeps this corridor clear of the object.
+HAND = ((-0.30, -0.05, -0.024), (-0.055, 0.05, 0.024))
+# The fingers are mirror images and wrist_roll is continuous: a grasp turned half a turn
+# about the approach is the same grasp.
+FLIP_EQUIVALENT = True
 
 
 def pad_links(arm: str) -> tuple[str, str]:
@@ -134,49 +144,9 @@ def calibration() -> Calibration:
 
 
 # The part between the pads --------------------------------------------------------------
-@dataclass(frozen=True)
-class Box:
-    name: str
-    pose: np.ndarray  # 4x4 in its link's frame
-    half: np.ndarray  # half extents
-
-
-def link_boxes(urdf_text: str) -> dict[str, list[Box] | None]:
-    """Each link's collision boxes (None for a link with any other collision geometry)."""
-    out: dict[str, list[Box] | None] = {}
-    for link in ET.fromstring(urdf_text).iter("link"):
-        boxes: list[Box] | None = []
-        for k, col in enumerate(link.iter("collision")):
-            box = col.find("geometry/box")
-            if box is None:
-                boxes = None
-                break
-            o = col.find("origin")
-            xyz = [float(v) for v in (o.get("xyz", "0 0 0") if o is not None else "0 0 0").split()]
-            rpy = [float(v) for v in (o.get("rpy", "0 0 0") if o is not None else "0 0 0").split()]
-            size = np.array([float(v) for v in box.get("size").split()])
-            boxes.append(Box(col.get("name") or f"collision {k}", pose_matrix(xyz, rpy), size / 2))
-        out[link.get("name")] = boxes
-    return out
-
-
-def _spans(box: Box, origins: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """Where lines origins + s*d (link frame) cross the box: (n, 2) [s_in, s_out], NaN if they miss."""
-    R, t = box.pose[:3, :3], box.pose[:3, 3]
-    o = (origins - t) @ R  # in the box frame
-    dd = R.T @ d
-    lo = np.full(len(o), -np.inf)
-    hi = np.full(len(o), np.inf)
-    for i in range(3):
-        if abs(dd[i]) < 1e-12:
-            miss = np.abs(o[:, i]) > box.half[i]
-            lo[miss], hi[miss] = np.inf, -np.inf
-            continue
-        a, b = (-box.half[i] - o[:, i]) / dd[i], (box.half[i] - o[:, i]) / dd[i]
-        lo, hi = np.maximum(lo, np.minimum(a, b)), np.minimum(hi, np.maximum(a, b))
-    out = np.stack([lo, hi], axis=1)
-    out[lo > hi] = np.nan
-    return out
+def link_shapes(urdf_text: str, base: Path | None = None) -> dict[str, list[Shape]]:
+    """Each link's collision shapes (foldenv.geometry): what the pads can close on."""
+    return geometry.link_shapes(urdf_text, base)
 
 
 @dataclass(frozen=True)
@@ -191,11 +161,12 @@ class GraspFit:
     problems: tuple[str, ...] = field(default=())
 
 
-def fit_grasp(g: GraspPoint, boxes: list[Box] | None, calib: Calibration | None = None) -> GraspFit:
+def fit_grasp(g: GraspPoint, shapes: list[Shape] | None, calib: Calibration | None = None) -> GraspFit:
+    """How the gripper holds grasp g on a link made of `shapes` (foldenv.geometry, in the link's frame)."""
     calib = calib or calibration()
-    if boxes is None:
+    if not shapes:
         return GraspFit(g.id, calib.gap(calib.open), calib.open, calib.open, 0.0,
-                        (f"link {g.link} has collision geometry other than boxes: its width cannot be measured",))
+                        (f"link {g.link} has no collision geometry: its width cannot be measured",))
     G = g.pose()
     y = G[:3, 1]
     max_half = calib.half_gap[-1]
@@ -205,10 +176,9 @@ def fit_grasp(g: GraspPoint, boxes: list[Box] | None, calib: Calibration | None 
         xs = np.linspace(x0, x1, 33)
         zs = np.linspace(z0, z1, 5)
         pts = np.array([[x, 0.0, z, 1.0] for x in xs for z in zs]) @ G.T
-        reach = []  # per line, the furthest part surface between the open pads
         touched = []
-        for b in boxes:
-            s = _spans(b, pts[:, :3], y)
+        for b in shapes:
+            s = b.spans(pts[:, :3], y)
             hit = ~np.isnan(s[:, 0]) & (s[:, 1] > -max_half) & (s[:, 0] < max_half)
             if hit.any():
                 touched.append((b, s, hit))
@@ -231,22 +201,27 @@ def fit_grasp(g: GraspPoint, boxes: list[Box] | None, calib: Calibration | None 
     off = (float(hi[between].max()) + float(lo[between].min())) / 2
     if abs(off) > CENTRE_TOL:
         problems.append(f"off-centre: the part's middle is {off * 1000:.1f} mm from the tool frame along the closing axis")
-    for b, _, _ in touched:
-        tilt = math.acos(min(1.0, float(np.abs(b.pose[:3, :3].T @ y).max())))
+    for b, _, hit in touched:
+        tilt = b.tilt(pts[hit, :3].mean(axis=0), y)  # where the pads meet this shape, on average
         if tilt > FACE_TOL:
-            square = np.sort(b.half)
-            what = "across the diagonal of" if abs(square[0] - square[1]) < 1e-6 and tilt > math.radians(35) else "at an angle to"
+            what = "at an angle to"
+            if isinstance(b, Box):
+                square = np.sort(b.half)
+                if abs(square[0] - square[1]) < 1e-6 and tilt > math.radians(35):
+                    what = "across the diagonal of"
             problems.append(f"closes {what} {b.name} ({math.degrees(tilt):.0f} deg off its faces): the pads meet its edges")
     width = 2 * half
     return GraspFit(g.id, width, calib.angle_for_gap(width), calib.angle_for_gap(width + 2 * CLEARANCE),
                     coverage, tuple(problems))
 
 
-def fit_grasps(grasps: dict[str, GraspPoint], urdf_text: str) -> dict[str, GraspFit]:
-    boxes = link_boxes(urdf_text)
-    return {gid: fit_grasp(g, boxes.get(g.link)) for gid, g in grasps.items()}
+def fit_grasps(grasps: dict[str, GraspPoint], urdf_text: str, base: Path | None = None) -> dict[str, GraspFit]:
+    """Each grasp's fit; `base` is the URDF's folder (for relative mesh files)."""
+    shapes = link_shapes(urdf_text, base)
+    return {gid: fit_grasp(g, shapes.get(g.link)) for gid, g in grasps.items()}
 
 
-def grasp_problems(grasps: dict[str, GraspPoint], urdf_text: str) -> list[str]:
+def grasp_problems(grasps: dict[str, GraspPoint], urdf_text: str, base: Path | None = None) -> list[str]:
     """One line per grasp that the gripper cannot hold honestly (empty when all fit)."""
-    return [f"grasp {gid}: {'; '.join(f.problems)}" for gid, f in fit_grasps(grasps, urdf_text).items() if f.problems]
+    return [f"grasp {gid}: {'; '.join(f.problems)}" for gid, f in fit_grasps(grasps, urdf_text, base).items()
+            if f.problems]

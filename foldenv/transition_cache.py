@@ -43,7 +43,8 @@ from planners.search import Failure
 
 FORMAT = "foldenv-transitions-1"
 # What the answers depend on besides the task: edits to these files change the identity.
-CODE_FILES = ("reachability.py", "stance_graph.py", "world.py", "robot.py", "stance.py", "gripper.py", "rules.py")
+CODE_FILES = ("reachability.py", "stance_graph.py", "world.py", "robot.py", "stance.py", "gripper.py", "rules.py",
+              "geometry.py", "grasp_generation.py")
 
 
 @dataclass(frozen=True)
@@ -72,7 +73,7 @@ def reach_identity(task: Task) -> str:
     parts = [
         code_fingerprint(),
         scene.object.urdf_text(),
-        Path(scene.object.grasps_file).read_text(),
+        repr(sorted(scene.grasps.items())),  # hand-listed or generated
         repr(scene.robot),
         repr((b.seed, b.samples_per_intersection, b.arm_time_limit)),
         repr(ReachSettings()),

@@ -14,7 +14,7 @@ import tempfile
 
 import numpy as np
 
-from foldenv.assets import pr2_srdf, pr2_urdf, suppress_stdout
+from foldenv.assets import pr2_srdf, pr2_urdf, renderable_urdf, suppress_stdout
 from foldenv.bullet import BulletClient, pybullet as p
 from foldenv.config import Scene
 from foldenv.robot import ARMS, PREFIX, arm_joint_names
@@ -55,8 +55,8 @@ class World(BulletClient):
         plane_vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[3, 3, 0.05], rgbaColor=[0.85, 0.85, 0.8, 1], physicsClientId=c)
         self.floor = p.createMultiBody(0, plane_col, plane_vis, [0, 0, -0.05], physicsClientId=c)
         with suppress_stdout():
-            self.robot = p.loadURDF(
-                str(pr2_urdf()), scene.robot_base_position(), scene.robot_base_orientation(),
+            self.robot = p.loadURDF(  # the visual meshes renderable in colour (assets.renderable_urdf)
+                str(renderable_urdf(pr2_urdf())), scene.robot_base_position(), scene.robot_base_orientation(),
                 useFixedBase=True, flags=p.URDF_USE_SELF_COLLISION, physicsClientId=c,
             )
             with tempfile.TemporaryDirectory() as tmp:
@@ -78,7 +78,7 @@ class World(BulletClient):
         self.finger_joints = {arm: [(joints[n], m, o) for n, (a, m, o) in gripper.finger_linkage().items() if a == arm]
                               for arm in ARMS}
         self.calibration = gripper.calibration()
-        self.fits = gripper.fit_grasps(scene.grasps, scene.object.urdf_text())  # grasp id -> GraspFit
+        self.fits = gripper.fit_grasps(scene.grasps, scene.object.urdf_text(), scene.object.urdf_dir)  # grasp id -> GraspFit
         cj = {p.getJointInfo(self.chair, j, physicsClientId=c)[1].decode(): j
               for j in range(p.getNumJoints(self.chair, physicsClientId=c))}
         self.chair_joints = [cj[n] for n in self.obj.joint_names]

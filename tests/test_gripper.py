@@ -11,7 +11,7 @@ import pytest
 from foldenv import gripper
 from foldenv.chair import ChairDims, chair_urdf
 from foldenv.config import load_task
-from foldenv.gripper import fit_grasp, grasp_problems, link_boxes
+from foldenv.gripper import fit_grasp, grasp_problems, link_shapes
 from foldenv.grasps import GraspPoint
 from foldenv.reachability import HOME
 from foldenv.validate import max_penetration
@@ -84,7 +84,7 @@ def _grasp(link, xyz, rpy):
 
 def test_grasp_checks_catch_shallow_diagonal_wide_and_off_centre():
     urdf = chair_urdf(ChairDims())
-    boxes = link_boxes(urdf)
+    boxes = link_shapes(urdf)
     seat_edge = (math.pi / 2, 0.0, math.pi / 2)  # approach +y into the seat's right edge (y = -0.2)
     assert not fit_grasp(_grasp("seat", (0.13, -0.19, -0.015), seat_edge), boxes["seat"]).problems
     shallow = fit_grasp(_grasp("seat", (0.13, -0.205, -0.015), seat_edge), boxes["seat"])
@@ -105,8 +105,8 @@ def test_grasp_checks_catch_shallow_diagonal_wide_and_off_centre():
 def test_width_comes_from_the_geometry():
     """A thinner seat: the fingers close further, and the shipped grasp, now off the panel's middle, is refused."""
     seat_edge = (math.pi / 2, 0.0, math.pi / 2)
-    thick = fit_grasp(_grasp("seat", (0.13, -0.19, -0.015), seat_edge), link_boxes(chair_urdf(ChairDims()))["seat"])
-    boxes = link_boxes(chair_urdf(ChairDims(seat_thickness=0.02)))["seat"]
+    thick = fit_grasp(_grasp("seat", (0.13, -0.19, -0.015), seat_edge), link_shapes(chair_urdf(ChairDims()))["seat"])
+    boxes = link_shapes(chair_urdf(ChairDims(seat_thickness=0.02)))["seat"]
     thin = fit_grasp(_grasp("seat", (0.13, -0.19, -0.01), seat_edge), boxes)
     assert thick.width == pytest.approx(0.03) and thin.width == pytest.approx(0.02) and not thin.problems
     assert thin.closed < thick.closed and thin.clear < thick.clear
@@ -130,7 +130,7 @@ def test_problem_grasp_is_refused_with_its_reason(task, shared_world):
     world = shared_world
     fits = dict(world.fits)
     try:
-        world.fits["rear_right_leg_06"] = replace(fit_grasp(bad, link_boxes(task.scene.object.urdf_text())["rear_legs"]),
+        world.fits["rear_right_leg_06"] = replace(fit_grasp(bad, link_shapes(task.scene.object.urdf_text())["rear_legs"]),
                                                   grasp="rear_right_leg_06")
         r = Reachability(world)
         a = WorldState(Configuration(Stance(), task.start), HOME["right"] + HOME["left"])

@@ -1,0 +1,81 @@
+"""How long does grasp generation take, and how many candidates does it give, per object?
+
+For every shipped task file's object (the chair from its dimensions, any `object.urdf`) and
+any URDF under configs/objects/ no task names, generates the grasp candidates
+(`foldenv.grasp_generation`, the default settings and the robot's gripper) `--repeat` times
+and prints the median wall time and the grasps kept, in total and per link. Last line: one JSON object {object: {"seconds": .., "grasps": .., "per_link": {..}}}.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import time
+from pathlib import Path
+
+from foldenv.articulated import ArticulatedObject
+from foldenv.assets import CONFIG_DIR
+from foldenv.config import load_task
+from foldenv.grasp_generation import NoGraspError, generate, gripper_geometry
+from foldenv.gripper import calibration
+
+
+def objects() -> dict[str, tuple[str, ArticulatedObject, Path | None]]:
+    """name -> (URDF text, articulated object with its named configurations, URDF folder)."""
+    out: dict[str, tuple[str, ArticulatedObject, Path | None]] = {}
+    seen: set[str] = set()
+    for path in sorted((CONFIG_DIR / "tasks").glob("*.yaml")):
+        try:
+            task = load_task(path)
+        except Exception as exc:  # a task of another object family this checkout cannot load
+            print(f"skipped {path.name}: {exc}")
+            continue
+        spec = task.scene.object
+        text = spec.urdf_text()
+        if text in seen:
+            continue
+        seen.add(text)
+        name = spec.urdf_file.stem if spec.urdf_file else f"chair ({path.stem})"
+        out[name] = (text, task.scene.articulated, spec.urdf_dir)
+    for urdf in sorted((CONFIG_DIR / "objects").glob("**/*.urdf")):
+        text = urdf.read_text()
+        if text not in seen:
+            seen.add(text)
+            out[urdf.stem] = (text, ArticulatedObject(text), urdf.parent)
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args(argv)
+    gripper = gripper_geometry()
+    calibration()  # measured once per process, not part of generation
+    figures = {}
+    for name, (text, obj, base) in objects().items():
+        times = []
+        grasps = []
+        for _ in range(args.repeat):
+            t0 = time.perf_counter()
+            try:
+                grasps = generate(text, gripper, obj=obj, base=base)
+            except NoGraspError as exc:
+                print(f"{name}: {exc}")
+                break
+            times.append(time.perf_counter() - t0)
+        if not times:
+            continue
+        per_link: dict[str, int] = {}
+        for g, _ in grasps:
+            per_link[g.link] = per_link.get(g.link, 0) + 1
+        t = statistics.median(times)
+        print(f"{name:28s} {len(grasps):4d} grasps in {t:6.3f} s (median of {len(times)})  "
+              + ", ".join(f"{k} {v}" for k, v in sorted(per_link.items())))
+        figures[name] = {"seconds": round(t, 4), "grasps": len(grasps), "per_link": per_link}
+    print(json.dumps(figures))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,179 @@
+"""Grasp generation from link geometry, `grasps: auto`, `foldenv grasps`, and the robot's colours."""
+
+from __future__ import annotations
+
+import math
+import struct
+
+import numpy as np
+import pytest
+
+from foldenv.cli import main
+from foldenv.config import ConfigError, load_task
+from foldenv.geometry import Box, Cylinder, Sphere, link_shapes
+from foldenv.grasp_generation import GenerationSettings, NoGraspError, generate, generate_grasps, gripper_geometry
+from foldenv.grasps import load_grasps
+from foldenv.gripper import fit_grasps, grasp_problems
+
+AUTO_TASK = "configs/tasks/fold_chair_auto.yaml"
+
+
+def one_link(geometry: str, joint: bool = True) -> str:
+    """A URDF: a fixed base plate (on a post) and, hinged above it, a link made of `geometry`."""
+    return f"""<?xml version="1.0"?>
+<robot name="part">
+  <link name="base"><collision><origin xyz="0 0 0.3"/><geometry><box size="0.3 0.3 0.02"/></geometry></collision></link>
+  <link name="part">{geometry}</link>
+  <joint name="hinge" type="revolute"><parent link="base"/><child link="part"/>
+    <origin xyz="0 0 0.6"/><axis xyz="0 1 0"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint>
+</robot>
+"""
+
+
+def collision(inner: str, xyz: str = "0 0 0") -> str:
+    return f'<collision name="c"><origin xyz="{xyz}"/><geometry>{inner}</geometry></collision>'
+
+
+@pytest.fixture(scope="module")
+def gripper():
+    return gripper_geometry()
+
+
+def part_grasps(urdf: str, gripper, **kw):
+    return {g: gp for g, gp in generate_grasps(urdf, gripper, GenerationSettings(**kw)).items() if gp.link == "part"}
+
+
+def test_box_gives_antipodal_pairs_across_the_faces_that_fit(gripper):
+    # 30 mm thick, 200 mm wide, 400 mm tall: only the 30 mm faces fit the PR2's 90 mm opening.
+    urdf = one_link(collision('<box size="0.03 0.2 0.4"/>'))
+    grasps = part_grasps(urdf, gripper)
+    assert len(grasps) >= 4
+    fits = fit_grasps(grasps, urdf)
+    for gid, g in grasps.items():
+        R = g.pose()[:3, :3]
+        assert abs(abs(R[0, 1]) - 1) < 1e-6, f"{gid}: the pads close across the 30 mm faces (link x)"
+        assert fits[gid].width == pytest.approx(0.03, abs=1e-6) and not fits[gid].problems
+        assert abs(R[:, 0] @ [1, 0, 0]) < 1e-4, "the approach lies in the face's plane"
+    approaches = {tuple(np.round(g.pose()[:3, 0], 6)) for g in grasps.values()}
+    assert len(approaches) >= 3, f"from several sides: {approaches}"
+    # Along the 400 mm side, at the spacing.
+    zs = sorted({round(g.xyz[2], 4) for g in grasps.values() if abs(g.pose()[1, 0]) > 0.99})
+    assert len(zs) >= 2 and min(np.diff(zs)) == pytest.approx(0.25, abs=1e-6)
+
+
+def test_box_wider_than_the_opening_gives_none(gripper, tmp_path):
+    urdf = one_link(collision('<box size="0.12 0.2 0.4"/>'))
+    assert part_grasps(urdf, gripper) == {}  # the base plate (20 mm) is still graspable
+    thick = urdf.replace('size="0.3 0.3 0.02"', 'size="0.3 0.3 0.1"')
+    with pytest.raises(NoGraspError, match="no grasp generated: no part fits between the pads.*gripper opens 90 mm.*thinnest part is 100 mm"):
+        generate(thick, gripper)
+    # In a task file: a one-line error naming the file and the field.
+    (tmp_path / "wide.urdf").write_text(thick)
+    task = tmp_path / "task.yaml"
+    task.write_text("object: {urdf: wide.urdf, grasps: auto, named: {unfolded: {hinge: 0}, folded: {hinge: 1}}}\n")
+    with pytest.raises(ConfigError, match=rf"^{task}: object\.grasps: auto: no grasp generated"):
+        load_task(task)
+
+
+def test_cylinder_sphere_and_mesh_parts(gripper, tmp_path):
+    cyl = one_link(collision('<cylinder radius="0.015" length="0.3"/>'))
+    grasps = part_grasps(cyl, gripper)
+    assert len(grasps) >= 4 and not grasp_problems(grasps, cyl)
+    for g in grasps.values():  # closing across the diameter, the pads along the axis
+        assert abs(g.pose()[2, 1]) < 1e-4
+    assert {round(w.width, 4) for w in fit_grasps(grasps, cyl).values()} == {0.03}
+    sph = one_link(collision('<sphere radius="0.02"/>'))
+    grasps = part_grasps(sph, gripper)
+    assert grasps and not grasp_problems(grasps, sph)
+    # A mesh: a 30 x 30 x 200 mm bar as a binary STL, sampled on its surface.
+    stl = tmp_path / "bar.stl"
+    write_box_stl(stl, (0.03, 0.03, 0.2))
+    mesh = one_link(collision('<mesh filename="bar.stl"/>'))
+    grasps = part_grasps_at(mesh, gripper, tmp_path)
+    assert len(grasps) >= 4
+    fits = fit_grasps(grasps, mesh, tmp_path)
+    assert all(not f.problems and f.width == pytest.approx(0.03, abs=1e-4) for f in fits.values())
+
+
+def part_grasps_at(urdf, gripper, base):
+    return {g: gp for g, gp in generate_grasps(urdf, gripper, base=base).items() if gp.link == "part"}
+
+
+def write_box_stl(path, size):
+    h = np.array(size) / 2
+    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * h
+    faces = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    tris = [(a, b, c) for a, b, c, d in faces] + [(a, c, d) for a, b, c, d in faces]
+    data = b"\0" * 80 + struct.pack("<I", len(tris))
+    for t in tris:
+        data += struct.pack("<12fH", 0, 0, 0, *corners[t[0]], *corners[t[1]], *corners[t[2]], 0)
+    path.write_bytes(data)
+
+
+def test_shapes_measure_lines_as_geometry_says():
+    line = np.array([[0.0, -1.0, 0.0]])
+    y = np.array([0.0, 1.0, 0.0])
+    shapes = link_shapes(one_link(collision('<cylinder radius="0.02" length="0.3"/>')))["part"]
+    assert isinstance(shapes[0], Cylinder)
+    assert shapes[0].spans(line, y)[0] == pytest.approx([0.98, 1.02])
+    assert shapes[0].spans(line + [0, 0, 0.2], y)[0] == pytest.approx([np.nan, np.nan], nan_ok=True)
+    sph = link_shapes(one_link(collision('<sphere radius="0.02"/>')))["part"][0]
+    assert isinstance(sph, Sphere) and sph.spans(line + [0.02 * math.sin(0.5), 0, 0], y)[0] == pytest.approx(
+        [1 - 0.02 * math.cos(0.5), 1 + 0.02 * math.cos(0.5)])
+    box = link_shapes(one_link(collision('<box size="0.03 0.2 0.4"/>', "0.1 0 0")))["part"][0]
+    assert isinstance(box, Box) and box.spans(line + [0.1, 0, 0], y)[0] == pytest.approx([0.9, 1.1])
+    with pytest.raises(ValueError, match="link part: c: mesh file not found"):
+        link_shapes(one_link(collision('<mesh filename="missing.stl"/>')))
+
+
+def test_chair_grasps_are_deterministic_fit_the_gripper_and_are_fast(gripper, task):
+    import time
+
+    urdf = task.scene.object.urdf_text()
+    t0 = time.perf_counter()
+    a = generate(urdf, gripper, obj=task.scene.articulated)
+    elapsed = time.perf_counter() - t0
+    b = generate(urdf, gripper, obj=task.scene.articulated)
+    assert [(g, n) for g, n in a] == [(g, n) for g, n in b]
+    grasps = {g.id: g for g, _ in a}
+    assert {g.link for g in grasps.values()} == set(task.scene.articulated.link_names)
+    assert grasp_problems(grasps, urdf) == []
+    assert elapsed < 10.0, f"{elapsed:.1f} s (benchmarks/grasps.py reports the figure)"
+
+
+def test_auto_task_loads_and_round_trips_through_a_grasp_file(tmp_path, capsys):
+    task = load_task(AUTO_TASK)
+    assert task.scene.object.auto_grasps and len(task.scene.grasps) >= 20
+    assert task.to_dict()["object"]["grasps"] == "auto"
+    out, image = tmp_path / "g" / "grasps.yaml", tmp_path / "g" / "grasps.png"
+    assert main(["grasps", "--task", AUTO_TASK, "--out", str(out), "--image", str(image)]) == 0
+    loaded = load_grasps(out, task.scene.articulated.link_names)
+    assert loaded == task.scene.grasps
+    text = capsys.readouterr().out
+    assert f"generated {len(loaded)} grasps" in text and "reachable" in text
+    import imageio.v2 as imageio
+
+    img = imageio.imread(image)
+    assert img.shape[0] >= 300 and img.shape[1] >= 3 * 400, "a panel per configuration"
+    green = (img[..., 1] > 150) & (img[..., 0] < 100) & (img[..., 2] < 120)
+    red = (img[..., 0] > 170) & (img[..., 1] < 60) & (img[..., 2] < 60)
+    assert green.sum() > 50 and red.sum() > 50, "reachable and unreachable grasps are both drawn"
+
+
+def test_grasps_command_bad_input(tmp_path, capsys):
+    assert main(["grasps", "--task", str(tmp_path / "none.yaml")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "none.yaml" in err and "\n" not in err
+    blocker = tmp_path / "a_file"
+    blocker.write_text("x")
+    with pytest.raises(SystemExit) as info:
+        main(["grasps", "--out", f"{blocker}/grasps.yaml"])
+    assert info.value.code == 2
+    assert f"{blocker} is a file, not a folder" in capsys.readouterr().err
+
+
+def test_robot_renders_in_its_urdf_colours(world):
+    """The PR2's Blender-made arm meshes carry no normals: drawn as loaded they came out black."""
+    img = world.render(320, 240, yaw=60, distance=2.5)
+    black = (img.max(axis=2) < 25).mean()
+    assert black < 0.01, f"{black:.1%} of the image is black"
