@@ -8,7 +8,7 @@ file and the field.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import asdict, dataclass, field, fields, replace
 from functools import cached_property
 from pathlib import Path
 from typing import Annotated, Any
@@ -19,7 +19,7 @@ from pydantic import BaseModel, Field, PlainValidator, Strict, create_model
 from foldenv.articulated import ArticulatedObject
 from foldenv.assets import CONFIG_DIR, REPO_ROOT
 from foldenv.chair import ChairDims, chair_urdf, named_configurations
-from foldenv.grasp_generation import NoGraspError
+from foldenv.grasp_generation import GenerationSettings, NoGraspError
 from foldenv.grasps import GraspPoint, load_grasps
 from foldenv.loader import (FORBID, ConfigError, Name, PositiveFloat, PositiveInt, Seed, Str, field_path,
                             read_yaml, validate)
@@ -53,6 +53,7 @@ class ObjectSpec:
     dims: ChairDims = ChairDims()
     urdf_file: Path | None = None  # None: the chair built from `dims`
     named: dict = field(default_factory=dict, hash=False, compare=False)
+    generation: GenerationSettings = GenerationSettings()  # for `grasps: auto`
 
     def urdf_text(self) -> str:
         if self.urdf_file is None:
@@ -93,8 +94,8 @@ class Scene:
         if self.object.auto_grasps:
             from foldenv.grasp_generation import generate_grasps, gripper_geometry
 
-            return generate_grasps(self.object.urdf_text(), gripper_geometry(), obj=self.articulated,
-                                   base=self.object.urdf_dir)
+            return generate_grasps(self.object.urdf_text(), gripper_geometry(), self.object.generation,
+                                   obj=self.articulated, base=self.object.urdf_dir)
         return load_grasps(self.object.grasps_file, self.articulated.link_names)
 
 
@@ -119,6 +120,7 @@ class Task:
                 "grasps": str(spec.grasps_file),
                 "urdf": None if spec.urdf_file is None else str(spec.urdf_file),
                 "dims": spec.dims.to_dict(),
+                **({"grasp_generation": asdict(spec.generation)} if spec.auto_grasps else {}),
             },
             "robot": {"base": {"x": self.scene.robot.x, "y": self.scene.robot.y, "yaw": self.scene.robot.yaw},
                       "torso": self.scene.robot.torso},
@@ -188,6 +190,7 @@ class _Object(_File):
     urdf: Str | None = None
     dims: _Dims = _Dims()
     named: dict[Name, JointMap] = {}
+    grasp_generation: GenerationSettings = GenerationSettings()
 
 
 class _TaskFile(_File):
@@ -238,7 +241,9 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc
         if not grasps.is_file():
             raise ConfigError(f"{at}: object.grasps: file not found: {grasps} (or `auto` to generate them)")
     dims = chair_dims(f.object.dims.model_dump(), where, loc + ("object", "dims"))
-    scene = Scene(ObjectSpec(grasps, dims, urdf, f.object.named),
+    if "grasp_generation" in f.object.model_fields_set and grasps != AUTO:
+        raise ConfigError(f"{at}: object.grasp_generation: only for `grasps: auto` (the grasps come from {grasps})")
+    scene = Scene(ObjectSpec(grasps, dims, urdf, f.object.named, f.object.grasp_generation),
                   RobotPose(f.robot.base.x, f.robot.base.y, f.robot.base.yaw, f.robot.torso))
     try:
         obj = scene.articulated

@@ -30,6 +30,8 @@ import numpy as np
 from foldenv.articulated import ArticulatedObject
 from foldenv.geometry import Box, Cylinder, Mesh, Shape, Sphere, link_shapes
 from foldenv.grasps import GraspPoint
+from foldenv.loader import (FORBID, Bool, Float, Fraction, NonNegativeFloat, NonNegativeInt, PositiveFloat,
+                            PositiveInt)
 
 __all__ = ["GenerationSettings", "GripperGeometry", "NoGraspError", "generate", "generate_grasps", "gripper_geometry",
            "rpy_of"]
@@ -99,20 +101,23 @@ def gripper_geometry() -> GripperGeometry:
 
 @dataclass(frozen=True)
 class GenerationSettings:
-    spacing: float = 0.25  # m between grasps along a long part
-    # rad: approaches square to the part and turned about the closing axis toward either end of it
-    # (a wrist turned along a leg follows it further as it swings)
-    tilts: tuple[float, ...] = (0.0, math.pi / 4, -math.pi / 4)
-    around: int = 4  # approach directions around a cylinder's or mesh pair's closing axis
-    edge_fill: float = 0.75  # share of the pads' depth a deep part (an edge) fills
-    mesh_samples: int = 200  # surface points drawn per mesh
-    dedupe_distance: float = 0.02  # m: grasps closer than this ...
-    dedupe_angle: float = math.radians(20.0)  # ... and turned less than this are the same grasp
-    end_grasps: bool = False  # also grasp long parts end-on (from along their length)
+    """How candidates are laid out; a task file may set any of these in `object.grasp_generation`."""
+
+    __pydantic_config__ = FORBID
+    spacing: PositiveFloat = 0.25  # m between grasps along a long part
+    # rad: approaches square to the part and turned about the closing axis toward either end of
+    # it (a wrist turned along a leg follows it further as it swings)
+    tilts: tuple[Float, ...] = (0.0, math.pi / 4, -math.pi / 4)
+    around: PositiveInt = 4  # approach directions around a cylinder's or a mesh pair's closing axis
+    edge_fill: Fraction = 0.75  # share of the pads' depth a deep part (an edge) fills
+    mesh_samples: PositiveInt = 200  # surface points drawn per mesh
+    dedupe_distance: NonNegativeFloat = 0.02  # m: grasps closer than this ...
+    dedupe_angle: NonNegativeFloat = math.radians(20.0)  # ... and turned less than this (rad) are the same
+    end_grasps: Bool = False  # also grasp long parts end-on (from along their length)
     # At most this many grasps per link, the most different ones (farthest-point order over
     # position and turn): every grasp multiplies the stance graph's branching. 0: no cap.
-    max_per_link: int = 12
-    turn_weight: float = 0.1  # m per rad of turn when comparing two grasps of a link
+    max_per_link: NonNegativeInt = 12
+    turn_weight: NonNegativeFloat = 0.1  # m per rad of turn when comparing two grasps of a link
 
 
 @dataclass(frozen=True)

@@ -82,7 +82,7 @@ def validity_figure(world, gripper, grasps: dict[str, GraspPoint], widths: dict[
                     panels: list[tuple[str, tuple[float, ...], dict[str, Verdict]]],
                     size=(560, 420)) -> np.ndarray:
     """One image: a panel per object configuration, each candidate a green or red gripper glyph."""
-    from PIL import Image, ImageDraw
+    from PIL import Image, ImageDraw, ImageFont
 
     from foldenv.bullet import pybullet as p
     from foldenv.grasps import pose_matrix
@@ -98,23 +98,26 @@ def validity_figure(world, gripper, grasps: dict[str, GraspPoint], widths: dict[
             quat = _quaternion(T[:3, :3])
             p.resetBasePositionAndOrientation(body, T[:3, 3].tolist(), quat, physicsClientId=c)
             bodies.append(body)
-        rgb = world.render(*size, yaw=world_view_yaw(world), pitch=-25.0, distance=1.9, target=(0.0, 0.0, 0.45))
+        rgb = world.render(*size, yaw=world_view_yaw(world), pitch=-25.0, distance=1.7, target=(0.0, 0.0, 0.42))
         for b in bodies:
             p.removeBody(b, physicsClientId=c)
         img = Image.fromarray(rgb)
         ok = sum(1 for v in verdicts.values() if v.arm)
         draw = ImageDraw.Draw(img)
         text = f"{title}: {ok}/{len(verdicts)} reachable"
-        draw.rectangle([0, 0, size[0], 22], fill=(255, 255, 255))
-        draw.text((8, 5), text, fill=(0, 0, 0))
+        draw.rectangle([0, 0, size[0], 26], fill=(255, 255, 255))
+        draw.text((8, 4), text, fill=(0, 0, 0), font=ImageFont.load_default(size=18))
         images.append(np.asarray(img))
     return np.concatenate(images, axis=1)
 
 
 def world_view_yaw(world) -> float:
-    """A camera yaw (deg, pybullet's convention) looking at the object from the robot's side, turned 40 deg."""
-    x, y = world.scene.robot.x, world.scene.robot.y
-    return float(np.degrees(np.arctan2(y, x))) + 90.0 - 40.0
+    """A camera yaw (deg, pybullet's: the camera sits at angle yaw - 90 about the target) facing the
+    robot across the object, turned 40 deg toward the object's front (+x) so the robot hides less."""
+    robot = np.degrees(np.arctan2(world.scene.robot.y, world.scene.robot.x))
+    angles = [robot + 180 + turn for turn in (40.0, -40.0)]
+    camera = max(angles, key=lambda a: np.cos(np.radians(a)))  # the one further to the front
+    return float(camera + 90.0)
 
 
 def _quaternion(R: np.ndarray) -> list[float]:

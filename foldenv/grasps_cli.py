@@ -34,7 +34,8 @@ def run(args: argparse.Namespace) -> int:
     task = load_task(args.task)
     spec = task.scene.object
     t0 = time.perf_counter()
-    generated = generate(spec.urdf_text(), gripper_geometry(), obj=task.scene.articulated, base=spec.urdf_dir)
+    generated = generate(spec.urdf_text(), gripper_geometry(), spec.generation, obj=task.scene.articulated,
+                         base=spec.urdf_dir)
     gen_s = time.perf_counter() - t0
     links = sorted({g.link for g, _ in generated})
     per_link = ", ".join(f"{link} {sum(g.link == link for g, _ in generated)}" for link in links)

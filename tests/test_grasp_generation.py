@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 import struct
 
 import numpy as np
@@ -177,3 +178,29 @@ def test_robot_renders_in_its_urdf_colours(world):
     img = world.render(320, 240, yaw=60, distance=2.5)
     black = (img.max(axis=2) < 25).mean()
     assert black < 0.01, f"{black:.1%} of the image is black"
+
+
+@pytest.mark.parametrize("text, what", [
+    ("object: {grasps: auto, grasp_generation: {spacing: 0}}\n", "object.grasp_generation.spacing: must be > 0, got 0"),
+    ("object: {grasps: auto, grasp_generation: {tilt: [0]}}\n", "object.grasp_generation.tilt: unknown field"),
+    ("object: {grasp_generation: {spacing: 0.1}}\n", "object.grasp_generation: only for `grasps: auto`"),
+    ("object: {grasps: autox}\n", "object.grasps: file not found"),
+])
+def test_generation_settings_in_a_task_file(tmp_path, text, what):
+    path = tmp_path / "task.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigError, match="^" + re.escape(f"{path}: {what}")):
+        load_task(path)
+
+
+def test_settings_shape_the_candidates_and_survive_a_plan_file(tmp_path, task):
+    import json
+
+    from foldenv.config import task_from_dict
+
+    path = tmp_path / "task.yaml"
+    path.write_text("object: {grasps: auto, grasp_generation: {max_per_link: 4, tilts: [0.0]}}\n")
+    small = load_task(path)
+    assert len(small.scene.grasps) == 4 * len(small.scene.articulated.link_names)
+    again = task_from_dict(json.loads(json.dumps(small.to_dict())), "plan.json")
+    assert again.scene.grasps == small.scene.grasps
