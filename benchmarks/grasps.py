@@ -67,8 +67,8 @@ def main(argv: list[str] | None = None) -> int:
         if not times:
             continue
         per_link: dict[str, int] = {}
-        for g, _ in grasps:
-            per_link[g.link] = per_link.get(g.link, 0) + 1
+        for g in grasps:
+            per_link[g.grasp.link] = per_link.get(g.grasp.link, 0) + 1
         t = statistics.median(times)
         print(f"{name:28s} {len(grasps):4d} grasps in {t:6.3f} s (median of {len(times)})  "
               + ", ".join(f"{k} {v}" for k, v in sorted(per_link.items())))

@@ -49,7 +49,7 @@ AUTO = "auto"  # `object.grasps: auto`: grasps generated from the links' collisi
 
 @dataclass(frozen=True)
 class ObjectSpec:
-    grasps_file: Path | str  # a grasp file, or AUTO
+    grasps_file: Path | None  # None: `grasps: auto`, generated from the links' geometry
     dims: ChairDims = ChairDims()
     urdf_file: Path | None = None  # None: the chair built from `dims`
     named: dict = field(default_factory=dict, hash=False, compare=False)
@@ -62,7 +62,7 @@ class ObjectSpec:
 
     @property
     def auto_grasps(self) -> bool:
-        return self.grasps_file == AUTO
+        return self.grasps_file is None
 
     @property
     def urdf_dir(self) -> Path | None:
@@ -91,12 +91,18 @@ class Scene:
 
     @cached_property
     def grasps(self) -> dict[str, GraspPoint]:
-        if self.object.auto_grasps:
-            from foldenv.grasp_generation import generate_grasps, gripper_geometry
-
-            return generate_grasps(self.object.urdf_text(), gripper_geometry(), self.object.generation,
-                                   obj=self.articulated, base=self.object.urdf_dir)
+        if self.object.grasps_file is None:
+            return auto_grasps(self)
         return load_grasps(self.object.grasps_file, self.articulated.link_names)
+
+
+def auto_grasps(scene: Scene) -> dict[str, GraspPoint]:
+    """`grasps: auto`: candidates generated from the links' collision geometry for the robot's gripper."""
+    from foldenv.grasp_generation import generate_grasps, gripper_geometry
+
+    spec = scene.object
+    return generate_grasps(spec.urdf_text(), gripper_geometry(), spec.generation, obj=scene.articulated,
+                           base=spec.urdf_dir)
 
 
 @dataclass(frozen=True)
@@ -117,7 +123,7 @@ class Task:
         return {
             "name": self.name,
             "object": {
-                "grasps": str(spec.grasps_file),
+                "grasps": AUTO if spec.grasps_file is None else str(spec.grasps_file),
                 "urdf": None if spec.urdf_file is None else str(spec.urdf_file),
                 "dims": spec.dims.to_dict(),
                 **({"grasp_generation": asdict(spec.generation)} if spec.auto_grasps else {}),
@@ -186,7 +192,7 @@ class _Robot(_File):
 
 
 class _Object(_File):
-    grasps: Str | None = None
+    grasps: Str | None = None  # a grasp file, or "auto"
     urdf: Str | None = None
     dims: _Dims = _Dims()
     named: dict[Name, JointMap] = {}
@@ -234,14 +240,13 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc
         urdf = _resolve(f.object.urdf, base)
         if not urdf.is_file():
             raise ConfigError(f"{at}: object.urdf: file not found: {urdf}")
-    if f.object.grasps == AUTO:
-        grasps: Path | str = AUTO
-    else:
+    grasps = None  # auto
+    if f.object.grasps != AUTO:
         grasps = _resolve(f.object.grasps or str(DEFAULT_GRASPS), base)
         if not grasps.is_file():
             raise ConfigError(f"{at}: object.grasps: file not found: {grasps} (or `auto` to generate them)")
     dims = chair_dims(f.object.dims.model_dump(), where, loc + ("object", "dims"))
-    if "grasp_generation" in f.object.model_fields_set and grasps != AUTO:
+    if "grasp_generation" in f.object.model_fields_set and grasps is not None:
         raise ConfigError(f"{at}: object.grasp_generation: only for `grasps: auto` (the grasps come from {grasps})")
     scene = Scene(ObjectSpec(grasps, dims, urdf, f.object.named, f.object.grasp_generation),
                   RobotPose(f.robot.base.x, f.robot.base.y, f.robot.base.yaw, f.robot.torso))

@@ -300,7 +300,7 @@ class PhysicsExecutor(BulletClient):
         self.palm = {arm: self.links[f"{PREFIX[arm]}_gripper_palm_link"] for arm in ARMS}
         self.tool = {arm: self.links[f"{PREFIX[arm]}_gripper_tool_frame"] for arm in ARMS}
         self.calibration = gripper.calibration()
-        self.fits = gripper.fit_grasps(scene.grasps, scene.object.urdf_text(), scene.object.urdf_dir)
+        self.fits = gripper.fit_grasps(scene.grasps, scene.object.urdf_text(), base=scene.object.urdf_dir)
         self.chair_links = {p.getBodyInfo(self.chair, physicsClientId=c)[0].decode(): -1}
         cj = {}
         for j in range(p.getNumJoints(self.chair, physicsClientId=c)):

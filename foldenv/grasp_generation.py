@@ -33,7 +33,7 @@ from foldenv.grasps import GraspPoint
 from foldenv.loader import (FORBID, Bool, Float, Fraction, NonNegativeFloat, NonNegativeInt, PositiveFloat,
                             PositiveInt)
 
-__all__ = ["GenerationSettings", "GripperGeometry", "NoGraspError", "generate", "generate_grasps", "gripper_geometry",
+__all__ = ["GenerationSettings", "Generated", "GripperGeometry", "NoGraspError", "generate", "generate_grasps", "gripper_geometry",
            "rpy_of"]
 
 
@@ -87,16 +87,24 @@ class GripperGeometry:
         return want @ tool.T
 
 
-def gripper_geometry() -> GripperGeometry:
+    @classmethod
+    def from_calibration(cls, calib, hand, clearance: float, flip_equivalent: bool = False,
+                         approach_axis=(1.0, 0.0, 0.0), closing_axis=(0.0, 1.0, 0.0)) -> "GripperGeometry":
+        """From a `foldenv.gripper.Calibration` (pad gap and spans per finger value, measured on the meshes)."""
+        widths = 2 * np.asarray(calib.half_gap, float)
+        return cls(max_opening=float(widths[-1]), clearance=float(clearance), widths=tuple(float(w) for w in widths),
+                   pad_x=tuple((float(a), float(b)) for a, b in calib.pad_x),
+                   pad_z=tuple((float(a), float(b)) for a, b in calib.pad_z),
+                   hand=hand, approach_axis=tuple(approach_axis), closing_axis=tuple(closing_axis),
+                   flip_equivalent=flip_equivalent)
+
+
+def gripper_geometry(calib=None) -> GripperGeometry:
     """The robot's gripper as foldenv.gripper measures it on the meshes (today the PR2's)."""
     from foldenv import gripper
 
-    cal = gripper.calibration()
-    widths = 2 * cal.half_gap
-    return GripperGeometry(
-        max_opening=float(widths[-1]), clearance=gripper.CLEARANCE, widths=tuple(float(w) for w in widths),
-        pad_x=tuple((float(a), float(b)) for a, b in cal.pad_x), pad_z=tuple((float(a), float(b)) for a, b in cal.pad_z),
-        hand=gripper.HAND, flip_equivalent=gripper.FLIP_EQUIVALENT)
+    return GripperGeometry.from_calibration(calib or gripper.calibration(), gripper.HAND, gripper.CLEARANCE,
+                                            gripper.FLIP_EQUIVALENT)
 
 
 @dataclass(frozen=True)
@@ -121,11 +129,21 @@ class GenerationSettings:
 
 
 @dataclass(frozen=True)
+class Generated:
+    """One generated grasp: the grasp point, how it was made, and the part's width between the pads."""
+
+    grasp: GraspPoint
+    note: str
+    width: float  # m
+
+
+@dataclass(frozen=True)
 class _Candidate:
     link: str
     shape: str
     pose: np.ndarray = field(compare=False)  # 4x4 tool frame in the link frame
     note: str = ""
+    width: float = 0.0  # m across the part between the pads
 
 
 def _unit(v) -> np.ndarray:
@@ -172,7 +190,7 @@ class _Generator:
                 T = np.eye(4)
                 T[:3, :3] = self.g.tool_rotation(a, cc)
                 T[:3, 3] = p
-                out.append(_Candidate(link, shape.name, T, f"{note}, {t * 1000:+.0f} mm along"))
+                out.append(_Candidate(link, shape.name, T, f"{note}, {t * 1000:+.0f} mm along", width))
         return out
 
     def box(self, b: Box, link: str) -> list[_Candidate]:
@@ -269,7 +287,7 @@ class _Generator:
                                        f"{mesh.name}: surface pair {width * 1000:.0f} mm apart")
                 break
         # The candidates were placed in the mesh's own frame: move them into the link's.
-        return [_Candidate(c.link, mesh.name, mesh.pose @ c.pose, c.note) for c in out]
+        return [_Candidate(c.link, mesh.name, mesh.pose @ c.pose, c.note, c.width) for c in out]
 
 
 def _chord(shape: Shape, point: np.ndarray, d: np.ndarray) -> float:
@@ -326,9 +344,9 @@ def _clear(cands: list[_Candidate], gripper: GripperGeometry, obj: ArticulatedOb
 
 def generate(urdf_text: str, gripper: GripperGeometry, settings: GenerationSettings = GenerationSettings(),
              obj: ArticulatedObject | None = None, base: Path | None = None,
-             calib=None) -> list[tuple[GraspPoint, str]]:
-    """Grasp points, each with a note of how it was made, for every link of the URDF that the
-    gripper can hold and approach. Ids are `<link>_<nn>`, numbered in generation order.
+             calib=None) -> list[Generated]:
+    """Grasp points (each with how it was made and its width) for every link of the URDF that
+    the gripper can hold and approach. Ids are `<link>_<nn>`, numbered in generation order.
 
     `obj` gives the configurations the hand's corridor is checked in (its named ones, else its
     joints at zero within their limits). Raises NoGraspError when no grasp fits (its message
@@ -366,14 +384,14 @@ def generate(urdf_text: str, gripper: GripperGeometry, settings: GenerationSetti
             why = (f"{len(held)} fit the gripper, but the hand behind the pads hits the object or the "
                    "floor in every named configuration")
         raise NoGraspError(f"grasps: auto: no grasp generated: {why}")
-    out: list[tuple[GraspPoint, str]] = []
+    out: list[Generated] = []
     count: dict[str, int] = {}
     for c in kept:
         k = count.get(c.link, 0)
         count[c.link] = k + 1
         gid = f"{c.link}_{k:02d}"
-        out.append((GraspPoint(gid, c.link, tuple(round(float(v), 5) for v in c.pose[:3, 3]),
-                               tuple(round(v, 5) for v in rpy_of(c.pose[:3, :3]))), c.note))
+        out.append(Generated(GraspPoint(gid, c.link, tuple(round(float(v), 5) for v in c.pose[:3, 3]),
+                                        tuple(round(v, 5) for v in rpy_of(c.pose[:3, :3]))), c.note, c.width))
     return out
 
 
@@ -381,7 +399,7 @@ def generate_grasps(urdf_text: str, gripper: GripperGeometry, settings: Generati
                     obj: ArticulatedObject | None = None, base: Path | None = None,
                     calib=None) -> dict[str, GraspPoint]:
     """Grasp points (id -> GraspPoint) for every link that the gripper can hold and approach (see `generate`)."""
-    return {g.id: g for g, _ in generate(urdf_text, gripper, settings, obj, base, calib)}
+    return {g.grasp.id: g.grasp for g in generate(urdf_text, gripper, settings, obj, base, calib)}
 
 
 def min_part(shapes: dict[str, list[Shape]]) -> float:

@@ -215,13 +215,15 @@ def fit_grasp(g: GraspPoint, shapes: list[Shape] | None, calib: Calibration | No
                     coverage, tuple(problems))
 
 
-def fit_grasps(grasps: dict[str, GraspPoint], urdf_text: str, base: Path | None = None) -> dict[str, GraspFit]:
+def fit_grasps(grasps: dict[str, GraspPoint], urdf_text: str, calib: Calibration | None = None, *,
+               base: Path | None = None) -> dict[str, GraspFit]:
     """Each grasp's fit; `base` is the URDF's folder (for relative mesh files)."""
     shapes = link_shapes(urdf_text, base)
-    return {gid: fit_grasp(g, shapes.get(g.link)) for gid, g in grasps.items()}
+    return {gid: fit_grasp(g, shapes.get(g.link), calib) for gid, g in grasps.items()}
 
 
-def grasp_problems(grasps: dict[str, GraspPoint], urdf_text: str, base: Path | None = None) -> list[str]:
+def grasp_problems(grasps: dict[str, GraspPoint], urdf_text: str, calib: Calibration | None = None, *,
+                   base: Path | None = None) -> list[str]:
     """One line per grasp that the gripper cannot hold honestly (empty when all fit)."""
-    return [f"grasp {gid}: {'; '.join(f.problems)}" for gid, f in fit_grasps(grasps, urdf_text, base).items()
+    return [f"grasp {gid}: {'; '.join(f.problems)}" for gid, f in fit_grasps(grasps, urdf_text, calib, base=base).items()
             if f.problems]

@@ -78,7 +78,7 @@ class World(BulletClient):
         self.finger_joints = {arm: [(joints[n], m, o) for n, (a, m, o) in gripper.finger_linkage().items() if a == arm]
                               for arm in ARMS}
         self.calibration = gripper.calibration()
-        self.fits = gripper.fit_grasps(scene.grasps, scene.object.urdf_text(), scene.object.urdf_dir)  # grasp id -> GraspFit
+        self.fits = gripper.fit_grasps(scene.grasps, scene.object.urdf_text(), base=scene.object.urdf_dir)  # grasp id -> GraspFit
         cj = {p.getJointInfo(self.chair, j, physicsClientId=c)[1].decode(): j
               for j in range(p.getNumJoints(self.chair, physicsClientId=c))}
         self.chair_joints = [cj[n] for n in self.obj.joint_names]

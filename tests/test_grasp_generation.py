@@ -92,7 +92,7 @@ def test_cylinder_sphere_and_mesh_parts(gripper, tmp_path):
     mesh = one_link(collision('<mesh filename="bar.stl"/>'))
     grasps = part_grasps_at(mesh, gripper, tmp_path)
     assert len(grasps) >= 4
-    fits = fit_grasps(grasps, mesh, tmp_path)
+    fits = fit_grasps(grasps, mesh, base=tmp_path)
     assert all(not f.problems and f.width == pytest.approx(0.03, abs=1e-4) for f in fits.values())
 
 
@@ -135,8 +135,10 @@ def test_chair_grasps_are_deterministic_fit_the_gripper_and_are_fast(gripper, ta
     a = generate(urdf, gripper, obj=task.scene.articulated)
     elapsed = time.perf_counter() - t0
     b = generate(urdf, gripper, obj=task.scene.articulated)
-    assert [(g, n) for g, n in a] == [(g, n) for g, n in b]
-    grasps = {g.id: g for g, _ in a}
+    assert a == b
+    grasps = {g.grasp.id: g.grasp for g in a}
+    fits = fit_grasps(grasps, urdf)
+    assert all(f.width == pytest.approx(g.width, abs=1e-4) for g, f in zip(a, fits.values())), "widths as measured"
     assert {g.link for g in grasps.values()} == set(task.scene.articulated.link_names)
     assert grasp_problems(grasps, urdf) == []
     assert elapsed < 10.0, f"{elapsed:.1f} s (benchmarks/grasps.py reports the figure)"
