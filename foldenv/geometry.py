@@ -20,6 +20,8 @@ from foldenv.grasps import pose_matrix
 
 __all__ = ["Box", "Cylinder", "Mesh", "Shape", "Sphere", "link_shapes", "resolve_mesh"]
 
+CHUNK = 2_000_000  # line-triangle pairs tested at once on a mesh (~50 MB of temporaries)
+
 
 @dataclass(frozen=True, eq=False)
 class Shape:
@@ -170,6 +172,10 @@ class Mesh(Shape):
 
     def _hits(self, o: np.ndarray, dd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Möller-Trumbore: (n lines, m triangles) line parameters, NaN where a line misses a triangle."""
+        step = max(1, CHUNK // max(1, len(self.triangles)))  # lines at a time: bounded memory
+        if len(o) > step:
+            parts = [self._hits(o[i:i + step], dd) for i in range(0, len(o), step)]
+            return np.concatenate([s for s, _ in parts]), np.concatenate([h for _, h in parts])
         a, b, c = self.corners
         e1, e2 = b - a, c - a
         pv = np.cross(dd, e2)  # (m, 3)

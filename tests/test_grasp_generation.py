@@ -206,3 +206,21 @@ def test_settings_shape_the_candidates_and_survive_a_plan_file(tmp_path, task):
     assert len(small.scene.grasps) == 4 * len(small.scene.articulated.link_names)
     again = task_from_dict(json.loads(json.dumps(small.to_dict())), "plan.json")
     assert again.scene.grasps == small.scene.grasps
+
+
+def test_generated_grasps_plan_and_validate(tmp_path):
+    """With `grasps: auto` the planner folds the seat part way and the plan replays as valid."""
+    import json
+
+    from foldenv.plan_io import plan_document
+    from foldenv.planning import plan_task
+    from foldenv.validate import validate_plan
+
+    path = tmp_path / "seat.yaml"
+    path.write_text("object: {grasps: auto}\ngoal: {seat_hinge: 1.0, rear_leg_hinge: 0.0}\n")
+    result = plan_task(load_task(path), time_limit=60)
+    assert result.solved, result.search.reason
+    doc = json.loads(json.dumps(plan_document(result)))
+    assert doc["task"]["object"]["grasps"] == "auto"
+    assert any(s["kind"] == "fold" for s in doc["steps"])
+    assert validate_plan(doc) == []
