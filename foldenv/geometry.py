@@ -172,11 +172,31 @@ class Mesh(Shape):
 
     def _hits(self, o: np.ndarray, dd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Möller-Trumbore: (n lines, m triangles) line parameters, NaN where a line misses a triangle."""
-        step = max(1, CHUNK // max(1, len(self.triangles)))  # lines at a time: bounded memory
-        if len(o) > step:
-            parts = [self._hits(o[i:i + step], dd) for i in range(0, len(o), step)]
-            return np.concatenate([s for s, _ in parts]), np.concatenate([h for _, h in parts])
         a, b, c = self.corners
+        # The lines share a direction: only triangles whose shadow on the plane across it meets
+        # the lines' can be hit (the rest stay NaN).
+        ref = np.eye(3)[int(np.argmin(np.abs(dd)))]
+        u = np.cross(dd, ref)
+        u /= np.linalg.norm(u)
+        w = np.cross(dd, u)
+        P = np.stack([u, w], axis=1)  # 3x2
+        lo, hi = (o @ P).min(axis=0), (o @ P).max(axis=0)
+        ta, tb, tc = a @ P, b @ P, c @ P
+        near = np.all((np.maximum(np.maximum(ta, tb), tc) >= lo - 1e-9)
+                      & (np.minimum(np.minimum(ta, tb), tc) <= hi + 1e-9), axis=1)
+        idx = np.nonzero(near)[0]
+        s_all = np.full((len(o), len(a)), np.nan)
+        hit_all = np.zeros((len(o), len(a)), dtype=bool)
+        if len(idx) == 0:
+            return s_all, hit_all
+        step = max(1, CHUNK // len(idx))  # lines at a time: bounded memory
+        for i in range(0, len(o), step):
+            s, hit = self._hits_on(o[i:i + step], dd, idx)
+            s_all[i:i + step, idx], hit_all[i:i + step, idx] = s, hit
+        return s_all, hit_all
+
+    def _hits_on(self, o: np.ndarray, dd: np.ndarray, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        a, b, c = (x[idx] for x in self.corners)
         e1, e2 = b - a, c - a
         pv = np.cross(dd, e2)  # (m, 3)
         det = np.einsum("ij,ij->i", e1, pv)

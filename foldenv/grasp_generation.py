@@ -260,6 +260,12 @@ class _Generator:
         flip = u + v > 1
         u[flip], v[flip] = 1 - u[flip], 1 - v[flip]
         pts = a_[tri] + u[:, None] * (b_[tri] - a_[tri]) + v[:, None] * (c_[tri] - a_[tri])
+        # Thin the samples to one per dedupe_distance: nearer ones would only give near-duplicates.
+        keep: list[int] = []
+        for i in range(len(pts)):
+            if not keep or np.min(np.linalg.norm(pts[keep] - pts[i], axis=1)) >= self.s.dedupe_distance:
+                keep.append(i)
+        pts, tri = pts[keep], tri[keep]
         normals = mesh.normals()
         ident = Mesh(mesh.name, np.eye(4), mesh.vertices, mesh.triangles)  # the mesh in its own frame
         out = []

@@ -32,13 +32,6 @@ FACE_TOL = math.radians(10.0)  # pads closing more than this off a face's normal
 CENTRE_TOL = 2e-3  # m: a part further off the tool frame's centre is pushed by one pad first
 CLEARANCE = 0.01  # m each side between pad and part when approaching or retreating
 DRIVER = "l_finger_joint"  # the joint the others mimic
-# The hand behind the pads, a box (lo, hi) in the tool frame: the palm (gripper_palm.stl spans
-# x -0.151..-0.055, y +-0.05, z +-0.024 there) and the wrist behind it, to 0.30 m back.
-# Grasp generation keeps this corridor clear of the object.
-HAND = ((-0.30, -0.05, -0.024), (-0.055, 0.05, 0.024))
-# The fingers are mirror images and wrist_roll is continuous: a grasp turned half a turn
-# about the approach is the same grasp.
-FLIP_EQUIVALENT = True
 
 
 def pad_links(arm: str) -> tuple[str, str]:
@@ -141,6 +134,15 @@ def calibration() -> Calibration:
     bad = np.nonzero(np.diff(half) <= 0)[0]
     keep = slice(int(bad[-1]) + 1 if len(bad) else 0, None)
     return Calibration(thetas[keep], half[keep], np.array(px)[keep], np.array(pz)[keep])
+
+
+# What grasp generation needs beyond the calibration (foldenv.grasp_generation.gripper_geometry).
+# The hand behind the pads, a box (lo, hi) in the tool frame: the palm (gripper_palm.stl spans
+# x -0.151..-0.055, y +-0.05, z +-0.024 there) and the wrist behind it, to 0.30 m back.
+HAND = ((-0.30, -0.05, -0.024), (-0.055, 0.05, 0.024))
+# The fingers are mirror images and wrist_roll is continuous: a grasp turned half a turn
+# about the approach is the same grasp.
+FLIP_EQUIVALENT = True
 
 
 # The part between the pads --------------------------------------------------------------
