@@ -8,7 +8,7 @@ file and the field.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import asdict, dataclass, field, fields, replace
 from functools import cached_property
 from pathlib import Path
 from typing import Annotated, Any, Literal
@@ -19,13 +19,14 @@ from pydantic import BaseModel, Field, PlainValidator, Strict, create_model
 from foldenv.articulated import ArticulatedObject, ObjectError
 from foldenv.assets import CONFIG_DIR, REPO_ROOT
 from foldenv.chair import ChairDims, chair_facts, chair_urdf
+from foldenv.grasp_generation import GenerationSettings, NoGraspError
 from foldenv.grasps import GraspPoint, load_grasps
 from foldenv.loader import (FORBID, ConfigError, Name, PositiveFloat, PositiveInt, Seed, Str, field_path,
                             read_yaml, validate)
 from foldenv.robot import RobotPose
 from foldenv.stance import RESOLUTION
 
-__all__ = ["ConfigError", "DEFAULT_GRASPS", "DEFAULT_TASK", "ObjectSpec", "PlannerBudget", "Scene", "Task",
+__all__ = ["AUTO", "ConfigError", "DEFAULT_GRASPS", "DEFAULT_TASK", "ObjectSpec", "PlannerBudget", "Scene", "Task",
            "chair_dims", "load_task", "load_tasks", "start_is_goal", "task_from_dict"]
 
 DEFAULT_TASK = CONFIG_DIR / "tasks" / "fold_chair.yaml"
@@ -44,6 +45,7 @@ class PlannerBudget:
     arm_time_limit: PositiveFloat = 1.0  # s per OMPL query
 
 
+AUTO = "auto"  # `object.grasps: auto`: grasps generated from the links' collision geometry
 HOLD_RULES = ("both_links", "child")  # see foldenv.rules
 
 
@@ -66,6 +68,7 @@ class ObjectSpec:
     hold: tuple[tuple[str, str], ...] = ()  # (joint, rule) where the rule is not both_links
     may_touch: tuple[tuple[str, str], ...] | None = None  # None: links joined by a joint
     fold_step: tuple[tuple[str, float], ...] = ()  # (joint, step) overriding the planner's per-type step
+    generation: GenerationSettings = GenerationSettings()  # for `grasps: auto`
 
     def urdf_text(self) -> str:
         if self.urdf_file is None:
@@ -90,6 +93,15 @@ class ObjectSpec:
             out["may_touch"] = self.may_touch
         out["fold_step"] = dict(self.fold_step)
         return out
+
+    @property
+    def auto_grasps(self) -> bool:
+        return self.grasps_file is None
+
+    @property
+    def urdf_dir(self) -> Path | None:
+        """Where the URDF's relative mesh paths start (None for a generated chair)."""
+        return None if self.urdf_file is None else self.urdf_file.parent
 
 
 @dataclass(frozen=True)
@@ -119,12 +131,12 @@ class Scene:
 
 
 def auto_grasps(scene: Scene) -> dict[str, GraspPoint]:
-    """`grasps: auto`: candidates generated from the links' collision geometry."""
-    try:
-        from foldenv.grasp_generation import generate_grasps  # type: ignore[import-not-found]
-    except ImportError:
-        raise ConfigError("object.grasps: grasps: auto is not available yet (no foldenv.grasp_generation)") from None
-    return generate_grasps(scene)
+    """`grasps: auto`: candidates generated from the links' collision geometry for the robot's gripper."""
+    from foldenv.grasp_generation import generate_grasps, gripper_geometry
+
+    spec = scene.object
+    return generate_grasps(spec.urdf_text(), gripper_geometry(), spec.generation, obj=scene.articulated,
+                           base=spec.urdf_dir)
 
 
 @dataclass(frozen=True)
@@ -149,9 +161,11 @@ class Task:
         obj = self.scene.articulated
         spec = self.scene.object
         section: dict[str, Any] = {
-            "grasps": "auto" if spec.grasps_file is None else str(spec.grasps_file),
+            "grasps": AUTO if spec.grasps_file is None else str(spec.grasps_file),
             "urdf": None if spec.urdf_file is None else str(spec.urdf_file),
         }
+        if spec.auto_grasps:
+            section["grasp_generation"] = asdict(spec.generation)
         if spec.urdf_file is None:
             section["dims"] = spec.dims.to_dict()
         if spec.pose != ObjectSpec.pose:
@@ -247,6 +261,7 @@ class _Object(_File):
     may_touch: list[Annotated[tuple[Name, Name], Field()]] | None = None
     fold_step: dict[Name, PositiveFloat] = {}
     named: dict[Name, JointMap] = {}
+    grasp_generation: GenerationSettings = GenerationSettings()
 
 
 class _TaskFile(_File):
@@ -293,16 +308,18 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc
             raise ConfigError(f"{at}: object.urdf: file not found: {urdf}")
         if o.dims != _Dims():
             raise ConfigError(f"{at}: object.dims: only for the generated chair, not with object.urdf")
-    grasps = None
-    if o.grasps != "auto":
+    grasps = None  # auto
+    if o.grasps != AUTO:
         grasps = _resolve(o.grasps or str(DEFAULT_GRASPS), base)
         if not grasps.is_file():
-            raise ConfigError(f"{at}: object.grasps: file not found: {grasps}")
+            raise ConfigError(f"{at}: object.grasps: file not found: {grasps} (or `auto` to generate them)")
     dims = chair_dims(o.dims.model_dump(), where, loc + ("object", "dims"))
+    if "grasp_generation" in o.model_fields_set and grasps is not None:
+        raise ConfigError(f"{at}: object.grasp_generation: only for `grasps: auto` (the grasps come from {grasps})")
     spec = ObjectSpec(grasps, dims, urdf, o.named, (o.pose.x, o.pose.y, o.pose.z, o.pose.yaw),
                       None if o.on_floor is None else tuple(o.on_floor), tuple(sorted(o.hold.items())),
                       None if o.may_touch is None else tuple(tuple(p) for p in o.may_touch),
-                      tuple(sorted(o.fold_step.items())))
+                      tuple(sorted(o.fold_step.items())), o.grasp_generation)
     scene = Scene(spec, RobotPose(f.robot.base.x, f.robot.base.y, f.robot.base.yaw, f.robot.torso))
     try:
         obj = scene.articulated
@@ -310,7 +327,10 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc
         what = f"urdf ({urdf})" if exc.field == "urdf" and urdf is not None else exc.field
         raise ConfigError(f"{at}: object.{what}: {exc.message}") from None
     try:
-        scene.grasps  # validate now, not mid-search
+        scene.grasps  # validate (or generate) now, not mid-search
+    except NoGraspError as exc:
+        raise ConfigError(f"{at}: object.{exc}") from None
+    try:
         start = obj.values(f.start, f"{at}: start")
         goal = obj.values(f.goal, f"{at}: goal")
     except ValueError as exc:

@@ -29,6 +29,14 @@ def may_move(held: Mapping[str, str], grasps: Mapping[str, GraspPoint], joint: O
     return holds_both_links(held, grasps, joint)
 
 
+def links_to_hold(joints) -> set[str]:
+    """The links some joint's rule needs held: a grasp elsewhere never lets anything move."""
+    out = set()
+    for j in joints:
+        out |= {j.child} if j.hold == "child" else {j.parent, j.child}
+    return out
+
+
 def hold_needs(joint: ObjectJoint) -> str:
     """What `joint` needs held to move, in words (for a refusal's reason)."""
     if joint.hold == "child":

@@ -5,7 +5,7 @@ environment steps it: both go through `StanceGraph.step`, so there is one copy o
 transition logic.
 
 - Regrasps change one gripper at a time: release, or grasp a point the other gripper is
-  not holding. World states valid in both stances of a regrasp are sampled (IK for the
+  not holding, on a link some joint's hold rule needs (`foldenv.rules.links_to_hold`). World states valid in both stances of a regrasp are sampled (IK for the
   new grasp, the rest of the robot unchanged) and kept in an `IntersectionIndex`.
 - Fold motions move one object joint while it is held as its rule says (`foldenv.rules`:
   both its links, or its child link). Object values live on a lattice of the joint's
@@ -29,7 +29,7 @@ import numpy as np
 from foldenv.config import Task
 from foldenv.reachability import HOME, Reachability, Transition
 from foldenv.robot import ARMS
-from foldenv.rules import may_move
+from foldenv.rules import links_to_hold, may_move
 from foldenv.stance import Configuration, Stance, WorldState
 from planners.search import Failure, SearchStats, Success, summarize_failures
 
@@ -101,7 +101,9 @@ class StanceGraph:
         self.task = task
         self.reach = reach
         self.obj = reach.obj
-        self.grasp_ids = list(reach.grasps)
+        # Grasps on links no joint's rule needs held (a cabinet's fixed body) are never tried.
+        needed = links_to_hold(self.obj.joints)
+        self.grasp_ids = [g for g, gp in reach.grasps.items() if gp.link in needed]
         self.steps = task.fold_steps()  # per joint
         self.index = IntersectionIndex(task.budget.samples_per_intersection)
         self.goal = np.array(task.goal)

@@ -15,7 +15,6 @@ import pytest
 from foldenv.assets import CONFIG_DIR, REPO_ROOT
 from foldenv.chair import chair_urdf
 from foldenv.config import ConfigError, load_task, load_tasks
-from foldenv.grasps import load_grasps
 from foldenv.stance_graph import StanceGraph
 from foldenv.validate import validate_plan
 from foldenv.world import World
@@ -284,8 +283,8 @@ def test_no_shipped_object_part_is_named_in_the_code():
         spec = task.scene.object
         root = ET.fromstring(spec.urdf_text() if spec.urdf_file is None else spec.urdf_file.read_text())
         names |= {e.get("name") for e in root.iter() if e.tag in ("link", "joint")}
-        names |= set(load_grasps(spec.grasps_file, task.scene.articulated.link_names))
-    assert {"seat_hinge", "top_drawer", "leaf_hinge", "drawer_pull_up"} <= names
+        names |= set(task.scene.grasps)
+    assert {"seat_hinge", "top_drawer", "leaf_hinge", "top_drawer_pull_up"} <= names
     # perception.py places the chair's markers by link (owned by the execute work, issue 10 notes it).
     allowed = {REPO_ROOT / "foldenv" / "chair.py", REPO_ROOT / "foldenv" / "perception.py"}
     patterns = [re.compile(rf"\b{re.escape(n)}\b" if "_" in n else rf"[\"']{re.escape(n)}[\"']") for n in sorted(names)]

@@ -4,6 +4,8 @@
 name: chest_of_drawers
 object:
   urdf: configs/objects/chest_of_drawers/chest_of_drawers.urdf
+  # A hand list: `grasps: auto` generates 30 candidates (18 on the drawers), and BFS over the
+  # eight transitions this task needs does not finish within 60 s with them.
   grasps: configs/objects/chest_of_drawers/grasps.yaml
   pose: {x: 0.0, y: 0.0, z: 0.0, yaw: 0.0}
   hold: {top_drawer_slide: child, middle_drawer_slide: child, bottom_drawer_slide: child}

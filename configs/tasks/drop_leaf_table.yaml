@@ -4,7 +4,8 @@
 name: drop_leaf_table
 object:
   urdf: configs/objects/drop_leaf_table/drop_leaf_table.urdf
-  grasps: configs/objects/drop_leaf_table/grasps.yaml
+  grasps: auto        # generated from the links' collision boxes
+  grasp_generation: {end_grasps: true, tilts: [0.0]}  # the leaf's end edge too: its approach stays level as it swings
   hold: {leaf_hinge: child, drawer_slide: child}
   named:
     folded: {leaf_hinge: 1.5708, drawer_slide: 0.0}
