@@ -17,6 +17,7 @@ from foldenv.chair import chair_urdf
 from foldenv.config import ConfigError, load_task, load_tasks
 from foldenv.stance_graph import StanceGraph
 from foldenv.validate import validate_plan
+from foldenv.bullet import pybullet as p
 from foldenv.world import World
 
 TABLE = CONFIG_DIR / "tasks" / "drop_leaf_table.yaml"
@@ -247,10 +248,16 @@ def table_plan():
 
 
 def test_the_drop_leaf_table_is_planned_and_validated(table_plan):
+    from foldenv.reachability import Reachability
+
     task, doc = table_plan
     assert [s["kind"] for s in doc["steps"]].count("fold") == 2
     with World(task.scene) as world:
         assert validate_plan(copy.deepcopy(doc), world) == []
+        # Both joints move held on their child (hold: child): the table itself is never grasped.
+        graph = StanceGraph(task, Reachability(world))
+        assert {task.scene.grasps[g].link for g in task.scene.grasps} == {"table", "leaf", "drawer"}
+        assert {task.scene.grasps[g].link for g in graph.grasp_ids} == {"leaf", "drawer"}
 
 
 def test_the_validator_holds_a_joint_to_its_hold_rule(table_plan):
@@ -296,3 +303,27 @@ def test_no_shipped_object_part_is_named_in_the_code():
             for k, line in enumerate(path.read_text().splitlines(), 1):
                 hits += [f"{path.relative_to(REPO_ROOT)}:{k}: {p.pattern}" for p in patterns if p.search(line)]
     assert not hits, hits
+
+
+def test_a_urdf_is_loaded_where_it_lies_with_meshes_relative_to_it(tmp_path):
+    """A mesh beside the URDF (not beside the task file) is found: the URDF is not copied away."""
+    from foldenv.assets import pr2_urdf
+
+    mesh = pr2_urdf().parent.parent / "meshes" / "gripper_v0" / "gripper_palm.stl"
+    folder = tmp_path / "objects" / "toy"
+    (folder / "meshes").mkdir(parents=True)
+    (folder / "meshes" / "palm.stl").write_bytes(mesh.read_bytes())
+    shell = ('<link name="shell"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" '
+             'ixz="0" iyz="0"/></inertial><collision><geometry><mesh filename="meshes/palm.stl"/></geometry>'
+             '</collision></link>')
+    urdf = TOY.replace("</robot>", shell + _joint("shell_fixed", "fixed", "base", "shell", "0 -0.5 0.5", "0 0 1", "")
+                       + "</robot>")
+    (folder / "toy.urdf").write_text(urdf)
+    (tmp_path / "grasps.yaml").write_text(TOY_GRASPS)
+    path = tmp_path / "task.yaml"
+    path.write_text("object:\n  urdf: objects/toy/toy.urdf\n  grasps: grasps.yaml\nstart: {spin: 0.0}\ngoal: {spin: 1.0}\n")
+    task = load_task(path)
+    with World(task.scene) as world:
+        lo, hi = (np.array(v) for v in p.getAABB(world.chair, world.chair_links["shell"], physicsClientId=world.client))
+        assert 0.05 < (hi - lo).max() < 0.2, (lo, hi)  # the palm mesh's size, not an empty shape
+        assert world.collision() is None
