@@ -154,9 +154,9 @@ class TaskDistribution:
         return task
 
     @staticmethod
-    def _shift(values, n: int, step: float, lower, upper, rng: np.random.Generator) -> tuple[float, ...]:
+    def _shift(values, n: int, steps, lower, upper, rng: np.random.Generator) -> tuple[float, ...]:
         out = []
-        for v, lo, hi in zip(values, lower, upper):
+        for v, step, lo, hi in zip(values, steps, lower, upper):
             ks = [k for k in range(-n, n + 1) if lo - 1e-9 <= v + k * step <= hi + 1e-9]
             k = ks[int(rng.integers(len(ks)))] if len(ks) > 1 else 0
             out.append(float(min(max(v + k * step, lo), hi)))
@@ -169,10 +169,10 @@ class TaskDistribution:
         task = self._scene_variant(i, variant, jitter)
         if not self.start_steps and not self.goal_steps:
             return task
-        obj, step = task.scene.articulated, task.budget.fold_step
+        obj, steps = task.scene.articulated, task.fold_steps()  # per joint (rad or m)
         for _ in range(100):
-            start = self._shift(task.start, self.start_steps, step, obj.lower, obj.upper, np_random)
-            goal = self._shift(task.goal, self.goal_steps, step, obj.lower, obj.upper, np_random)
+            start = self._shift(task.start, self.start_steps, steps, obj.lower, obj.upper, np_random)
+            goal = self._shift(task.goal, self.goal_steps, steps, obj.lower, obj.upper, np_random)
             if not np.allclose(start, goal, atol=1e-3):
                 return replace(task, start=start, goal=goal)
         raise ConfigError(f"{task.source}: could not draw a start different from the goal")
