@@ -327,3 +327,20 @@ def test_a_urdf_is_loaded_where_it_lies_with_meshes_relative_to_it(tmp_path):
         lo, hi = (np.array(v) for v in p.getAABB(world.chair, world.chair_links["shell"], physicsClientId=world.client))
         assert 0.05 < (hi - lo).max() < 0.2, (lo, hi)  # the palm mesh's size, not an empty shape
         assert world.collision() is None
+
+
+def test_task_randomisation_is_generic_for_a_urdf_object_and_unchanged_for_the_chair():
+    from foldenv.chair import TRAINING_PROBLEMS
+    from training.tasks import TaskRanges, default_problems, draw_tasks, problems_for
+
+    chest = load_task(CHEST)
+    assert problems_for(load_task(), TaskRanges()) == TRAINING_PROBLEMS
+    problems = problems_for(chest, TaskRanges())
+    assert problems == default_problems(chest) and len(problems) == 3 + 3  # both ways, and each drawer half open
+    obj = chest.scene.articulated
+    tasks = draw_tasks(12, 5, base=chest)
+    for t in tasks:
+        assert t.scene.object == chest.scene.object  # no chair dimensions drawn for a URDF object
+        assert np.all(obj.lower <= t.start) and np.all(t.start <= obj.upper) and t.start != t.goal
+        assert abs(t.scene.robot.x - chest.scene.robot.x) <= 0.04 and abs(t.scene.robot.torso - chest.scene.robot.torso) <= 0.02
+    assert {(t.start, t.goal) for t in tasks} <= {(obj.values(s), obj.values(g)) for s, g in problems}
