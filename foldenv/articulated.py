@@ -161,7 +161,9 @@ class ArticulatedObject:
         return pairs
 
     def values(self, spec: dict[str, float] | str, where: str = "joint values") -> tuple[float, ...]:
-        """Joint values in joint order from a name->value map (or a named configuration)."""
+        """Joint values in joint order from a name->value map (or a named configuration).
+
+        A joint the map does not name is at 0, or at its limit nearest 0."""
         if isinstance(spec, str):
             if spec not in getattr(self, "named", {}):
                 raise ValueError(f"{where}: unknown named configuration {spec!r}; known: {sorted(self.named)}")
