@@ -103,7 +103,7 @@ def gripper_geometry(calib=None) -> GripperGeometry:
     """The robot's gripper as foldenv.gripper measures it on the meshes (today the PR2's)."""
     from foldenv import gripper
 
-    return GripperGeometry.from_calibration(calib or gripper.calibration(), gripper.HAND, gripper.CLEARANCE,
+    return GripperGeometry.from_calibration(calib or gripper.default_calibration(), gripper.HAND, gripper.CLEARANCE,
                                             gripper.FLIP_EQUIVALENT)
 
 

@@ -307,9 +307,9 @@ def test_no_shipped_object_part_is_named_in_the_code():
 
 def test_a_urdf_is_loaded_where_it_lies_with_meshes_relative_to_it(tmp_path):
     """A mesh beside the URDF (not beside the task file) is found: the URDF is not copied away."""
-    from foldenv.assets import pr2_urdf
+    from foldenv.assets import erd_share
 
-    mesh = pr2_urdf().parent.parent / "meshes" / "gripper_v0" / "gripper_palm.stl"
+    mesh = erd_share() / "example-robot-data/robots/pr2_description/meshes/gripper_v0/gripper_palm.stl"
     folder = tmp_path / "objects" / "toy"
     (folder / "meshes").mkdir(parents=True)
     (folder / "meshes" / "palm.stl").write_bytes(mesh.read_bytes())
@@ -337,10 +337,12 @@ def test_task_randomisation_is_generic_for_a_urdf_object_and_unchanged_for_the_c
     assert problems_for(load_task(), TaskRanges()) == TRAINING_PROBLEMS
     problems = problems_for(chest, TaskRanges())
     assert problems == default_problems(chest) and len(problems) == 3 + 3  # both ways, and each drawer half open
-    obj = chest.scene.articulated
+    obj, model = chest.scene.articulated, chest.scene.robot_model
+    torso = model.locked_values(chest.scene.robot)[model.torso_joint]
     tasks = draw_tasks(12, 5, base=chest)
     for t in tasks:
         assert t.scene.object == chest.scene.object  # no chair dimensions drawn for a URDF object
         assert np.all(obj.lower <= t.start) and np.all(t.start <= obj.upper) and t.start != t.goal
-        assert abs(t.scene.robot.x - chest.scene.robot.x) <= 0.04 and abs(t.scene.robot.torso - chest.scene.robot.torso) <= 0.02
+        assert abs(t.scene.robot.x - chest.scene.robot.x) <= 0.04
+        assert abs(model.locked_values(t.scene.robot)[model.torso_joint] - torso) <= 0.02  # about the task's own
     assert {(t.start, t.goal) for t in tasks} <= {(obj.values(s), obj.values(g)) for s, g in problems}

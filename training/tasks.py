@@ -24,7 +24,6 @@ from foldenv.assets import REPO_ROOT
 from foldenv.chair import TRAINING_PROBLEMS
 from foldenv.config import JointValues, Task, load_task
 from foldenv.loader import FORBID, Float
-from foldenv.robot import RobotPose
 
 
 def _ordered(r: tuple[float, float]) -> tuple[float, float]:
@@ -48,7 +47,7 @@ class TaskRanges:
     base_dx: Range = (-0.04, 0.04)
     base_dy: Range = (-0.03, 0.03)
     base_dyaw: Range = (-0.06, 0.06)
-    torso: Range = (0.13, 0.17)  # about the task's own torso height, shifted by it less the range's middle
+    torso: Range = (0.13, 0.17)  # the robot file's torso joint, about the task's own (shifted by the range's middle)
     # (start, goal) pairs: a named configuration, or {joint: value} (others 0), clipped to limits.
     # Empty: the object's own (the chair's TRAINING_PROBLEMS), else `default_problems`.
     problems: tuple[tuple[JointValues, JointValues], ...] = ()
@@ -92,9 +91,13 @@ def draw_task(base: Task, ranges: TaskRanges, rng: np.random.Generator, name: st
                                           rear_hinge_height=round(u(ranges.rear_hinge_height), 4),
                                           rear_leg_spread=round(u(ranges.rear_leg_spread), 4)))
     r = base.scene.robot
-    robot = RobotPose(round(r.x + u(ranges.base_dx), 4), round(r.y + u(ranges.base_dy), 4),
-                      round(r.yaw + u(ranges.base_dyaw), 4),
-                      round(r.torso + u(ranges.torso) - sum(ranges.torso) / 2, 4))
+    robot = replace(r, x=round(r.x + u(ranges.base_dx), 4), y=round(r.y + u(ranges.base_dy), 4),
+                    yaw=round(r.yaw + u(ranges.base_dyaw), 4))
+    shift = u(ranges.torso) - sum(ranges.torso) / 2  # drawn whether or not the robot has one: the same draws follow
+    model = base.scene.robot_model
+    if model.torso_joint is not None:
+        own = model.locked_values(r)[model.torso_joint]
+        robot = robot.with_joints(**{model.torso_joint: round(own + shift, 4)})
     scene = replace(base.scene, object=spec, robot=robot)
     task = replace(base, scene=scene, name=name)
     problems = problems_for(base, ranges)
@@ -113,10 +116,10 @@ def task_document(task: Task) -> dict:
     """The task as a task-file mapping, its files inside the repository named relative to it
     (so the same document loads in another checkout, on another machine of a cluster)."""
     d = task.to_dict()
-    for key in ("grasps", "urdf"):
-        p = d["object"][key]
+    for section, key in (("object", "grasps"), ("object", "urdf"), ("robot", "file")):
+        p = d[section][key]
         if p and Path(p).is_absolute() and REPO_ROOT in Path(p).parents:
-            d["object"][key] = str(Path(p).relative_to(REPO_ROOT))
+            d[section][key] = str(Path(p).relative_to(REPO_ROOT))
     return d
 
 
