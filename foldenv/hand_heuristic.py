@@ -52,7 +52,7 @@ class HandHeuristic:
     def fold_steps(self, j: int, v: float) -> float:
         """Joint j's distance to its goal from v, in its lattice steps (0 within the resolution)."""
         d = abs(v - self.graph.goal[j])
-        return 0.0 if d <= self.graph.resolution / 2 else d / self.graph.step_size
+        return 0.0 if d <= self.graph.resolution / 2 else d / self.graph.steps[j]
 
     def remaining(self, state: WorldState) -> Remaining:
         self.evaluations += 1
