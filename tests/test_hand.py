@@ -54,6 +54,23 @@ def test_unheld_joints_cost_their_grasps_plus_their_fold_steps(h, task):
     assert parts(h.remaining(state(task.start, right=BACK, left=REAR_G))) == (both, 1, 1)
 
 
+def test_a_child_hold_rule_needs_one_grasp_per_drawer():
+    from foldenv.config import load_task
+    from foldenv.reachability import Reachability
+    from foldenv.world import World
+
+    task = load_task(CONFIG_DIR / "tasks" / "chest_of_drawers.yaml")  # 3 drawers, 0 -> 0.2 m in 0.1 m steps
+    with World(task.scene) as world:
+        h = HandHeuristic(StanceGraph(task, Reachability(world, seed=0)))
+        assert parts(h.remaining(state(task.start))) == (6.0, 3, 0)
+        # Two drawers held, the third still needs an arm: one release.
+        held = {"right": "top_drawer_pull_up", "left": "middle_drawer_pull_up"}
+        assert parts(h.remaining(state(task.start, **held))) == (6.0, 1, 1)
+        # The top drawer open: its grasp helps nothing left, so it costs a release.
+        assert parts(h.remaining(state((0.0, 0.0, 0.2), right="top_drawer_pull_up"))) == (4.0, 2, 1)
+        assert h(state(task.goal, **held)) == 0
+
+
 def test_fold_steps_never_exceed_the_lattice_steps_left(h):
     graph = h.graph
     for j in range(len(graph.obj.joints)):
