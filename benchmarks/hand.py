@@ -18,7 +18,9 @@ from foldenv.config import DEFAULT_TASK, load_task, load_tasks
 from foldenv.loader import read_yaml
 from foldenv.planning import plan_task
 
-VARIANTS = {"astar": (1.0, 1.0), "astar_deep": (0.999, 1.0), "w15_deep": (0.999, 1.5), "w05": (1.0, 0.5), "w2": (1.0, 2.0), "w4": (1.0, 4.0), "greedy": (0.0, 1.0)}
+# (g_weight, h_weight) of planners.best_first.heuristic_frontier; "_deep": ties go to the deeper edge.
+VARIANTS = {"astar": (1.0, 1.0), "astar_deep": (0.999, 1.0), "w15_deep": (0.999, 1.5), "w05": (1.0, 0.5),
+            "w2": (1.0, 2.0), "w4": (1.0, 4.0), "greedy": (0.0, 1.0)}
 
 
 def main() -> None:

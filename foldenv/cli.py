@@ -161,7 +161,8 @@ def _sweep_args(p: argparse.ArgumentParser, what: str, default: str) -> None:
 def _eval_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", default="configs/eval/default.yaml", help="evaluation config (default: %(default)s)")
     p.add_argument("--tasks", default=None, help="task suite file (default: the config's)")
-    p.add_argument("--planners", default=None, help="comma-separated planners of bfs, hand, learned, e.g. bfs,hand (default: the config's)")
+    p.add_argument("--planners", default=None,
+                   help="comma-separated planners of bfs, hand, learned, e.g. bfs,hand (default: the config's)")
     p.add_argument("--model", default=None, help="learned planner's model (default: the config's)")
     p.add_argument("--out", type=flags.output_dir, default=None, help="output folder (default: the config's)")
     p.add_argument("--resume", default=None, metavar="DIR",
