@@ -131,8 +131,8 @@ def test_resume_skips_recorded_plans_and_retries_failed_jobs(tmp_path):
 
 
 def test_eval_flags_are_checked(tmp_path, capsys):
-    assert main(["eval", "--tasks", SMOKE, "--planners", "bfs,hand", "--out", str(tmp_path)]) == 2
-    assert "unknown planner(s) ['hand']" in capsys.readouterr().err
+    assert main(["eval", "--tasks", SMOKE, "--planners", "bfs,astar", "--out", str(tmp_path)]) == 2
+    assert "unknown planner(s) ['astar']" in capsys.readouterr().err
     assert main(["eval", "--resume", str(tmp_path / "nowhere")]) == 2
     assert "no such folder" in capsys.readouterr().err
     (tmp_path / "file").write_text("")
