@@ -33,9 +33,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--friction", type=flags.nonnegative, default=0.0, metavar="NM",
                    help="extra hinge friction in Nm, on top of the chair's own (foldenv.execution.ExecSettings.hinge_friction, 8 Nm)")
     p.add_argument("--tol-deg", type=flags.nonnegative, default=None,
-                   help="replan when a joint estimate is this far off the plan (default: 3, the p95 perception error "
-                        "at 2 deg marker noise)")
+                   help="replan when a joint estimate is this far off the plan (default: 1.5; an estimate from 30 "
+                        "frames at 2 deg marker noise is within 0.71 deg)")
     p.add_argument("--no-replan", action="store_true", help="execute blind: never replan; a failed step ends the trial")
+    p.add_argument("--fixed-base", action="store_true",
+                   help="never drive the robot's base: a chair base seen off the plan's is met by replanning from "
+                        "where the robot stands (default: with nothing held, the base drives to the plan's placement)")
     p.add_argument("--out", type=flags.output_dir, default="runs/execute", help="output folder (default: %(default)s)")
     p.add_argument("--record", type=flags.output_file, default=None, metavar="GIF",
                    help="record a GIF of the first trial that replans (else trial 0)")
@@ -82,7 +85,7 @@ def run(args) -> int:
     if violations:
         print(f"INVALID plan: {violations[0]}")
         return EXIT_FAIL
-    settings = ExecSettings(replan=not args.no_replan)
+    settings = ExecSettings(replan=not args.no_replan, move_base=not args.fixed_base)
     if args.tol_deg is not None:
         settings = replace(settings, replan_tol_deg=args.tol_deg)
     pert = Perturbation(args.base_offset, args.base_yaw, args.joint_offset, args.noise_deg, None, args.push,
@@ -109,7 +112,8 @@ def run(args) -> int:
         f"- perturbations: base {pert.base_offset} m, {pert.base_yaw} deg; joints {pert.joint_offset} deg; "
         f"marker noise {pert.noise_deg} deg / {pert.marker_mm} mm; push {pert.push} N; extra friction {pert.friction} Nm",
         f"- replanning: {'on' if settings.replan else 'off'} (joint tolerance {settings.replan_tol_deg} deg, base "
-        f"{settings.base_tol * 1000:.0f} mm / {settings.base_yaw_tol_deg} deg)",
+        f"{settings.base_tol * 1000:.0f} mm / {settings.base_yaw_tol_deg} deg; base "
+        f"{'drives to the plan placement' if settings.move_base else 'fixed'})",
         f"- **{ok} of {len(rows)} trials succeed**; replans {sum(r['replans'] for r in rows)} in all",
         f"- plan duration {plan_s:.1f} s; median trial wall time {med_wall:.1f} s "
         f"({med_wall / plan_s:.2f}x the plan's duration)",

@@ -64,18 +64,39 @@ class ExecSettings:
     grasp_rot_tol_deg: float = 10.0  # the pads' face tolerance (foldenv.gripper.FACE_TOL)
     track_tol: float = 0.1  # rad: an arm joint further than this from its trajectory cannot track
     slip_tol: float = 0.01  # m: a held link this far from where the gripper took it has been dropped
-    replan_tol_deg: float = 3.0  # joint estimate vs plan (2 deg marker noise: mean 1.3, p95 3.1 per frame)
-    base_tol: float = 0.005  # m: chair base estimate vs plan
+    # Joint estimate vs plan. An observation averages `frames` frames: at 2 deg / 2 mm marker noise
+    # its error is 0.1-0.23 deg mean, p95 0.6, max 0.71 (300 observations), so 1.5 deg is a real
+    # difference, not noise (one frame alone: mean 1.3, p95 3.1).
+    replan_tol_deg: float = 1.5
+    base_tol: float = 0.005  # m: chair base estimate vs plan (one observation: p95 1.6 mm, 0.39 deg)
     base_yaw_tol_deg: float = 1.5
-    goal_tol_deg: float = 3.0  # true final joints vs the goal: as replan_tol_deg (a smaller miss is unseen)
+    # True final joints vs the goal: the replan tolerance plus the worst observation error (a
+    # smaller miss may be seen as within the replan tolerance, and is not corrected).
+    goal_tol_deg: float = 2.25
     contact_force: float = 20.0  # N: an unintended contact above this fails the trial
     frames: int = 30  # marker frames averaged per observation (a camera sees many between steps)
+    # Frames of the chair watched before the first step (10 s of a 30 Hz camera, ~1 s of work): the
+    # base's yaw error (0.39 deg p95 from 30 frames at 2 deg noise) is 5 mm at the robot 0.7 m away,
+    # and a fold driven 5 mm off the real hinge strains the closed chain until a wrist saturates.
+    first_frames: int = 300
     max_replans: int = 3
     settle_s: float = 0.25  # s held at a step's end before the chair is observed
     finger_speed: float = 0.5  # rad/s of finger angle
     replan: bool = True
     position_gain: float = 0.1  # pybullet's default; 0.5 let a wrist run away after a release
     plan_time_limit: float | None = None  # s per replan (None: the task's)
+    # Replans are bounded by work (reachability checks), not time. First the plan's own remaining
+    # actions are checked again in the estimated world (plan repair: a chair a few centimetres
+    # off usually takes the same grasps), then the learned planner (2-6 s and 90-170 checks on
+    # the perturbed default chair, against BFS's 8-33 s and 600-2400), then BFS, which is
+    # complete, should the policy lead it astray.
+    replan_planners: tuple[tuple[str, int], ...] = (("replay", 300), ("learned", 500), ("bfs", 4000))
+    # With nothing held, a chair base seen off the plan's is met by driving the (holonomic) base
+    # to the plan's placement relative to the chair as seen, and the plan goes on; False: the
+    # base stays and the planner replans for where it stands (the robot as a fixed manipulator).
+    move_base: bool = True
+    base_speed: float = 0.05  # m/s
+    base_turn_rate: float = 0.2  # rad/s
 
 
 @dataclass(frozen=True)
@@ -348,6 +369,7 @@ class PhysicsExecutor(BulletClient):
         self.push_from = self.push_until = -1.0
         self.push_link = -1
         self.base_frames: list[tuple[float, float, float]] = []
+        self.robot_T = scene.robot.transform()  # the base_footprint's world pose (it moves in drive_base)
 
     def _reset(self, joints, values) -> None:
         p.resetJointStatesMultiDof(self.robot, joints, [[float(v)] for v in values], physicsClientId=self.client)
@@ -382,7 +404,8 @@ class PhysicsExecutor(BulletClient):
         return self._link_T(self.chair, self.chair_links[g.link]) @ g.pose()
 
     # Perception ----------------------------------------------------------------------
-    def observe(self, rng: np.random.Generator, noise_deg: float, noise_mm: float) -> Observation:
+    def observe(self, rng: np.random.Generator, noise_deg: float, noise_mm: float,
+                n_frames: int | None = None) -> Observation:
         """The chair's joints and base pose from `frames` noisy marker frames, averaged.
 
         The markers are read off the links' true poses here; the estimate is
@@ -394,11 +417,11 @@ class PhysicsExecutor(BulletClient):
         base = next(n for n, i in self.chair_links.items() if i == -1)
         est, xs, ys, yaws = [], [], [], []
         truth = {link: self._link_T(self.chair, i) for link, i in self.chair_links.items() if link in markers}
-        for _ in range(self.settings.frames):
+        for _ in range(n_frames or self.settings.frames):
             seen = {link: perturb(T @ markers[link].pose(), noise_deg, noise_mm, rng) for link, T in truth.items()}
             links = links_from_markers(markers, seen)
             e = estimate_joints(self.obj, links, frames)
-            est.append([e[n].clipped for n in self.obj.joint_names])
+            est.append([e[n].angle for n in self.obj.joint_names])
             # Planar base: yaw of the link's x axis; origin from the marker's position and that yaw
             # (a marker 0.6 m up turns its tilt noise into centimetres if the full pose were used).
             Tb = links[base]
@@ -414,7 +437,10 @@ class PhysicsExecutor(BulletClient):
         self.base_frames += list(zip(xs, ys, yaws))
         xs, ys, yaws = (np.array(v) for v in zip(*self.base_frames))
         yaw = math.atan2(np.mean(np.sin(yaws)), np.mean(np.cos(yaws)))
-        return Observation(tuple(float(v) for v in np.mean(est, axis=0)), (float(np.mean(xs)), float(np.mean(ys)), yaw))
+        # The frames' unclipped angles are averaged, then held to the limits: clipping each frame
+        # first would bias a joint at its limit inward (0.65 deg mean error at 2 deg noise, not 0.23).
+        q = [min(max(float(v), j.lower), j.upper) for v, j in zip(np.mean(est, axis=0), self.obj.joints)]
+        return Observation(tuple(q), (float(np.mean(xs)), float(np.mean(ys)), yaw))
 
     # Control -------------------------------------------------------------------------
     def _tick(self, q_des, qd_des, finger_des) -> None:
@@ -549,6 +575,32 @@ class PhysicsExecutor(BulletClient):
             worst_chair = max(worst_chair, float(np.abs(self.chair_q() - last.obj(last.duration)).max()))
         return StepOutcome(duration=self.t - t0), worst_chair
 
+    def drive_base(self, T_new: np.ndarray) -> float:
+        """Drive the holonomic base to world pose T_new at a walking pace, the arms holding their
+        joints; returns the time taken (s). The base is moved kinematically, as the PR2's
+        velocity-controlled base (150 kg) is not pushed off its path by its own arms."""
+        s, c = self.settings, self.client
+        x0, y0, yaw0 = _planar(self.robot_T)
+        x1, y1, yaw1 = _planar(T_new)
+        dyaw = wrap_angle(yaw1 - yaw0)
+        d = max(0.5, math.hypot(x1 - x0, y1 - y0) / s.base_speed, abs(dyaw) / s.base_turn_rate)
+        pos, orn = p.getBasePositionAndOrientation(self.robot, physicsClientId=c)
+        T_com, T0 = bullet_pose(pos, orn), self.robot_T
+        q, f = self.robot_q(), [self.fingers[a] for a in ARMS]
+        n = int(math.ceil(d * SIM_HZ))
+        from foldenv.perception import quaternion_from_rotation
+
+        for i in range(1, n + 1):
+            k = 0.5 - 0.5 * math.cos(math.pi * i / n)  # smooth start and stop
+            T = base_transform(x0 + k * (x1 - x0), y0 + k * (y1 - y0), yaw0 + k * dyaw)
+            Tc = T @ np.linalg.inv(T0) @ T_com
+            w, x, y, z = quaternion_from_rotation(Tc[:3, :3])
+            p.resetBasePositionAndOrientation(self.robot, list(Tc[:3, 3]), [x, y, z, w], physicsClientId=c)
+            self._tick(q, np.zeros(14), f)
+        self.robot_T = base_transform(x1, y1, yaw1)
+        self.base_frames = []  # the camera moved with the base: the chair is seen afresh from here
+        return d
+
     def hold_still(self, seconds: float) -> None:
         q, f = self.robot_q(), [self.fingers[a] for a in ARMS]
         for _ in range(int(seconds * SIM_HZ)):
@@ -572,12 +624,19 @@ class PhysicsExecutor(BulletClient):
 
 
 # Trials ---------------------------------------------------------------------------------
-def _deviation(obs: Observation, planned_q, plan_T: np.ndarray, s: ExecSettings, names) -> str | None:
-    """Why what is seen differs from the plan beyond the tolerances, or None."""
-    x, y, yaw = _planar(np.linalg.inv(plan_T) @ base_transform(*obs.base))
+def base_off(T_seen: np.ndarray, plan_T: np.ndarray, s: ExecSettings) -> str | None:
+    """How the chair base seen differs from where the plan has it, if beyond the tolerances."""
+    x, y, yaw = _planar(np.linalg.inv(plan_T) @ T_seen)
     d = math.hypot(x, y)
     if d > s.base_tol or abs(math.degrees(yaw)) > s.base_yaw_tol_deg:
         return f"chair base {d * 1000:.0f} mm, {math.degrees(yaw):+.1f} deg off the plan's"
+    return None
+
+
+def _deviation(obs: Observation, planned_q, plan_T: np.ndarray, s: ExecSettings, names) -> str | None:
+    """Why what is seen differs from the plan beyond the tolerances, or None."""
+    if why := base_off(base_transform(*obs.base), plan_T, s):
+        return why
     err = np.degrees(np.abs(np.asarray(obs.joints) - np.asarray(planned_q)))
     if err.max() > s.replan_tol_deg:
         j = int(np.argmax(err))
@@ -589,14 +648,114 @@ def _joined(arm: str, q_arm, other) -> list[float]:
     return list(q_arm) + list(other) if arm == "right" else list(other) + list(q_arm)
 
 
-def estimated_task(task: Task, obs: Observation) -> Task:
-    """The task as perceived: start at the estimated joints, the robot's base in the estimated chair frame."""
+def estimated_task(task: Task, obs: Observation, robot_T: np.ndarray | None = None) -> Task:
+    """The task as perceived: start at the estimated joints, the robot's base (world pose
+    `robot_T`, default the task's) in the estimated chair frame."""
     r = task.scene.robot
-    T = np.linalg.inv(base_transform(*obs.base)) @ r.transform()
+    T = np.linalg.inv(base_transform(*obs.base)) @ (r.transform() if robot_T is None else robot_T)
     x, y, yaw = _planar(T)
     scene = replace(task.scene, robot=RobotPose(x, y, yaw, r.torso))
     start = tuple(min(max(v, j.lower), j.upper) for v, j in zip(obs.joints, task.scene.articulated.joints))
     return replace(task, scene=scene, start=start, name=f"{task.name}-replan")
+
+
+def current_state(ex: PhysicsExecutor, reach, task_est: Task, rng: np.random.Generator) -> "WorldState | str":
+    """The robot's stance and joints now, as a start state in the estimated world, or why not.
+
+    Each held arm's joints are moved to its grasp point on the *estimated* chair (IK from where
+    the arm is: the grasp was made on the real chair, a few millimetres away), so the planner
+    starts from a state that is consistent in its own world; the executor's next step takes
+    the arms there. A state in collision there (or a grasp the arm cannot reach) is refused.
+    """
+    from dataclasses import replace as dc_replace
+
+    from foldenv.stance import Configuration, Stance, WorldState
+
+    robot = ex.robot_q()
+    stance = Stance()
+    follow = dc_replace(reach.settings.ik, restarts=0, max_iters=50)
+    for arm, g in ex.held.items():
+        k = ARMS.index(arm)
+        sl = slice(7 * k, 7 * k + 7)
+        q = reach.grasp_ik(arm, g, task_est.start, robot[sl], rng, follow)
+        if not isinstance(q, np.ndarray):
+            return f"the {arm} gripper's grasp {g} on the estimated chair: {q.reason}"
+        if np.abs(q - robot[sl]).max() > ex.settings.track_tol:
+            return f"the {arm} gripper's grasp {g} on the estimated chair is on another arm solution"
+        robot[sl] = q
+        stance = stance.with_grasp(arm, g)
+    state = WorldState(Configuration(stance, tuple(task_est.start)), tuple(float(v) for v in robot))
+    with reach.world.saved():
+        why = reach.state_collision(state)
+    return f"the current state in the estimated world: {why}" if why else state
+
+
+def retreat_from_failed_grasp(ex: PhysicsExecutor, step: dict, vlim, alim) -> str | None:
+    """A grasp that could not close: back out along the step's own approach, opening fully."""
+    arm = step["arm"]
+    robot = step["robot_waypoints"][:-1][::-1]  # the approach line back out, ending at the pre-grasp
+    fingers = step["finger_waypoints"][:-1][::-1]  # at the clearance width, then fully open
+    robot = [list(ex.robot_q())] + robot
+    fingers = [fingers[0]] + fingers
+    out, _ = ex.follow(step_phases({"robot_waypoints": robot, "object_waypoints": step["object_waypoints"][:1],
+                                    "finger_waypoints": fingers}, vlim, alim, ex.settings.finger_speed))
+    ex.fingers = dict(zip(ARMS, fingers[-1]))
+    ex._restore_pads()
+    return out.failure and f"retreating the {arm} gripper: {out.failure}"
+
+
+def plan_actions(steps: list[dict], joint_names: list[str], first: int = 0) -> list:
+    """The stance-graph actions of a plan's transitions from transition `first` on."""
+    from foldenv.stance_graph import Action
+
+    out, seen = [], set()
+    for st in steps:
+        t = st["transition"]
+        if t < first or t in seen or st["kind"] == "move":
+            continue
+        seen.add(t)
+        if st["kind"] == "grasp":
+            out.append(Action("grasp", st["arm"], st["stance_after"][st["arm"]]))
+        elif st["kind"] == "release":
+            out.append(Action("release", st["arm"]))
+        else:
+            a, b = np.asarray(st["object_waypoints"][0]), np.asarray(st["object_waypoints"][-1])
+            j = int(np.argmax(np.abs(b - a)))
+            out.append(Action("fold", joint=joint_names[j], target=float(b[j])))
+    return out
+
+
+def plan_from_here(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator, actions: list):
+    """Plan from where the robot is (its stance and joints, the chair as estimated).
+
+    Nothing is released unless the current state is not a valid start in the estimated world;
+    only then do the grippers open, retreat and go HOME (`recover`), and the plan starts there.
+    Returns (PlanResult, None) or (None, why not).
+    """
+    from foldenv.planning import plan_task
+    from foldenv.reachability import Reachability
+    from foldenv.world import World
+
+    s = ex.settings
+    task_est = task_est.with_seed(int(rng.integers(0, 2**31 - 1)))
+    with World(task_est.scene) as world:
+        start = current_state(ex, Reachability(world, seed=task_est.budget.seed), task_est, rng)
+        if isinstance(start, str):
+            ex.replan_notes.append(f"recovering ({start})")
+            if (fail := recover(ex, task_est, rng)) is not None:
+                return None, f"recovery failed: {fail}"
+            start = None  # HOME, nothing held: the task's own start
+        whys = []
+        for planner, checks in s.replan_planners:
+            result = plan_task(task_est, planner="bfs" if planner == "replay" else planner,
+                               time_limit=s.plan_time_limit, world=world, max_checks=checks, start=start,
+                               actions=actions if planner == "replay" else None)
+            if result.solved:
+                if whys:
+                    ex.replan_notes.append("; ".join(whys))
+                return result, None
+            whys.append(f"{planner}: {result.search.reason}")
+    return None, f"replanning failed: {'; '.join(whys)}"
 
 
 def recover(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator) -> str | None:
@@ -682,13 +841,16 @@ def run_step(ex: PhysicsExecutor, step: dict, vlim, alim) -> tuple[StepOutcome, 
         ex.fingers = dict(zip(ARMS, step["finger_waypoints"][-1]))
     if kind == "release":
         ex._restore_pads()
+    if out.failure and kind == "grasp" and arm not in ex.held and not out.dropped and ex.settings.replan:
+        # The fingers did not close: nothing holds, so the arm backs out the way it came.
+        if (why := retreat_from_failed_grasp(ex, step, vlim, alim)) is not None:
+            out = StepOutcome(f"{out.failure}; {why}", duration=out.duration)
     return out, worst
 
 
 def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, settings: ExecSettings = ExecSettings(),
               trial: int = 0, record: bool = False, log=None) -> TrialResult:
     """Execute `doc` (planned for `task`) once in physics under perturbations drawn with `seed`."""
-    from foldenv.planning import plan_task
     from foldenv.plan_io import plan_document
     from foldenv.config import start_is_goal
 
@@ -704,31 +866,48 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
     track = 0.0
     reason, dropped = "", False
     with PhysicsExecutor(task, drawn, s) as ex:
-        ex.held, ex.pushed, ex.push_from = {}, False, -1.0
+        ex.held, ex.pushed, ex.push_from, ex.replan_notes = {}, False, -1.0, []
         if record:
             ex.frame_every = int(SIM_HZ / 6)
         ex.hold_still(s.settle_s)  # the chair settles on its hinges under gravity
         steps, plan_T, i = doc["steps"], np.eye(4), 0
-        obs = ex.observe(rng, *noise)
-        why = _deviation(obs, steps[0]["object_waypoints"][0], plan_T, s, names)
+        obs = ex.observe(rng, *noise, n_frames=s.first_frames)
+        expect_q = steps[0]["object_waypoints"][0]
+        why = _deviation(obs, expect_q, plan_T, s, names)
+        redo = 0  # the plan's transition to take up again on a replan
         while True:
             if why and s.replan:
                 if len(replan_log) >= s.max_replans:
                     reason = f"gave up after {s.max_replans} replans: {why}"
                     break
-                task_est = estimated_task(task, obs)
+                T_seen = base_transform(*obs.base)
+                if s.move_base and not ex.held and base_off(T_seen, plan_T, s):
+                    # Stand where the plan has the robot relative to the chair as seen.
+                    T_new = T_seen @ np.linalg.inv(plan_T) @ ex.robot_T
+                    dx, dy, dyaw = _planar(np.linalg.inv(ex.robot_T) @ T_new)
+                    ex.caption = f"replan: {why}: drive the base"
+                    replan_log.append(f"after step {i}: {why}: the base drives {math.hypot(dx, dy) * 1000:.0f} mm, "
+                                      f"{math.degrees(dyaw):+.1f} deg to the plan's placement")
+                    if log:
+                        log(f"  trial {trial}: {replan_log[-1]}")
+                    ex.drive_base(T_new)
+                    plan_T = T_seen
+                    obs = ex.observe(rng, *noise, n_frames=s.first_frames)
+                    why = _deviation(obs, expect_q, plan_T, s, names)
+                    continue
+                task_est = estimated_task(task, obs, ex.robot_T)
                 ex.caption = f"replan: {why}"
                 replan_log.append(f"after step {i}: {why}")
                 if log:
                     log(f"  trial {trial}: replan after step {i}: {why}")
-                if (fail := recover(ex, task_est, rng)) is not None:
-                    reason = f"recovery failed: {fail}"
-                    break
                 if start_is_goal(task_est.start, task_est.goal):
                     break
-                result = plan_task(task_est.with_seed(int(rng.integers(0, 2**31 - 1))), time_limit=s.plan_time_limit)
-                if not result.solved:
-                    reason = f"replanning failed: {result.search.reason}"
+                result, fail = plan_from_here(ex, task_est, rng, plan_actions(steps, names, redo))
+                if ex.replan_notes:
+                    replan_log[-1] += f" ({'; '.join(ex.replan_notes)})"
+                    ex.replan_notes = []
+                if fail is not None:
+                    reason = fail
                     break
                 steps, plan_T, i = plan_document(result)["steps"], base_transform(*obs.base), 0
                 obs = ex.observe(rng, *noise)
@@ -742,10 +921,12 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
                     reason, dropped = out.failure, out.dropped
                     break
                 obs = ex.observe(rng, *noise)
-                why = out.failure
+                why, redo = out.failure, steps[i]["transition"]
                 continue
             obs = ex.observe(rng, *noise)
-            why = _deviation(obs, steps[i]["object_waypoints"][-1], plan_T, s, names)
+            expect_q = steps[i]["object_waypoints"][-1]
+            why = _deviation(obs, expect_q, plan_T, s, names)
+            redo = steps[i]["transition"]
             i += 1
         final = ex.chair_q()
         final_err = float(np.degrees(np.abs(final - np.asarray(task.goal)).max()))

@@ -6,12 +6,15 @@ import time
 from dataclasses import dataclass, field, replace
 from typing import Callable
 
+import numpy as np
+
 from foldenv.config import Task
 from foldenv.reachability import Reachability, ReachSettings
+from foldenv.stance import WorldState
 from foldenv.stance_graph import StanceGraph
 from foldenv.world import World
 from planners.arm_motion import ArmMotionSettings
-from planners.search import FifoFrontier, Frontier, SearchResult, SearchStats, search
+from planners.search import FifoFrontier, Frontier, SearchResult, SearchStats, replay, search
 
 PLANNERS = ("bfs", "learned")
 
@@ -69,10 +72,15 @@ def make_frontier(planner: str, graph: StanceGraph, model: str | None = None) ->
 def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
               on_progress: Callable[[SearchStats], None] | None = None,
               time_limit: float | None = None, world: World | None = None,
-              max_checks: int | None = None) -> PlanResult:
+              max_checks: int | None = None, start: WorldState | None = None,
+              frontier: Frontier | None = None, actions: list | None = None) -> PlanResult:
     """Search the task's stance graph; the world is built here unless one is given.
 
     `max_checks` bounds the search by reachability checks (work, not time), as training does.
+    `start` is the search's start state (default: the task's start, robot at HOME, nothing
+    held); its object joints must be the task's start. `frontier` replaces the planner's order.
+    `actions`: check these stance-graph actions in order instead of searching
+    (`planners.search.replay`, plan repair; give max_checks); the result's planner is "replay".
     """
     t0 = time.monotonic()
     own = world is None
@@ -84,11 +92,17 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
         # the clock finds the search out of time too (rather than relaxing its cap and spinning).
         deadline = t0 + limit
         arm = ArmMotionSettings.for_time_limit(task.budget.arm_time_limit, deadline=deadline)
-        graph = StanceGraph(task, Reachability(world, seed=task.budget.seed, settings=ReachSettings(arm=arm)))
-        frontier = make_frontier(planner, graph, model)
+        if start is not None and np.abs(np.subtract(start.object_q, task.start)).max() > 1e-9:
+            raise ValueError("plan_task: the start state's object joints must be the task's start")
+        graph = StanceGraph(task, Reachability(world, seed=task.budget.seed, settings=ReachSettings(arm=arm)), start)
         graph.deadline = deadline
-        result = search(graph, frontier, max_expansions=task.budget.max_expansions, max_checks=max_checks,
-                        time_limit=limit, started=t0, on_progress=on_progress)
+        if actions is not None:
+            planner = "replay"
+            result = replay(graph, actions, max_checks=max_checks)
+        else:
+            frontier = frontier if frontier is not None else make_frontier(planner, graph, model)
+            result = search(graph, frontier, max_expansions=task.budget.max_expansions, max_checks=max_checks,
+                            time_limit=limit, started=t0, on_progress=on_progress)
         wall = time.monotonic() - t0  # the search's time; shortening the found plan is not search work
         work = dict(world.work)
         result.plan = [replace(step, path=graph.reach.shorten(step.path)) for step in result.plan]

@@ -96,8 +96,11 @@ class IntersectionIndex:
 class StanceGraph:
     """The stance graph of a task, with reachability checks by `Reachability`."""
 
-    def __init__(self, task: Task, reach: Reachability):
+    def __init__(self, task: Task, reach: Reachability, start: WorldState | None = None):
         self.task = task
+        # Where the search starts: the task's start (robot at HOME, nothing held) unless given,
+        # e.g. an executor replanning from the stance and joints the robot is in.
+        self._start = start
         self.reach = reach
         self.obj = reach.obj
         self.grasp_ids = list(reach.grasps)
@@ -116,6 +119,8 @@ class StanceGraph:
 
     # SearchProblem -------------------------------------------------------------------
     def start(self) -> WorldState:
+        if self._start is not None:
+            return self._start
         return WorldState(Configuration(Stance(), tuple(self.task.start)), HOME["right"] + HOME["left"])
 
     def is_goal(self, state: WorldState) -> bool:

@@ -356,3 +356,54 @@ def summarize_failures(stats: SearchStats) -> str:
         reason, n = stats.failure_reasons.most_common(1)[0]
         out += f"; most often: {reason} ({n}x)" if n > 1 else f"; e.g. {reason}"
     return out
+
+
+def replay(problem: SearchProblem, actions: Iterable, *, max_checks: int | None = None) -> SearchResult:
+    """Check a known sequence of actions from the problem's start, in order (plan repair).
+
+    An executor whose world turned out slightly different tries its plan's remaining actions
+    first: far fewer checks than a search when they still work. An action that is no longer
+    a candidate from where the replay stands (its grasp is held already, its fold reached) is
+    skipped; a capped refusal relaxes the problem and is checked again (within max_checks).
+    Solved only when the actions end at a goal; otherwise the result says which action failed,
+    and a search can take over.
+    """
+    t0 = time.monotonic()
+    stats = SearchStats()
+    relax = getattr(problem, "relax", None)
+    state, plan = problem.start(), []
+
+    def finish(status: str, reason: str) -> SearchResult:
+        stats.nodes_reached = len(plan) + 1
+        stats.wall_s = time.monotonic() - t0
+        return SearchResult(status, reason, plan if status == "solved" else [], stats)
+
+    for action in actions:
+        if problem.is_goal(state):
+            break
+        nxt = next((n for a, n in problem.candidates(state) if a == action), None)
+        if nxt is None:
+            continue
+        while True:
+            if max_checks is not None and stats.reachability_checks >= max_checks:
+                return finish("budget", f"check budget exhausted replaying {_label(action)} (max_checks={max_checks})")
+            outcome = problem.reachable(state, action, nxt)
+            stats.record(outcome)
+            if isinstance(outcome, Failure) and outcome.capped and relax is not None and relax():
+                stats.relaxations += 1
+                continue
+            break
+        if isinstance(outcome, Failure):
+            return finish("exhausted", f"replayed action {_label(action)} fails: {outcome.reason}")
+        reached = outcome.state if outcome.state is not None else nxt
+        if problem.key(reached) != problem.key(nxt):  # e.g. a fold that stopped short of its target
+            return finish("exhausted", f"replayed action {_label(action)} stops short of its target")
+        plan.append(PlanStep(state, action, reached, outcome.path))
+        state = reached
+    if problem.is_goal(state):
+        return finish("solved", f"goal reached in {len(plan)} replayed steps")
+    return finish("exhausted", "the replayed actions end short of the goal")
+
+
+def _label(action: Any) -> str:
+    return action.label() if hasattr(action, "label") else str(action)

@@ -11,6 +11,7 @@ from planners.search import (
     FifoFrontier,
     PriorityFrontier,
     Success,
+    replay,
     search,
 )
 
@@ -332,8 +333,8 @@ class CappedGrid(ToyProblem):
     doubles the cap, as the stance graph's IntersectionIndex does.
     """
 
-    def __init__(self, w, h, goal, needs, walls=(), relaxable=True):
-        base = grid(w, h, goal, walls)
+    def __init__(self, w, h, goal, needs, walls=(), relaxable=True, start=(0, 0)):
+        base = grid(w, h, goal, walls, start=start)
         super().__init__(base._start, base._succ, base._goal, base._reject)
         self.needs, self.cap, self.seen_cap = dict(needs), 1, False
         if relaxable:
@@ -506,3 +507,26 @@ def test_a_search_out_of_time_does_not_spin_on_relaxing(tmp_path):
     assert s.status == "budget" and "time budget exhausted at sampling cap" in s.reason, s.reason
     # Each relaxation doubles the sampling; 3 s buys a dozen at most (a spinning search made hundreds).
     assert 1 <= s.stats.relaxations <= 12, s.stats.relaxations
+
+
+def test_replay_checks_the_given_actions_in_order_and_relaxes_capped_ones():
+    # E, E through the door (needs cap 4), E, E, N, N: the known plan, checked as given.
+    problem = CappedGrid(5, 3, (4, 2), DOOR, walls=CUT, start=(0, 1))
+    result = replay(problem, ["E", "E", "E", "E", "N"], max_checks=20)
+    assert result.solved, result.reason
+    assert [s.action for s in result.plan] == ["E", "E", "E", "E", "N"]
+    assert result.stats.relaxations == 2  # the door, at caps 1, 2 and 4
+    assert [(u, a) for u, a, _, _ in problem.log] == [((0, 1), "E"), ((1, 1), "E"), ((1, 1), "E"), ((1, 1), "E"),
+                                                     ((2, 1), "E"), ((3, 1), "E"), ((4, 1), "N")]
+
+
+def test_replay_skips_what_is_no_longer_a_candidate_and_says_which_action_fails():
+    # From (4, 0) "E" leads off the grid (no such candidate): skipped; "N" is checked.
+    assert replay(grid(5, 3, (4, 1), start=(4, 0)), ["E", "N"]).solved
+    failed = replay(grid(5, 3, (4, 2), walls=[(1, 0)]), ["E", "E"])
+    assert failed.status == "exhausted" and not failed.plan
+    assert failed.reason == "replayed action E fails: collision: wall at (1, 0)"
+    short = replay(grid(5, 3, (4, 2)), ["E"])
+    assert short.status == "exhausted" and short.reason == "the replayed actions end short of the goal"
+    budget = replay(CappedGrid(5, 3, (4, 2), {((0, 0), (1, 0)): float("inf")}), ["E"], max_checks=5)
+    assert budget.status == "budget" and budget.stats.reachability_checks == 5
