@@ -99,14 +99,18 @@ def run(args) -> int:
         rows.append(r.row())
         print(f"trial {k}: {'ok  ' if r.success else 'FAIL'} {r.reason}; replans {r.replans}, final error "
               f"{r.final_error_deg:.2f} deg, tracking {r.track_error_deg:.2f} deg, {r.wall_s:.1f} s wall for "
-              f"{r.sim_s:.1f} s simulated")
+              f"{r.sim_s:.1f} s simulated ({r.cpu_s:.1f} s CPU); max contact {r.max_contact_n:.0f} N", flush=True)
     with open(out / "results.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
     ok = sum(r["success"] for r in rows)
     plan_s = plan_duration(doc, settings)
-    med_wall = sorted(r["wall_s"] for r in rows)[len(rows) // 2]
+
+    def ratios(col: str) -> str:
+        v = sorted(r[col] / plan_s for r in rows)
+        return f"median {v[len(v) // 2]:.2f}x, max {v[-1]:.2f}x"
+
     summary = [
         f"# foldenv execute: {task.name}", "",
         f"- perturbations: base {pert.base_offset} m, {pert.base_yaw} deg; joints {pert.joint_offset} deg; "
@@ -115,16 +119,18 @@ def run(args) -> int:
         f"{settings.base_tol * 1000:.0f} mm / {settings.base_yaw_tol_deg} deg; base "
         f"{'drives to the plan placement' if settings.move_base else 'fixed'})",
         f"- **{ok} of {len(rows)} trials succeed**; replans {sum(r['replans'] for r in rows)} in all",
-        f"- plan duration {plan_s:.1f} s; median trial wall time {med_wall:.1f} s "
-        f"({med_wall / plan_s:.2f}x the plan's duration)",
+        f"- plan duration {plan_s:.1f} s; trial time over the plan's duration: wall {ratios('wall_s')}; "
+        f"CPU (this process, whatever shares the cores) {ratios('cpu_s')}",
         f"- worst tracking error {max(r['track_error_deg'] for r in rows):.2f} deg; worst final error "
         f"{max(r['final_error_deg'] for r in rows):.2f} deg", "",
-        "| trial | success | replans | wall_s | final_error_deg | reason |", "|---|---|---|---|---|---|",
-        *[f"| {r['trial']} | {r['success']} | {r['replans']} | {r['wall_s']} | {r['final_error_deg']} | {r['reason']} |"
-          for r in rows],
+        "| trial | success | replans | wall_s | cpu_s | final_error_deg | track_error_deg | max_contact_n | reason |",
+        "|---|---|---|---|---|---|---|---|---|",
+        *[f"| {r['trial']} | {r['success']} | {r['replans']} | {r['wall_s']} | {r['cpu_s']} | {r['final_error_deg']} | "
+          f"{r['track_error_deg']} | {r['max_contact_n']} | {r['reason']} |" for r in rows],
     ]
     (out / "summary.md").write_text("\n".join(summary) + "\n")
     (out / "run.json").write_text(json.dumps({"successes": ok, "trials": len(rows), "plan_s": plan_s}, indent=1))
+    print("\n".join(summary[2:7]))
     print(f"{ok}/{len(rows)} trials succeed; wrote {out / 'results.csv'}, {out / 'summary.md'}")
     if args.record and recorded is not None:
         write_gif(recorded.frames, Path(args.record), fps=6.0)

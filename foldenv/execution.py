@@ -19,9 +19,10 @@ acceleration limit (toppra) and tracked at 240 Hz. Before the first step and aft
 chair's base pose and joints are estimated from simulated noisy markers (foldenv.perception's
 marker model, on the links' true poses in this simulation) and compared with the plan. Beyond a
 tolerance, or when a step fails (a grasp that cannot close at its pose, an arm that cannot track),
-the executor recovers and replans: held grippers open and retreat, the arms go HOME (OMPL on the
-kinematic World), and `plan_task` plans from the estimated configuration, with the robot's base
-placed in the *estimated* chair frame. That is the planner's own start (HOME, empty stance).
+the executor replans (`run_trial`): with nothing held, a chair base seen elsewhere is met by
+driving the base to the plan's placement relative to it; otherwise `plan_from_here` plans from
+the robot's current stance and joints in the estimated world (the plan's remaining actions
+first, then a search), releasing nothing unless that state is not a valid start there.
 """
 
 from __future__ import annotations
@@ -163,6 +164,7 @@ class TrialResult:
     reason: str
     replans: int
     wall_s: float
+    cpu_s: float  # this process's CPU time: the trial's cost whatever else shares the cores
     sim_s: float  # simulated time
     plan_s: float  # the original plan's own (time-parameterised) duration
     final_error_deg: float
@@ -173,7 +175,7 @@ class TrialResult:
 
     def row(self) -> dict:
         return {"trial": self.trial, "seed": self.seed, "success": int(self.success), "replans": self.replans,
-                "wall_s": round(self.wall_s, 2), "sim_s": round(self.sim_s, 2), "plan_s": round(self.plan_s, 2),
+                "wall_s": round(self.wall_s, 2), "cpu_s": round(self.cpu_s, 2), "sim_s": round(self.sim_s, 2), "plan_s": round(self.plan_s, 2),
                 "final_error_deg": round(self.final_error_deg, 3), "track_error_deg": round(self.track_error_deg, 3),
                 "max_contact_n": round(self.max_contact_n, 1), "reason": self.reason,
                 "replan_reasons": " | ".join(self.replan_log)}
@@ -854,7 +856,7 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
     from foldenv.plan_io import plan_document
     from foldenv.config import start_is_goal
 
-    wall0 = time.monotonic()
+    wall0, cpu0 = time.monotonic(), time.process_time()
     rng = np.random.default_rng(seed)
     drawn = perturbation.draw(task, rng)
     s = settings
@@ -939,4 +941,4 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
             reason = f"unintended contact of {contact:.0f} N ({contact_what})"
     success = not reason
     return TrialResult(trial, seed, success, reason or "goal reached", len(replan_log), time.monotonic() - wall0,
-                       sim_s, plan_s, final_err, math.degrees(track), contact, replan_log, frames)
+                       time.process_time() - cpu0, sim_s, plan_s, final_err, math.degrees(track), contact, replan_log, frames)
