@@ -1,9 +1,11 @@
 """Success of executed plans against the size of the chair's base perturbation, with and without replanning.
 
 Plans the task once, then for each scale s in --scales runs --trials physics trials with the base
-s * 1 cm and s * 1.5 deg off (and --noise-deg marker noise), once replanning and once blind.
+s * 1 cm and s * 1.5 deg off (and --noise-deg marker noise), in each of --modes: replan (the
+executor's default: the base drives to the plan's placement, the planner replans the rest), fixed
+(replanning with the base fixed, `foldenv execute --fixed-base`) and blind (`--no-replan`).
 Writes execute_sweep.png (success rate against base offset) and execute_sweep.csv to --out.
-Last line: one JSON object {"replan": {offset_cm: successes}, "blind": {...}, "trials": n}.
+Last line: one JSON object {"replan": {offset_cm: successes}, "blind": {...}, ..., "trials": n}.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--trials", type=int, default=5)
     ap.add_argument("--noise-deg", type=float, default=2.0)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--modes", default="replan,blind", help="comma-separated: replan, fixed, blind")
     ap.add_argument("--out", default="runs/execute_sweep")
     args = ap.parse_args(argv)
     task = load_task(args.task)
@@ -35,13 +38,17 @@ def main(argv: list[str] | None = None) -> int:
     doc = plan_document(result)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    rows, summary = [], {"replan": {}, "blind": {}, "trials": args.trials}
+    modes = {"replan": ExecSettings(), "fixed": ExecSettings(move_base=False), "blind": ExecSettings(replan=False)}
+    chosen = args.modes.split(",")
+    if unknown := [m for m in chosen if m not in modes]:
+        raise SystemExit(f"--modes: unknown {unknown}; choose from {sorted(modes)}")
+    rows, summary = [], {**{m: {} for m in chosen}, "trials": args.trials}
     for s in (float(x) for x in args.scales.split(",")):
         pert = Perturbation(base_offset=0.01 * s, base_yaw=1.5 * s, noise_deg=args.noise_deg)
-        for mode, replan in (("replan", True), ("blind", False)):
+        for mode in chosen:
             ok = 0
             for k in range(args.trials):
-                r = run_trial(task, doc, pert, args.seed + k, ExecSettings(replan=replan), trial=k)
+                r = run_trial(task, doc, pert, args.seed + k, modes[mode], trial=k)
                 ok += r.success
                 rows.append({"mode": mode, "offset_cm": s, "yaw_deg": 1.5 * s, **r.row()})
                 print(f"{mode} {s:.0f} cm: trial {k} {'ok' if r.success else 'FAIL ' + r.reason}", flush=True)
@@ -56,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(5, 3.5))
-    for mode in ("replan", "blind"):
+    for mode in chosen:
         xs = [float(k) for k in summary[mode]]
         ax.plot(xs, [v / args.trials for v in summary[mode].values()], "o-", label=mode)
     ax.set_xlabel(f"chair base offset (cm; yaw 1.5 deg per cm; marker noise {args.noise_deg} deg)")

@@ -115,9 +115,10 @@ def run(args) -> int:
         f"# foldenv execute: {task.name}", "",
         f"- perturbations: base {pert.base_offset} m, {pert.base_yaw} deg; joints {pert.joint_offset} deg; "
         f"marker noise {pert.noise_deg} deg / {pert.marker_mm} mm; push {pert.push} N; extra friction {pert.friction} Nm",
-        f"- replanning: {'on' if settings.replan else 'off'} (joint tolerance {settings.replan_tol_deg} deg, base "
-        f"{settings.base_tol * 1000:.0f} mm / {settings.base_yaw_tol_deg} deg; base "
-        f"{'drives to the plan placement' if settings.move_base else 'fixed'})",
+        f"- replanning: " + (f"on (joint tolerance {settings.replan_tol_deg} deg, base {settings.base_tol * 1000:.0f} mm"
+                             f" / {settings.base_yaw_tol_deg} deg; the base "
+                             f"{'drives to the plan placement' if settings.move_base else 'fixed'})"
+                             if settings.replan else "off"),
         f"- **{ok} of {len(rows)} trials succeed**; replans {sum(r['replans'] for r in rows)} in all",
         f"- plan duration {plan_s:.1f} s; trial time over the plan's duration: wall {ratios('wall_s')}; "
         f"CPU (this process, whatever shares the cores) {ratios('cpu_s')}",

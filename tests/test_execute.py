@@ -6,6 +6,7 @@ from foldenv.config import task_from_dict
 from foldenv.execution import ExecSettings, Perturbation, run_trial
 from foldenv.plan_io import plan_document
 from foldenv.planning import plan_task
+from foldenv.stance_graph import Action
 
 
 @pytest.fixture(scope="module")
@@ -15,12 +16,12 @@ def short():
                            "planner": {"time_limit": 60}})
     result = plan_task(task)
     assert result.solved, result.search.reason
-    return task, plan_document(result)
+    return task, plan_document(result), result
 
 
 @pytest.mark.slow
 def test_unperturbed_execution_tracks_the_plan(short):
-    task, doc = short
+    task, doc, _ = short
     r = run_trial(task, doc, Perturbation(), seed=0)
     assert r.success, r.reason
     assert r.replans == 0
@@ -31,7 +32,7 @@ def test_unperturbed_execution_tracks_the_plan(short):
 
 @pytest.mark.slow
 def test_joint_offset_beyond_tolerance_replans_and_succeeds(short):
-    task, doc = short
+    task, doc, _ = short
     r = run_trial(task, doc, Perturbation(joint_offset=6.0, noise_deg=1.0), seed=3)
     assert r.replans >= 1
     assert "deg off the plan" in r.replan_log[0] and "after step 0" in r.replan_log[0]  # seen at the start
@@ -40,6 +41,15 @@ def test_joint_offset_beyond_tolerance_replans_and_succeeds(short):
     blind = run_trial(task, doc, Perturbation(joint_offset=6.0, noise_deg=1.0), seed=3,
                       settings=ExecSettings(replan=False))
     assert not blind.success and blind.replans == 0
+
+
+@pytest.mark.slow
+def test_chair_base_off_drives_the_base_and_the_chair_tracks_the_plan(short):
+    task, doc, _ = short
+    r = run_trial(task, doc, Perturbation(base_offset=0.02, base_yaw=3.0, noise_deg=2.0), seed=0)
+    assert r.success, r.reason
+    assert r.replans == 1 and "chair base 20 mm" in r.replan_log[0] and "the base drives" in r.replan_log[0]
+    assert r.track_error_deg < 1.0  # from 300 frames the base is seen to about 0.1 deg of yaw
 
 
 @pytest.mark.parametrize("argv, flag, what", [
@@ -67,3 +77,20 @@ def test_missing_plan_file_is_one_line(tmp_path, capsys):
     assert main(["execute", "--plan", str(tmp_path / "nope.json"), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err.strip()
     assert err == f"foldenv execute: error: plan file not found: {tmp_path / 'nope.json'}", err
+
+
+def test_replanning_from_a_held_stance_releases_nothing(short):
+    """The executor's replan starts where the robot is: both grippers holding, mid-task."""
+    task, _, result = short
+    assert [s.action.kind for s in result.plan] == ["grasp", "grasp", "fold"]
+    held = result.plan[1].state_after
+    searched = plan_task(task, start=held, max_checks=300)
+    assert searched.solved, searched.search.reason
+    assert [s.action.kind for s in searched.plan] == ["fold"]  # on from here: no release, no regrasp
+    assert searched.plan[0].state_before.robot_q == held.robot_q
+    # The plan's own remaining actions, checked again (plan repair): one check, the same fold.
+    repaired = plan_task(task, start=held, actions=[result.plan[2].action], max_checks=10)
+    assert repaired.solved and repaired.planner == "replay" and repaired.search.stats.reachability_checks == 1
+    # An action that no longer gets there is said so, for a search to take over.
+    released = plan_task(task, start=held, actions=[Action("release", "right")], max_checks=10)
+    assert not released.solved and released.search.reason == "the replayed actions end short of the goal"
