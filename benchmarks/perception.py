@@ -4,6 +4,8 @@ Samples chair states uniformly over every joint's range, observes them through t
 simulated markers (each off by --noise-deg about a random axis and --noise-mm in a random
 direction) and prints each joint's angle error: mean and 95th percentile, in degrees.
 The error is that of the projected angle itself, before it is held to the joint limits.
+With --frames N each state is observed N times and the N angles averaged, as `foldenv execute`
+does between steps (30 frames): the figure its replan tolerance rests on.
 Last line: one JSON object {joint: {"mean_deg": .., "p95_deg": ..}}.
 """
 
@@ -29,6 +31,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--noise-deg", type=float, default=2.0)
     ap.add_argument("--noise-mm", type=float, default=2.0)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--frames", type=int, default=1, help="frames averaged per observation (default: 1)")
     args = ap.parse_args(argv)
 
     task = load_task(args.task)
@@ -41,13 +44,16 @@ def main(argv: list[str] | None = None) -> int:
     with MarkerSimulator(obj, task.scene.object.urdf_text()) as sim:
         for _ in range(args.samples):
             q = rng.uniform(obj.lower, obj.upper)
-            for j in observe_state(obj, sim, q, args.noise_deg, args.noise_mm, rng, frames=frames):
-                errors[j.joint].append(abs(wrap_angle(j.raw - j.true)))
-                residuals[j.joint].append(j.residual)
+            seen = [observe_state(obj, sim, q, args.noise_deg, args.noise_mm, rng, frames=frames)
+                    for _ in range(args.frames)]
+            for k, j in enumerate(seen[0]):
+                raw = float(np.mean([wrap_angle(f[k].raw - j.true) for f in seen]))
+                errors[j.joint].append(abs(raw))
+                residuals[j.joint].append(float(np.mean([f[k].residual for f in seen])))
     dt = time.perf_counter() - t0
 
     print(f"{task.name}: {args.samples} states across each joint's range, markers off by "
-          f"{args.noise_deg:g} deg / {args.noise_mm:g} mm, seed {args.seed} "
+          f"{args.noise_deg:g} deg / {args.noise_mm:g} mm, {args.frames} frame(s) averaged, seed {args.seed} "
           f"({1e3 * dt / args.samples:.2f} ms per observation)")
     print(f"{'joint':16s} {'mean deg':>9s} {'p95 deg':>9s} {'max deg':>9s} {'mean residual deg':>18s}")
     figures = {}

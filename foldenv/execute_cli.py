@@ -34,7 +34,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="extra hinge friction in Nm, on top of the chair's own (foldenv.execution.ExecSettings.hinge_friction, 8 Nm)")
     p.add_argument("--tol-deg", type=flags.nonnegative, default=None,
                    help="replan when a joint estimate is this far off the plan (default: 1.5; an estimate from 30 "
-                        "frames at 2 deg marker noise is within 0.71 deg)")
+                        "frames at 2 deg marker noise is within 0.85 deg)")
     p.add_argument("--no-replan", action="store_true", help="execute blind: never replan; a failed step ends the trial")
     p.add_argument("--fixed-base", action="store_true",
                    help="never drive the robot's base: a chair base seen off the plan's is met by replanning from "

@@ -66,14 +66,14 @@ class ExecSettings:
     track_tol: float = 0.1  # rad: an arm joint further than this from its trajectory cannot track
     slip_tol: float = 0.01  # m: a held link this far from where the gripper took it has been dropped
     # Joint estimate vs plan. An observation averages `frames` frames: at 2 deg / 2 mm marker noise
-    # its error is 0.1-0.23 deg mean, p95 0.6, max 0.71 (300 observations), so 1.5 deg is a real
-    # difference, not noise (one frame alone: mean 1.3, p95 3.1).
+    # its error is 0.25 deg mean, p95 0.63, max 0.85 (`benchmarks/perception.py --frames 30`), so
+    # 1.5 deg is a real difference, not noise (one frame alone: mean 1.3, p95 3.1).
     replan_tol_deg: float = 1.5
     base_tol: float = 0.005  # m: chair base estimate vs plan (one observation: p95 1.6 mm, 0.39 deg)
     base_yaw_tol_deg: float = 1.5
-    # True final joints vs the goal: the replan tolerance plus the worst observation error (a
-    # smaller miss may be seen as within the replan tolerance, and is not corrected).
-    goal_tol_deg: float = 2.25
+    # True final joints vs the goal: the replan tolerance plus the largest observation error
+    # (0.85), rounded up: a smaller miss may be seen as within the replan tolerance, and stays.
+    goal_tol_deg: float = 2.5
     contact_force: float = 20.0  # N: an unintended contact above this fails the trial
     frames: int = 30  # marker frames averaged per observation (a camera sees many between steps)
     # Frames of the chair watched before the first step (10 s of a 30 Hz camera, ~1 s of work): the
@@ -911,7 +911,7 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
                 if fail is not None:
                     reason = fail
                     break
-                steps, plan_T, i = plan_document(result)["steps"], base_transform(*obs.base), 0
+                steps, plan_T, i, redo = plan_document(result)["steps"], base_transform(*obs.base), 0, 0
                 obs = ex.observe(rng, *noise)
                 ex.caption = f"replanned ({len(replan_log)}): {why}"  # stays on the recording from here
             if i == len(steps):
