@@ -85,7 +85,9 @@ class ExecSettings:
     finger_speed: float = 0.5  # rad/s of finger angle
     replan: bool = True
     position_gain: float = 0.1  # pybullet's default; 0.5 let a wrist run away after a release
-    plan_time_limit: float | None = None  # s per replan (None: the task's)
+    # s per replan: none, as replans are bounded by reachability checks (replan_planners), so that
+    # a trial's replans are the same on a loaded machine (the task's 120 s cut one short at load 9).
+    plan_time_limit: float = math.inf
     # Replans are bounded by work (reachability checks), not time. First the plan's own remaining
     # actions are checked again in the estimated world (plan repair: a chair a few centimetres
     # off usually takes the same grasps), then the learned planner (2-6 s and 90-170 checks on
