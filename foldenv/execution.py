@@ -56,8 +56,9 @@ class ExecSettings:
     # Share of the URDF velocity limits: at 0.5, one of six plans had a sweeping move whose dynamic
     # torques held wrist_flex at its 10 Nm limit until it lagged 0.4 rad; at 0.3 none did.
     velocity_scale: float = 0.3
-    # Nm Coulomb friction per chair hinge: above the seat's gravity torque (2.9 kg at 0.21 m: 5.9 Nm level),
-    # so a part stays where it is left, as the planner (quasi-static, no notion of falling) assumes.
+    # Nm Coulomb friction per hinge: above the gravity torque of the default chair's heaviest folding
+    # part (2.9 kg at 0.21 m: 5.9 Nm level), so a part stays where it is left, as the planner
+    # (quasi-static, no notion of falling) assumes.
     hinge_friction: float = 8.0
     hinge_damping: float = 0.5  # Nm s/rad
     grasp_force: float = 200.0  # N (Nm for torques) a grasp constraint carries before it slips

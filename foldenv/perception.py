@@ -30,9 +30,10 @@ import numpy as np
 import pinocchio as pin
 
 from foldenv.articulated import ArticulatedObject
-from foldenv.assets import suppress_stdout
+from foldenv.assets import REPO_ROOT, suppress_stdout
 from foldenv.bullet import BulletClient, pybullet as p
 from foldenv.grasps import pose_matrix
+from foldenv.loader import FORBID, ConfigError, Float, load
 from foldenv.world import bullet_pose
 
 UNIT_TOL = 1e-6  # how far from unit norm / orthonormal an input may be
@@ -331,19 +332,32 @@ class Marker:
         return pose_matrix(self.xyz, self.rpy)
 
 
-# Roughly on the default chair's parts, turned to face the camera's side. Any offset
-# works: the estimate only needs it known, and non-trivial rotations exercise that.
-CHAIR_MARKERS = {
-    "back_frame": Marker("back_frame", (-0.21, 0.0, 0.62), (0.0, -math.pi / 2 - 0.26, 0.0)),
-    "seat": Marker("seat", (0.21, 0.0, 0.0), (0.0, 0.0, math.pi / 2)),
-    "rear_legs": Marker("rear_legs", (0.0, 0.0, -0.15), (0.3, -math.pi / 2, 0.0)),
-}
-GENERIC_MARKER = ((0.03, 0.02, 0.01), (0.4, -0.3, 0.7))  # for links of other URDFs
+MARKER_DIR = REPO_ROOT / "configs" / "markers"
+GENERIC_MARKER = ((0.03, 0.02, 0.01), (0.4, -0.3, 0.7))  # for links no marker file places
+
+
+@dataclass(frozen=True)
+class _Placement:
+    __pydantic_config__ = FORBID
+    xyz: tuple[Float, Float, Float]
+    rpy: tuple[Float, Float, Float]
+
+
+def load_markers(path: str | Path, obj: ArticulatedObject) -> dict[str, Marker]:
+    """Marker placements from a YAML file (link -> {xyz, rpy}); ConfigError naming file and field."""
+    placed = load(path, dict[str, _Placement])
+    for link in placed:
+        if link not in obj.link_names:
+            raise ConfigError(f"{path}: {link}: not a link of the object (its links are {sorted(obj.link_names)})")
+    return {link: Marker(link, tuple(m.xyz), tuple(m.rpy)) for link, m in placed.items()}
 
 
 def default_markers(obj: ArticulatedObject) -> dict[str, Marker]:
-    """One marker per link: the chair's placements where the link names match."""
-    return {link: CHAIR_MARKERS.get(link, Marker(link, *GENERIC_MARKER)) for link in sorted(obj.link_names)}
+    """One marker per link: where configs/markers/<the URDF's robot name>.yaml places it, else the
+    generic placement (the object's markers are data, as its links and grasps are)."""
+    path = MARKER_DIR / f"{obj.model.name}.yaml"
+    placed = load_markers(path, obj) if path.is_file() else {}
+    return {link: placed.get(link, Marker(link, *GENERIC_MARKER)) for link in sorted(obj.link_names)}
 
 
 def links_from_markers(markers: Mapping[str, Marker], marker_poses: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:

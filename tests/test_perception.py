@@ -319,3 +319,21 @@ def test_cli_prints_a_table_and_a_json_last_line(capsys):
 def test_cli_reports_bad_input_without_a_traceback(capsys):
     assert observe_main(["--missing", "sofa"]) == 2
     assert "'sofa'" in capsys.readouterr().err
+
+
+def test_markers_are_placed_by_the_objects_marker_file_and_a_bad_one_names_its_field(tmp_path):
+    from foldenv.loader import ConfigError
+    from foldenv.perception import GENERIC_MARKER, MARKER_DIR, default_markers, load_markers
+
+    obj = load_task().scene.articulated
+    placed = load_markers(MARKER_DIR / "folding_chair.yaml", obj)
+    assert default_markers(obj) == placed and set(placed) == set(obj.link_names)
+    assert placed[obj.base_link].xyz != GENERIC_MARKER[0]  # the file's placement, not the generic one
+    for text, what in [("nope: {xyz: [0, 0, 0], rpy: [0, 0, 0]}", "nope: not a link of the object"),
+                       (f"{obj.base_link}: {{xyz: [0, 0], rpy: [0, 0, 0]}}", f"{obj.base_link}.xyz"),
+                       (f"{obj.base_link}: {{xyz: [0, 0, 0], rpy: [0, 0, 0], size: 1}}", f"{obj.base_link}.size")]:
+        path = tmp_path / "m.yaml"
+        path.write_text(text)
+        with pytest.raises(ConfigError) as info:
+            load_markers(path, obj)
+        assert str(info.value).startswith(f"{path}: ") and what in str(info.value), str(info.value)
