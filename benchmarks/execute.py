@@ -66,7 +66,7 @@ def main(argv: list[str] | None = None) -> int:
     for mode in chosen:
         xs = [float(k) for k in summary[mode]]
         ax.plot(xs, [v / args.trials for v in summary[mode].values()], "o-", label=mode)
-    ax.set_xlabel(f"chair base offset (cm; yaw 1.5 deg per cm; marker noise {args.noise_deg} deg)")
+    ax.set_xlabel(f"chair base offset, cm (and 1.5 deg of yaw per cm)\nmarker noise {args.noise_deg:g} deg / {args.noise_deg:g} mm")
     ax.set_ylabel(f"success rate ({args.trials} trials)")
     ax.set_ylim(-0.05, 1.05)
     ax.legend()
