@@ -28,10 +28,8 @@ first, then a search), releasing nothing unless that state is not a valid start 
 from __future__ import annotations
 
 import math
-import tempfile
 import time
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 
 import numpy as np
 
@@ -42,7 +40,7 @@ from foldenv.perception import (default_markers, estimate_joints, joint_frames, 
                                 wrap_angle)
 from foldenv.robot import base_transform
 from foldenv.robots import load_robot
-from foldenv.world import bullet_pose
+from foldenv.world import bullet_pose, load_object, object_filters
 
 SIM_HZ = 240.0
 GRAVITY = 9.81
@@ -294,18 +292,14 @@ class PhysicsExecutor(BulletClient):
         col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[3, 3, 0.05], physicsClientId=c)
         vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[3, 3, 0.05], rgbaColor=[0.85, 0.85, 0.8, 1], physicsClientId=c)
         self.floor = p.createMultiBody(0, col, vis, [0, 0, -0.05], physicsClientId=c)
-        # The chair's real pose in the world (the planned chair frame is the world frame).
-        self.chair_T = base_transform(drawn.dx, drawn.dy, drawn.dyaw)
+        # Where the plan has the object's root (the task's pose, planar) and where it really is.
+        x, y, z, yaw = scene.object.pose
+        self.plan_T = base_transform(x, y, yaw)
+        real = _planar(self.plan_T @ base_transform(drawn.dx, drawn.dy, drawn.dyaw))
         with suppress_stdout():
             self.robot = p.loadURDF(str(renderable_urdf(self.model.bullet_urdf())), scene.robot_base_position(), scene.robot_base_orientation(),
                                     useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c)
-            with tempfile.TemporaryDirectory() as tmp:
-                path = Path(tmp) / "object.urdf"
-                path.write_text(scene.object.urdf_text())
-                self.chair = p.loadURDF(str(path), [drawn.dx, drawn.dy, 0.0],
-                                        p.getQuaternionFromEuler([0, 0, drawn.dyaw]), useFixedBase=True,
-                                        flags=p.URDF_USE_INERTIA_FROM_FILE | p.URDF_USE_SELF_COLLISION
-                                        | p.URDF_USE_SELF_COLLISION_INCLUDE_PARENT, physicsClientId=c)
+            self.chair = load_object(c, scene, (real[0], real[1], z, real[2]), flags=p.URDF_USE_INERTIA_FROM_FILE)
         self.links = {p.getBodyInfo(self.robot, physicsClientId=c)[0].decode(): -1}
         joints, self.efforts, self.movable = {}, {}, []
         for j in range(p.getNumJoints(self.robot, physicsClientId=c)):
@@ -338,7 +332,7 @@ class PhysicsExecutor(BulletClient):
         for i in self.links.values():
             if i not in arm_links:
                 p.setCollisionFilterPair(self.robot, self.floor, i, -1, 0, physicsClientId=c)
-        p.setCollisionFilterPair(self.chair, self.floor, -1, -1, 0, physicsClientId=c)
+        object_filters(c, self.chair, self.chair_links, self.obj, self.floor)
         # Start: the robot at HOME with open fingers, the chair at its (perturbed) start.
         for name, value in model.locked_values(scene.robot).items():
             p.resetJointState(self.robot, joints[name], value, physicsClientId=c)
@@ -651,10 +645,11 @@ def _deviation(obs: Observation, planned_q, plan_T: np.ndarray, s: ExecSettings,
 
 
 def estimated_task(task: Task, obs: Observation, robot_T: np.ndarray | None = None) -> Task:
-    """The task as perceived: start at the estimated joints, the robot's base (world pose
-    `robot_T`, default the task's) in the estimated chair frame."""
+    """The task as perceived: start at the estimated joints, and the robot's base (world pose
+    `robot_T`, default the task's) placed relative to the object's root as it is seen there."""
     r = task.scene.robot
-    T = np.linalg.inv(base_transform(*obs.base)) @ (r.transform() if robot_T is None else robot_T)
+    x, y, _, yaw = task.scene.object.pose
+    T = base_transform(x, y, yaw) @ np.linalg.inv(base_transform(*obs.base)) @ (r.transform() if robot_T is None else robot_T)
     x, y, yaw = _planar(T)
     scene = replace(task.scene, robot=replace(r, x=x, y=y, yaw=yaw))
     start = tuple(min(max(v, j.lower), j.upper) for v, j in zip(obs.joints, task.scene.articulated.joints))
@@ -872,7 +867,7 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
         if record:
             ex.frame_every = int(SIM_HZ / 6)
         ex.hold_still(s.settle_s)  # the chair settles on its hinges under gravity
-        steps, plan_T, i = doc["steps"], np.eye(4), 0
+        steps, plan_T, i = doc["steps"], ex.plan_T, 0
         obs = ex.observe(rng, *noise, n_frames=s.first_frames)
         expect_q = steps[0]["object_waypoints"][0]
         why = _deviation(obs, expect_q, plan_T, s, names)

@@ -102,33 +102,10 @@ class World(BulletClient):
         self._pads_on: frozenset = frozenset()  # (pad link, held chair link) index pairs that may touch
 
     def _load_object(self, scene: Scene) -> int:
-        """The object's body, its root fixed at the task's pose. A URDF file is loaded where it
-        lies (pybullet finds its meshes from there); the generated chair through a temporary file."""
-        x, y, z, yaw = scene.object.pose
-        orn = [0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)]
-        # Every pair of links is checked (parent-child too); _object_filters allows the ones that may touch.
-        flags = p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_INCLUDE_PARENT
-        with contextlib.ExitStack() as stack:
-            path = scene.object.urdf_file
-            if path is None:
-                path = Path(stack.enter_context(tempfile.TemporaryDirectory())) / "object.urdf"
-                path.write_text(scene.object.urdf_text())
-            try:
-                return p.loadURDF(str(path), [x, y, z], orn, useFixedBase=True, flags=flags, physicsClientId=self.client)
-            except p.error as exc:
-                raise ValueError(f"pybullet cannot load the object's URDF {path}: {exc}") from None
+        return load_object(self.client, scene)
 
     def _object_filters(self) -> None:
-        """Object contacts that are not collisions: pairs of its links that may touch (the task's
-        `may_touch`), and links not in `on_floor` against the floor (the root, by default)."""
-        c = self.client
-        for pair in self.obj.may_touch:
-            a, b = sorted(pair)
-            p.setCollisionFilterPair(self.chair, self.chair, self.chair_links[a], self.chair_links[b], 0,
-                                     physicsClientId=c)
-        for name, i in self.chair_links.items():
-            if name not in self.obj.on_floor:
-                p.setCollisionFilterPair(self.chair, self.floor, i, -1, 0, physicsClientId=c)
+        object_filters(self.client, self.chair, self.chair_links, self.obj, self.floor)
 
     def _links(self, body: int) -> dict[str, int]:
         c = self.client
@@ -298,3 +275,34 @@ class World(BulletClient):
                                lightDirection=[1, -1, 2], lightAmbientCoeff=0.6, lightDiffuseCoeff=0.5,
                                shadow=0, physicsClientId=c)
         return np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
+
+
+def load_object(client: int, scene: Scene, pose: tuple[float, float, float, float] | None = None,
+                flags: int = 0) -> int:
+    """The object's body, its root fixed at `pose` (x, y, z, yaw; default the task's). A URDF file is
+    loaded where it lies (pybullet finds its meshes from there); the generated chair through a
+    temporary file. `flags` are added to pybullet's (the executor's inertia from the file)."""
+    x, y, z, yaw = scene.object.pose if pose is None else pose
+    orn = [0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)]
+    # Every pair of links is checked (parent-child too); object_filters allows the ones that may touch.
+    flags |= p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_INCLUDE_PARENT
+    with contextlib.ExitStack() as stack:
+        path = scene.object.urdf_file
+        if path is None:
+            path = Path(stack.enter_context(tempfile.TemporaryDirectory())) / "object.urdf"
+            path.write_text(scene.object.urdf_text())
+        try:
+            return p.loadURDF(str(path), [x, y, z], orn, useFixedBase=True, flags=flags, physicsClientId=client)
+        except p.error as exc:
+            raise ValueError(f"pybullet cannot load the object's URDF {path}: {exc}") from None
+
+
+def object_filters(client: int, body: int, links: dict[str, int], obj, floor: int) -> None:
+    """Object contacts that are not collisions: pairs of its links that may touch (the task's
+    `may_touch`), and links not in `on_floor` against the floor (the root, by default)."""
+    for pair in obj.may_touch:
+        a, b = sorted(pair)
+        p.setCollisionFilterPair(body, body, links[a], links[b], 0, physicsClientId=client)
+    for name, i in links.items():
+        if name not in obj.on_floor:
+            p.setCollisionFilterPair(body, floor, i, -1, 0, physicsClientId=client)
