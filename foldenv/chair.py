@@ -5,9 +5,12 @@ feet on the ground. Two revolute joints fold the chair:
 
 - `seat_hinge` (back_frame -> seat): the seat's front edge swings up until the seat
   lies in front of the back frame;
-- `rear_leg_hinge` (back_frame -> rear_legs): the rear legs swing back and up toward
-  the back frame (to `rear_fold`, at most parallel to it). (An X-fold would drive the rear feet through the
+- `rear_leg_hinge` (back_frame -> rear_legs): the rear legs swing back and up until they
+  lie parallel to the back frame, beside it. (An X-fold would drive the rear feet through the
   floor while the back frame stays put, so these legs fold the other way.)
+
+Folded, the seat and the rear legs are parallel to the back frame, about 12 mm and 14 mm
+clear of it (the default chair), as a real folding chair closes.
 
 Positive joint values fold. The frame is x forward (the seat's front), y to the chair's
 left, z up, origin on the ground below the middle of the back frame's feet.
@@ -39,10 +42,9 @@ class ChairDims:
     tube: float = 0.025  # square tube side
     rear_hinge_height: float = 0.42
     rear_leg_spread: float = 0.40  # how far behind the front feet the rear feet stand
-    # How far the rear legs swing back and up, rad (their stop). 2.0 leaves them about 20
-    # degrees short of parallel with the back frame: the PR2 at its default placement
-    # cannot follow them further.
-    rear_fold: float = 2.0
+    # A stop for the rear legs, rad: they fold to it or to parallel with the back frame,
+    # whichever comes first (the default is no stop: parallel, 2.334 rad for these dimensions).
+    rear_fold: float = math.pi
     rear_width: float = 0.52  # outside the back frame, so the legs fold beside it
 
     def __post_init__(self):
@@ -132,7 +134,7 @@ class ChairDims:
     def folded(self) -> dict[str, float]:
         """Joint values of the folded chair: seat and rear legs parallel to the back frame."""
         return {
-            SEAT_JOINT: math.pi / 2 + self.back_tilt - 0.12,
+            SEAT_JOINT: math.pi / 2 + self.back_tilt,
             REAR_LEG_JOINT: min(self.rear_fold, math.pi - self.back_tilt - self.rear_leg_angle),
         }
 

@@ -86,6 +86,29 @@ def test_folded_is_compact(world):
     assert depth["folded"] < 0.7 * depth["unfolded"], depth
 
 
+def test_folded_is_fully_folded(world):
+    """Folded, the seat and the rear legs lie parallel to the back frame, their tubes and panel
+    a centimetre or two from it (a real folding chair closes flat), at their joints' upper
+    limits, and nothing of the chair passes through anything."""
+    obj = world.obj
+    q = obj.values("folded")
+    assert np.allclose(q, obj.upper)
+    world.set_object(q)
+    assert world.collision() is None
+    poses = obj.link_poses(q)
+    tilt = ChairDims().back_tilt
+    frame_up = np.array([-math.sin(tilt), 0.0, math.cos(tilt)])  # along the back frame's tubes
+    seat_depth = poses["seat"][:3, 0]  # the seat's hinge-to-front-edge direction
+    legs_up = -poses["rear_legs"][:3, 2]  # the legs run along their link's -z: hinge to feet
+    assert float(seat_depth @ frame_up) == pytest.approx(1.0, abs=1e-6)
+    assert float(legs_up @ frame_up) == pytest.approx(1.0, abs=1e-6)
+    c = world.client
+    for link in ("seat", "rear_legs"):
+        gap = min(pt[8] for pt in p.getClosestPoints(world.chair, world.chair, 0.1, world.chair_links["back_frame"],
+                                                     world.chair_links[link], physicsClientId=c))
+        assert 0.005 < gap < 0.02, (link, gap)
+
+
 def test_pinocchio_link_poses_match_pybullet(world, rng):
     obj = world.obj
     for _ in range(10):
@@ -113,9 +136,11 @@ def test_variants_change_the_geometry(tmp_path):
             w.set_object(w.obj.values(q))
             assert w.collision() is None, name
     # The folded values follow the dimensions too.
-    steep = ChairDims(back_tilt=0.20, rear_fold=3.0)
-    assert steep.folded()[SEAT_JOINT] == pytest.approx(math.pi / 2 + 0.20 - 0.12)
-    assert steep.folded()[REAR_LEG_JOINT] != ChairDims(rear_fold=3.0).folded()[REAR_LEG_JOINT]
+    steep = ChairDims(back_tilt=0.20)
+    assert steep.folded()[SEAT_JOINT] == pytest.approx(math.pi / 2 + 0.20)
+    assert steep.folded()[REAR_LEG_JOINT] != ChairDims().folded()[REAR_LEG_JOINT]
+    # rear_fold (old task files set it) is a stop before parallel.
+    assert ChairDims(rear_fold=2.0).folded()[REAR_LEG_JOINT] == 2.0
     assert ArticulatedObject(chair_urdf(steep)).upper.max() == pytest.approx(max(steep.folded().values()), abs=1e-4)
 
 

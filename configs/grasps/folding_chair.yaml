@@ -26,3 +26,8 @@ grasps:
   - {id: rear_leg_diag_26, link: rear_legs, xyz: [0.0, -0.2475, -0.26], rpy: [3.1416, 0.7854, 1.5708], note: "right rear leg from the robot's side, tilted 45 deg along the leg toward the foot (pads on its front and back faces), 26 cm below the hinge"}
   - {id: rear_right_leg_36, link: rear_legs, xyz: [0.0, -0.2475, -0.36], rpy: [3.1416, 0.0, 1.5708], note: "right rear leg near the foot, from the robot's side: high once the legs swing up"}
   - {id: rear_leg_diag_36, link: rear_legs, xyz: [0.0, -0.2475, -0.36], rpy: [3.1416, 0.7854, 1.5708], note: "right rear leg near the foot, from behind and the robot's side"}
+  # Appended for the full fold (never reorder: the shipped policy's actions index this list).
+  # The folded rear legs lie beside the back frame from the rear hinge (0.42 m) up and their
+  # foot bar over the backrest's top: the grasps above leave no room for the fingers then.
+  # Below the hinge the tube is free, and from the side and above (44 deg) the forearm clears the base.
+  - {id: back_right_tube_28_low, link: back_frame, xyz: [-0.0745, -0.2075, 0.2800], rpy: [-0.3647, 0.7660, 1.3120], note: "right tube at 0.28 m, below the rear hinge, from the robot's side and above: free when the rear legs are folded"}

@@ -12,3 +12,6 @@ planner:
   seed: 0
   time_limit: 120
   max_expansions: 5000
+  # Folds stop for a regrasp at 1 rad steps (and at the limits): no single stance folds the
+  # chair all the way, and a coarser lattice leaves the search fewer configurations to visit.
+  fold_step: 1.0
