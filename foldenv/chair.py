@@ -132,10 +132,13 @@ class ChairDims:
         return math.hypot(hx + self.rear_leg_spread, hz - 0.5 * self.tube)
 
     def folded(self) -> dict[str, float]:
-        """Joint values of the folded chair: seat and rear legs parallel to the back frame."""
+        """Joint values of the folded chair: seat and rear legs parallel to the back frame.
+
+        Rounded as the URDF writes them (they are its joints' upper limits), so that the
+        folded chair is never a hair outside its own limits."""
         return {
-            SEAT_JOINT: math.pi / 2 + self.back_tilt,
-            REAR_LEG_JOINT: min(self.rear_fold, math.pi - self.back_tilt - self.rear_leg_angle),
+            SEAT_JOINT: round(math.pi / 2 + self.back_tilt, 5),
+            REAR_LEG_JOINT: round(min(self.rear_fold, math.pi - self.back_tilt - self.rear_leg_angle), 5),
         }
 
     def limits(self) -> dict[str, tuple[float, float]]:

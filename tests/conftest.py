@@ -33,6 +33,16 @@ def task():
 
 
 @pytest.fixture(scope="session")
+def default_plan(task):
+    """BFS's plan of the default task, planned once for the session (the full fold takes ~35 s)."""
+    from foldenv.planning import plan_task
+
+    result = plan_task(task, time_limit=240)
+    assert result.solved, result.search.reason
+    return result
+
+
+@pytest.fixture(scope="session")
 def shared_world(task):
     w = World(task.scene)
     yield w

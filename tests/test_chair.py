@@ -137,7 +137,7 @@ def test_variants_change_the_geometry(tmp_path):
             assert w.collision() is None, name
     # The folded values follow the dimensions too.
     steep = ChairDims(back_tilt=0.20)
-    assert steep.folded()[SEAT_JOINT] == pytest.approx(math.pi / 2 + 0.20)
+    assert steep.folded()[SEAT_JOINT] == pytest.approx(math.pi / 2 + 0.20, abs=1e-5)
     assert steep.folded()[REAR_LEG_JOINT] != ChairDims().folded()[REAR_LEG_JOINT]
     # rear_fold (old task files set it) is a stop before parallel.
     assert ChairDims(rear_fold=2.0).folded()[REAR_LEG_JOINT] == 2.0

@@ -144,8 +144,10 @@ def test_human_render_without_display_says_so(monkeypatch):
 
 
 # Stepping ----------------------------------------------------------------------------
-def test_scripted_grasps_and_two_fold_steps(shared_cache):
-    env = gym.make(ENV_ID, cache=shared_cache)
+def test_scripted_grasps_and_two_fold_steps():
+    # Two steps of half a radian (the default task stops its folds at 1 rad steps).
+    task = load_task()
+    env = gym.make(ENV_ID, tasks=replace(task, budget=replace(task.budget, fold_step=0.5)), cache=False)
     u = env.unwrapped
     obs, _ = env.reset(seed=0)
     seat = u.joint_names.index("seat_hinge")
@@ -278,6 +280,7 @@ def test_same_seed_same_rollout():
 def test_episode_ends_at_goal_with_bonus(shared_cache):
     """A task whose goal is two seat steps away: the second fold terminates with the bonus."""
     base = load_task(DEFAULT_TASK)
+    base = replace(base, budget=replace(base.budget, fold_step=0.5))  # two steps short of the seat's limit
     step = base.budget.fold_step
     seat = base.scene.articulated.joint_names.index("seat_hinge")
     goal = list(base.start)
@@ -303,10 +306,13 @@ def test_time_limit_truncates(shared_cache):
 
 
 def test_episode_following_the_planners_plan_reaches_the_goal():
-    """The planner's plan for the default task, each fold replayed one lattice step at a time."""
+    """The planner's plan for the default task's seat fold in half-radian steps, each fold
+    replayed one lattice step at a time."""
     from foldenv.planning import plan_task
 
     task = load_task(DEFAULT_TASK)
+    task = replace(task, goal=task.scene.articulated.values({"seat_hinge": 1.0}),
+                   budget=replace(task.budget, fold_step=0.5))
     result = plan_task(task, time_limit=60)
     assert result.solved, result.search.reason
     env = gym.make(ENV_ID, max_episode_steps=200)

@@ -139,10 +139,9 @@ def test_one_task_evaluation(tiny_model, tmp_path):
 
 @pytest.mark.slow
 @pytest.mark.skipif(not DEFAULT_MODEL.is_file(), reason="no shipped model")
-def test_shipped_model_needs_fewer_checks_on_the_default_task():
-    task = load_task()
-    bfs = plan_task(task, "bfs")
-    learned = plan_task(task, "learned")
+def test_shipped_model_needs_fewer_checks_on_the_default_task(default_plan):
+    bfs = default_plan
+    learned = plan_task(default_plan.task, "learned")
     assert bfs.solved and learned.solved
     # The model retrained on the honest gripper: 33 learned vs 385 BFS checks when it was shipped.
     assert learned.stats()["reachability_checks"] * 3 <= bfs.stats()["reachability_checks"]

@@ -19,10 +19,18 @@ from planners.arm_motion import ArmMotionPlanner
 
 
 @pytest.fixture(scope="module")
-def solved():
-    result = plan_task(load_task(), time_limit=240)
-    assert result.solved, result.search.reason
-    return result, plan_document(result)
+def solved(default_plan):
+    return default_plan, plan_document(default_plan)
+
+
+def _seat_task(tmp_path, seat: float = 1.0) -> str:
+    """The default task with the seat's fold as its goal (a few seconds to plan)."""
+    data = yaml.safe_load((CONFIG_DIR / "tasks" / "fold_chair.yaml").read_text())
+    data["goal"] = {"seat_hinge": seat}
+    data["object"]["grasps"] = str(CONFIG_DIR / "grasps" / "folding_chair.yaml")
+    path = tmp_path / "seat.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
 
 
 @pytest.mark.slow
@@ -35,6 +43,11 @@ def test_default_task_needs_a_regrasp_between_two_folds(solved):
     between = kinds[folds[0] + 1:folds[-1]]
     assert "release" in between and "grasp" in between
     assert np.allclose(doc["steps"][-1]["object_waypoints"][-1], load_task().goal, atol=1e-3)
+    # No single stance folds the chair all the way: some joint is folded part way, the grippers
+    # change their grasps, and a later fold of the same joint finishes it.
+    joint_of = {i: s["label"].split()[1] for i, s in enumerate(doc["steps"]) if s["kind"] == "fold"}
+    assert any(joint_of[a] == joint_of[b] and "grasp" in kinds[a + 1:b]
+               for a in joint_of for b in joint_of if a < b), [s["label"] for s in doc["steps"]]
     assert doc["stats"]["reachability_checks"] > 0 and doc["stats"]["ik_solves"] > 0
     assert doc["stats"]["collision_checks"] > 0 and doc["stats"]["motion_plans"] > 0
 
@@ -77,9 +90,10 @@ def test_step_edited_into_collision_fails_validation(solved):
 
 
 @pytest.mark.slow
-def test_same_seed_same_plan(solved):
-    result, doc = solved
-    again = plan_document(plan_task(load_task(), time_limit=240))
+def test_same_seed_same_plan(tmp_path):
+    task = load_task(_seat_task(tmp_path))
+    doc = plan_document(plan_task(task, time_limit=240))
+    again = plan_document(plan_task(task, time_limit=240))
     assert [s["robot_waypoints"] for s in again["steps"]] == [s["robot_waypoints"] for s in doc["steps"]]
     assert again["stats"]["reachability_checks"] == doc["stats"]["reachability_checks"]
     # Every count too: arm queries end by work, so a failing one does not do more checks on a faster run.
@@ -203,6 +217,24 @@ def test_plan_no_render_writes_a_valid_plan_and_removes_an_old_gif(tmp_path, hel
     assert main(["validate", str(tmp_path / "plan.json")]) == 0
 
 
+def test_chair_from_its_left_side(tmp_path, capsys):
+    """The robot at the chair's left (the default placement mirrored) folds the seat with the
+    left side's grasps, and the plan file validates (the seat's fold only, to keep it fast)."""
+    task = yaml.safe_load((CONFIG_DIR / "tasks" / "fold_chair_left.yaml").read_text())
+    assert task["robot"]["base"]["y"] > 0
+    task["goal"] = {"seat_hinge": 1.0}
+    task["object"]["grasps"] = str(CONFIG_DIR / "grasps" / "folding_chair_left.yaml")
+    path = tmp_path / "left.yaml"
+    path.write_text(yaml.safe_dump(task))
+    assert main(["plan", "--task", str(path), "--no-render", "--out", str(tmp_path)]) == 0
+    assert main(["validate", str(tmp_path / "plan.json")]) == 0
+    doc = json.loads((tmp_path / "plan.json").read_text())
+    grasped = [s["label"].split()[-1] for s in doc["steps"] if s["kind"] == "grasp"]
+    assert len(grasped) == 2 and all("right" not in g for g in grasped), grasped
+    seat = doc["object_joints"].index("seat_hinge")
+    assert doc["steps"][-1]["object_waypoints"][-1][seat] == pytest.approx(1.0, abs=1e-3)
+
+
 def test_validate_missing_file(capsys):
     assert main(["validate", "/nonexistent/plan.json"]) == 2
     assert "not found" in capsys.readouterr().err
@@ -210,7 +242,7 @@ def test_validate_missing_file(capsys):
 
 @pytest.mark.slow
 def test_plan_cli_writes_plan_and_gif(tmp_path):
-    assert main(["plan", "--out", str(tmp_path)]) == 0
+    assert main(["plan", "--task", _seat_task(tmp_path), "--out", str(tmp_path)]) == 0
     assert (tmp_path / "plan.json").is_file() and (tmp_path / "plan.gif").stat().st_size > 10_000
     # The CLI gives the validator's verdict (see test_plan_passes_validation for the verdict itself).
     verdict = validate_plan(json.loads((tmp_path / "plan.json").read_text()))

@@ -35,6 +35,7 @@ RIGHT, LEFT = slice(0, 7), slice(7, 14)
 def task_file(tmp_path_factory):
     data = yaml.safe_load(DEFAULT_TASK.read_text())
     data["goal"] = {"seat_hinge": 1.0, "rear_leg_hinge": 2.0}
+    data["object"]["dims"] = {"rear_fold": 2.0}  # a stop at 2.0: the rear legs' upper limit
     data["name"] = "fold_seat_halfway"
     path = tmp_path_factory.mktemp("task") / "task.yaml"
     path.write_text(yaml.safe_dump(data))
