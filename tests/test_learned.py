@@ -143,7 +143,7 @@ def test_shipped_model_needs_fewer_checks_on_the_default_task(default_plan):
     bfs = default_plan
     learned = plan_task(default_plan.task, "learned")
     assert bfs.solved and learned.solved
-    # The model retrained on the honest gripper: 33 learned vs 385 BFS checks when it was shipped.
+    # The model retrained for the full fold: 122 learned vs 1465 BFS checks when it was shipped.
     assert learned.stats()["reachability_checks"] * 3 <= bfs.stats()["reachability_checks"]
 
 
