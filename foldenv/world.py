@@ -1,4 +1,4 @@
-"""The world: the robot, the object and the floor in a pybullet client this object owns.
+"""The world: the robot, the articulated object and the floor in a pybullet client this object owns.
 
 pybullet is used for what it does well: collision checking and rendering. Kinematics
 for IK come from pinocchio (foldenv.robot); a test checks the two agree.
@@ -7,13 +7,14 @@ for IK come from pinocchio (foldenv.robot); a test checks the two agree.
 from __future__ import annotations
 
 import contextlib
+import math
 from collections import Counter
 from pathlib import Path
 import tempfile
 
 import numpy as np
 
-from foldenv.assets import suppress_stdout
+from foldenv.assets import renderable_urdf, suppress_stdout
 from foldenv.bullet import BulletClient, pybullet as p
 from foldenv.config import Scene
 
@@ -51,20 +52,16 @@ class World(BulletClient):
         if self.client < 0:
             raise RuntimeError("pybullet could not open a GUI: is there a display? (use render_mode='rgb_array')")
         c = self.client
-        plane_col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[3, 3, 0.05], physicsClientId=c)
-        plane_vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[3, 3, 0.05], rgbaColor=[0.85, 0.85, 0.8, 1], physicsClientId=c)
-        self.floor = p.createMultiBody(0, plane_col, plane_vis, [0, 0, -0.05], physicsClientId=c)
+        # The floor: a slab whose top is z = 0, thick enough that no link can pass below it unseen.
+        plane_col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[3, 3, 0.5], physicsClientId=c)
+        plane_vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[3, 3, 0.5], rgbaColor=[0.85, 0.85, 0.8, 1], physicsClientId=c)
+        self.floor = p.createMultiBody(0, plane_col, plane_vis, [0, 0, -0.5], physicsClientId=c)
         with suppress_stdout():
-            self.robot = p.loadURDF(
-                str(model.bullet_urdf()), scene.robot_base_position(), scene.robot_base_orientation(),
+            self.robot = p.loadURDF(  # the visual meshes renderable in colour (assets.renderable_urdf)
+                str(renderable_urdf(model.bullet_urdf())), scene.robot_base_position(), scene.robot_base_orientation(),
                 useFixedBase=True, flags=p.URDF_USE_SELF_COLLISION, physicsClientId=c,
             )
-            with tempfile.TemporaryDirectory() as tmp:
-                path = Path(tmp) / "object.urdf"
-                path.write_text(scene.object.urdf_text())
-                # Parent-child pairs too: a folding link must not pass through its parent.
-                flags = p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_INCLUDE_PARENT
-                self.chair = p.loadURDF(str(path), [0, 0, 0], useFixedBase=True, flags=flags, physicsClientId=c)
+            self.chair = self._load_object(scene)
         self.robot_links = self._links(self.robot)
         self.chair_links = self._links(self.chair)
         self.robot_link_name = {i: n for n, i in self.robot_links.items()}
@@ -82,7 +79,7 @@ class World(BulletClient):
         urdf_text = scene.object.urdf_text()
         # arm -> grasp id -> GraspFit: how each gripper holds each grasp
         self.fits = {arm: gripper.fit_grasps(scene.grasps, urdf_text, self.calibration[arm],
-                                             model.arm(arm).gripper) for arm in self.arms}
+                                             model.arm(arm).gripper, base=scene.object.urdf_dir) for arm in self.arms}
         cj = {p.getJointInfo(self.chair, j, physicsClientId=c)[1].decode(): j
               for j in range(p.getNumJoints(self.chair, physicsClientId=c))}
         self.chair_joints = [cj[n] for n in self.obj.joint_names]
@@ -95,8 +92,7 @@ class World(BulletClient):
         for n, i in self.robot_links.items():
             if i not in self.arm_links:
                 p.setCollisionFilterPair(self.robot, self.floor, i, -1, 0, physicsClientId=c)
-        # The object's base link stands on the floor.
-        p.setCollisionFilterPair(self.chair, self.floor, -1, -1, 0, physicsClientId=c)
+        self._object_filters()
         for name, value in model.locked_values(scene.robot).items():
             p.resetJointState(self.robot, joints[name], value, physicsClientId=c)
         self.fingers: dict[str, float] = {}
@@ -104,6 +100,12 @@ class World(BulletClient):
             self.set_fingers(arm, self.calibration[arm].open)
         self.grasped: dict[str, str] = {}  # arm -> what it holds (a grasp id or a chair link), from set_grasped
         self._pads_on: frozenset = frozenset()  # (pad link, held chair link) index pairs that may touch
+
+    def _load_object(self, scene: Scene) -> int:
+        return load_object(self.client, scene)
+
+    def _object_filters(self) -> None:
+        object_filters(self.client, self.chair, self.chair_links, self.obj, self.floor)
 
     def _links(self, body: int) -> dict[str, int]:
         c = self.client
@@ -216,7 +218,7 @@ class World(BulletClient):
             if pt[8] >= (-PENETRATION_TOL if other == self.chair and (la, lb) in pads_on else limit):
                 continue
             if other == self.chair:
-                hits.append(f"robot {self.robot_link_name[la]} hits chair {self.chair_link_name[lb]}"
+                hits.append(f"robot {self.robot_link_name[la]} hits object {self.chair_link_name[lb]}"
                             + (f" ({-pt[8] * 1000:.1f} mm deep)" if (la, lb) in pads_on else ""))
             elif other == self.robot:
                 a, b = sorted((self.robot_link_name[la], self.robot_link_name[lb]))
@@ -230,9 +232,11 @@ class World(BulletClient):
                 continue
             if pt[2] == self.chair:
                 a, b = sorted((self.chair_link_name[pt[3]], self.chair_link_name[pt[4]]))
-                hits.append(f"chair self-collision {a} / {b}")
+                hits.append(f"object self-collision {a} / {b}")
+            elif pt[2] == self.floor:
+                hits.append(f"object {self.chair_link_name[pt[3]]} below the floor ({-pt[8] * 1000:.1f} mm)")
             else:
-                hits.append(f"chair {self.chair_link_name[pt[3]]} hits {self._body_name(pt[2])}")
+                hits.append(f"object {self.chair_link_name[pt[3]]} hits {self._body_name(pt[2])}")
         return min(hits) if hits else None
 
     def _body_name(self, body: int) -> str:
@@ -271,3 +275,34 @@ class World(BulletClient):
                                lightDirection=[1, -1, 2], lightAmbientCoeff=0.6, lightDiffuseCoeff=0.5,
                                shadow=0, physicsClientId=c)
         return np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
+
+
+def load_object(client: int, scene: Scene, pose: tuple[float, float, float, float] | None = None,
+                flags: int = 0) -> int:
+    """The object's body, its root fixed at `pose` (x, y, z, yaw; default the task's). A URDF file is
+    loaded where it lies (pybullet finds its meshes from there); the generated chair through a
+    temporary file. `flags` are added to pybullet's (the executor's inertia from the file)."""
+    x, y, z, yaw = scene.object.pose if pose is None else pose
+    orn = [0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)]
+    # Every pair of links is checked (parent-child too); object_filters allows the ones that may touch.
+    flags |= p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_INCLUDE_PARENT
+    with contextlib.ExitStack() as stack:
+        path = scene.object.urdf_file
+        if path is None:
+            path = Path(stack.enter_context(tempfile.TemporaryDirectory())) / "object.urdf"
+            path.write_text(scene.object.urdf_text())
+        try:
+            return p.loadURDF(str(path), [x, y, z], orn, useFixedBase=True, flags=flags, physicsClientId=client)
+        except p.error as exc:
+            raise ValueError(f"pybullet cannot load the object's URDF {path}: {exc}") from None
+
+
+def object_filters(client: int, body: int, links: dict[str, int], obj, floor: int) -> None:
+    """Object contacts that are not collisions: pairs of its links that may touch (the task's
+    `may_touch`), and links not in `on_floor` against the floor (the root, by default)."""
+    for pair in obj.may_touch:
+        a, b = sorted(pair)
+        p.setCollisionFilterPair(body, body, links[a], links[b], 0, physicsClientId=client)
+    for name, i in links.items():
+        if name not in obj.on_floor:
+            p.setCollisionFilterPair(body, floor, i, -1, 0, physicsClientId=client)
