@@ -84,7 +84,7 @@ def test_todays_task_files_and_suites_load_unchanged():
     # The chair generator's facts: both links held to fold, seat and legs on the floor, every pair checked.
     assert {j.hold for j in obj.joints} == {"both_links"}
     assert obj.on_floor == obj.link_names - {obj.base_link} and obj.may_touch == frozenset()
-    assert task.fold_steps() == (0.5, 0.5)
+    assert task.fold_steps() == (1.0, 1.0)  # the default task's planner.fold_step (the full fold's regrasps)
     for suite in ("smoke", "heldout"):
         assert load_tasks(CONFIG_DIR / "eval" / f"{suite}.yaml")
 
