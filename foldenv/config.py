@@ -70,7 +70,7 @@ class Scene:
         return self.robot.model
 
     def robot_base_position(self) -> list[float]:
-        return [self.robot.x, self.robot.y, 0.0]
+        return [self.robot.x, self.robot.y, self.robot.model.base_height]
 
     def robot_base_orientation(self) -> list[float]:
         return [0.0, 0.0, math.sin(self.robot.yaw / 2), math.cos(self.robot.yaw / 2)]

@@ -297,6 +297,7 @@ class PhysicsExecutor(BulletClient):
         self.pad_links = {arm: [self.links[n] for n in model.arm(arm).gripper.pad_links] for arm in arms}
         self.palm = {arm: self.links[model.arm(arm).gripper.palm_link] for arm in arms}
         self.tool = {arm: self.links[model.arm(arm).tool_frame] for arm in arms}
+        self._tool_in_link = {arm: model.arm(arm).tool_in_link() for arm in arms}
         self.calibration = {arm: model.arm(arm).gripper.calibration for arm in arms}
         self.fits = {arm: gripper.fit_grasps(scene.grasps, scene.object.urdf_text(), self.calibration[arm],
                                              model.arm(arm).gripper) for arm in arms}
@@ -374,7 +375,7 @@ class PhysicsExecutor(BulletClient):
         return bullet_pose(s[0], s[1]) if com else bullet_pose(s[4], s[5])
 
     def tool_pose(self, arm: str) -> np.ndarray:
-        return self._link_T(self.robot, self.tool[arm])
+        return self._link_T(self.robot, self.tool[arm]) @ self._tool_in_link[arm]
 
     def grasp_pose(self, grasp: str) -> np.ndarray:
         """Where grasp point `grasp` really is (the chair's true link pose in this simulation)."""

@@ -110,6 +110,7 @@ def calibration(robot_file: Path, arm: str) -> Calibration:
         drive = [(joints[n], m, o) for n, m, o in grip.linkage()]
         pads = {links[n] for n in grip.pad_links}
         tool = links[grip.tool_frame]
+        tool_in_link = model.arm(arm).tool_in_link()
         xs = np.arange(-SEARCH_APPROACH, SEARCH_APPROACH, 0.0005)
         zs = np.arange(-SEARCH_SIDE, SEARCH_SIDE, 0.0005)
         thetas = np.linspace(grip.lower, grip.upper, 56)
@@ -118,7 +119,7 @@ def calibration(robot_file: Path, arm: str) -> Calibration:
             for j, m, o in drive:
                 p.resetJointState(robot, j, m * th + o, physicsClientId=c)
             s = p.getLinkState(robot, tool, computeForwardKinematics=True, physicsClientId=c)
-            T = bullet_pose(s[4], s[5])
+            T = bullet_pose(s[4], s[5]) @ tool_in_link
 
             def cast(points):
                 pts = np.array([_tool_point(x, 0.0, z, ax, cl) for x, z in points])

@@ -48,7 +48,10 @@ class RobotPose:
         return load_robot(self.file)
 
     def transform(self) -> np.ndarray:
-        return base_transform(self.x, self.y, self.yaw)
+        """4x4 pose of the robot's base link in the world: on the floor, or as high above it as the robot file says."""
+        T = base_transform(self.x, self.y, self.yaw)
+        T[2, 3] = self.model.base_height
+        return T
 
     def with_joints(self, **values: float) -> "RobotPose":
         from dataclasses import replace
@@ -83,6 +86,12 @@ class ArmKinematics:
         self._qidx = [self.model.idx_qs[i] for i in ids]
         self._vidx = [self.model.idx_vs[i] for i in ids]  # Jacobian columns in the file's joint order
         self.frame_id = self.model.getFrameId(spec.tool_frame)
+        if spec.tool_offset is not None:  # a frame of its own, fixed in the tool_frame link
+            f = self.model.frames[self.frame_id]
+            tool = pin.Frame(spec.tool_frame + "/tool", f.parentJoint, self.frame_id,
+                             f.placement * pin.SE3(spec.tool_in_link()), pin.FrameType.OP_FRAME)
+            self.frame_id = self.model.addFrame(tool)
+            self.data = self.model.createData()  # sized for the new frame
         self.base = pose.transform()
         self.base_inv = np.linalg.inv(self.base)
         self.lower = np.array(spec.lower, dtype=float)

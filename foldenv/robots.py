@@ -24,7 +24,7 @@ import numpy as np
 from pydantic import BaseModel, Field
 
 from foldenv.assets import CONFIG_DIR, REPO_ROOT, erd_share
-from foldenv.loader import FORBID, Bool, ConfigError, Float, Name, load
+from foldenv.loader import FORBID, Bool, ConfigError, Float, Name, NonNegativeFloat, load
 
 DEFAULT_ROBOT = CONFIG_DIR / "robots" / "pr2.yaml"
 # Continuous joints get two turns of range, so a fold's closed chain can follow a roll past
@@ -60,9 +60,16 @@ class _Gripper(_File):
     flip_equivalent: Bool = False  # a half-turn about the approach gives the same grasp
 
 
+class _Offset(_File):
+    xyz: tuple[Float, Float, Float] = (0.0, 0.0, 0.0)
+    rpy: tuple[Float, Float, Float] = (0.0, 0.0, 0.0)  # rad, URDF convention
+
+
 class _Arm(_File):
     joints: Annotated[list[Name], Field(min_length=1)]
     tool_frame: Name
+    # The tool frame as a fixed pose in the `tool_frame` link, for a URDF with no frame between the pads.
+    tool_offset: _Offset | None = None
     tool_axes: _ToolAxes = _ToolAxes()
     home: list[Float]
     gripper: _Gripper
@@ -79,6 +86,8 @@ class _RobotFile(_File):
     urdf: Name
     srdf: Name | None = None
     base_link: Name
+    # m: the base link above the floor (a robot on a pedestal); 0 for a base link on the floor.
+    base_height: NonNegativeFloat = 0.0
     placement: _Placement = _Placement()
     locked: dict[Name, Float] = {}
     torso: Name | None = None
@@ -166,6 +175,15 @@ class Arm:
     upper: tuple[float, ...]
     links: frozenset[str]  # every link that moves with the arm (its gripper's too)
     shoulder_link: str  # the first joint's child: the centre of the arm's reach
+    tool_offset: tuple[tuple[float, ...], tuple[float, ...]] | None = None  # (xyz, rpy) in the tool_frame link
+
+    def tool_in_link(self) -> np.ndarray:
+        """4x4 pose of the tool frame in its `tool_frame` link (identity without an offset)."""
+        if self.tool_offset is None:
+            return np.eye(4)
+        from foldenv.grasps import pose_matrix
+
+        return pose_matrix(*self.tool_offset)
 
     @property
     def dof(self) -> int:
@@ -196,6 +214,7 @@ class RobotModel:
         if spec.base_link not in link_set:
             raise bad("base_link", f"{spec.base_link!r} is no link of {self.urdf.name}")
         self.base_link = spec.base_link
+        self.base_height = spec.base_height
         self.placement = (spec.placement.x, spec.placement.y, spec.placement.yaw)
         children: dict[str, list[UrdfJoint]] = {}
         for j in joints.values():
@@ -286,8 +305,10 @@ class RobotModel:
             gripper = Gripper(arm, g.joint, followers, tuple(g.pad_links), driven.parent, a.tool_frame,
                               AXES[a.tool_axes.approach], AXES[a.tool_axes.closing], driven.lower, driven.upper, path,
                               None if g.hand is None else (tuple(g.hand.lo), tuple(g.hand.hi)), g.flip_equivalent)
+            offset = None if a.tool_offset is None else (tuple(a.tool_offset.xyz), tuple(a.tool_offset.rpy))
             self.arms[arm] = Arm(arm, tuple(a.joints), a.tool_frame, tuple(float(v) for v in a.home), gripper,
-                                 tuple(cont), tuple(lo), tuple(hi), frozenset(arm_links), joints[a.joints[0]].child)
+                                 tuple(cont), tuple(lo), tuple(hi), frozenset(arm_links), joints[a.joints[0]].child,
+                                 offset)
         self.arm_names: tuple[str, ...] = tuple(self.arms)
         slots, start = {}, 0
         for arm in self.arm_names:

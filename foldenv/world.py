@@ -89,6 +89,7 @@ class World(BulletClient):
         self.pad_links = {arm: frozenset(self.robot_links[n] for n in model.arm(arm).gripper.pad_links)
                           for arm in self.arms}
         self.tool_links = {arm: self.robot_links[model.arm(arm).tool_frame] for arm in self.arms}
+        self._tool_in_link = {arm: model.arm(arm).tool_in_link() for arm in self.arms}
         self.arm_links = frozenset(self.robot_links[n] for n in model.arm_links() if n in self.robot_links)
         self._apply_srdf()
         # The base and the body rest on the floor by design; only the arms are checked against it.
@@ -245,7 +246,7 @@ class World(BulletClient):
         """World pose of the gripper tool frame, read from pybullet."""
         i = self.tool_links[arm]
         s = p.getLinkState(self.robot, i, computeForwardKinematics=True, physicsClientId=self.client)
-        return bullet_pose(s[4], s[5])
+        return bullet_pose(s[4], s[5]) @ self._tool_in_link[arm]
 
     def chair_link_pose(self, link: str) -> np.ndarray:
         i = self.chair_links[link]

@@ -221,6 +221,8 @@ def test_a_joint_without_limits_is_refused(tmp_path):
 # No robot name in the code ----------------------------------------------------------------
 SIDES = re.compile(r"^(r|l|left|right)_")
 GENERIC = {"base_link"}  # a URDF convention any object or robot may use, not a robot's own name
+# Baxter's body links are plain words (`base`, `torso`, `head`, `display`) that any text may use.
+GENERIC |= {"base", "torso", "head", "display", "screen", "pedestal"}
 
 
 def _robot_names() -> set[str]:
