@@ -6,7 +6,7 @@ count of grasp points that each arm reaches by IK (pinocchio, the project's solv
 collision checks), with the chair unfolded (start) and folded (goal). A grasp point that no
 arm reaches in the start cannot be held when the fold begins.
 
-Last line: one JSON object {shoulder_height_m, reach_m, gap_mm: {arm: [closed, open]},
+Last line: one JSON object {shoulder_height_m, shoulder_pitch_height_m, reach_m, gap_mm: {arm: [closed, open]},
 reachable: {task: {placement: {start, goal}}}}.
 Run: python benchmarks/baxter_reach.py [--tasks T1.yaml,T2.yaml]   (about 20 s)
 """
@@ -51,7 +51,12 @@ def main() -> None:
     base = load_task(args.tasks.split(",")[-1]).scene.robot
     k = model.kinematics(model.arm_names[0], base)
     shoulder = float(k.shoulder[2])
-    print(f"{model.name}: shoulder {shoulder:.3f} m above the floor, reach {k.reach:.3f} m (shoulder to tool frame)")
+    # The second joint (the shoulder's pitch) is where the arm's height is decided.
+    pitch = model.urdf_joints[model.arm(model.arm_names[0]).joints[1]].child
+    k.fk(np.zeros(k.dof))
+    pitch_z = float((k.base @ k.data.oMf[k.model.getFrameId(pitch)].homogeneous)[2, 3])
+    print(f"{model.name}: first arm joint's link {shoulder:.3f} m above the floor, second's {pitch_z:.3f} m; "
+          f"reach {k.reach:.3f} m from the first to the tool frame")
     gaps = {}
     for arm in model.arm_names:
         c = model.arm(arm).gripper.calibration
@@ -70,7 +75,7 @@ def main() -> None:
             counts = reachable_counts(task, pose, rng)
             reach[task.name][f"{x:+.2f},{y:+.2f}"] = counts
             print(f"  base at x={x:+.2f} y={y:+.2f}: {counts['start']:2d} / {counts['goal']:2d}")
-    print(json.dumps({"shoulder_height_m": round(shoulder, 3), "reach_m": round(float(k.reach), 3),
+    print(json.dumps({"shoulder_height_m": round(shoulder, 3), "shoulder_pitch_height_m": round(pitch_z, 3), "reach_m": round(float(k.reach), 3),
                       "gap_mm": gaps, "reachable": reach}))
 
 

@@ -10,7 +10,7 @@ urdf: example-robot-data/robots/baxter_description/urdf/baxter.urdf
 srdf: example-robot-data/robots/baxter_description/srdf/baxter_manipulation.srdf   # 398 disabled pairs
 base_link: base
 base_height: 0.926                 # the base link above the floor: the pedestal stands on it
-placement: {x: 0.0, y: -0.95, yaw: 1.5708}
+placement: {x: -0.2, y: -0.95, yaw: 1.5708}
 locked: {head_pan: 0.0}
 arms:
   right:
