@@ -28,6 +28,9 @@ from planners.ik import IKSettings, solve_ik
 from planners.search import Failure
 
 FINGER_STEP = 0.02  # rad between collision checks as the fingers open or close
+# ... and at most this much pad gap (m) between them: a sliding finger's value is in metres,
+# where 0.02 would be one step over a whole closing. Below the PR2's 3.6 mm per 0.02 rad.
+FINGER_GAP_STEP = 0.004
 LINE_CHECK_STEP = 0.01  # rad of arm joint between collision checks on an approach or retreat
 
 
@@ -242,7 +245,8 @@ class Reachability:
 
     def _sweep_fingers(self, arm: str, a0: float, a1: float) -> str | None:
         """Check the fingers moving from a0 to a1 where the world stands; None when clear."""
-        n = max(1, int(np.ceil(abs(a1 - a0) / FINGER_STEP)))
+        c = self.world.calibration[arm]
+        n = max(1, int(np.ceil(abs(a1 - a0) / FINGER_STEP)), int(np.ceil(abs(c.gap(a1) - c.gap(a0)) / FINGER_GAP_STEP)))
         for k in range(n + 1):
             self.world.set_fingers(arm, a0 + (a1 - a0) * k / n)
             reason = self.world.collision()
