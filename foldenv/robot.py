@@ -48,7 +48,7 @@ class RobotPose:
         return load_robot(self.file)
 
     def transform(self) -> np.ndarray:
-        """4x4 pose of the robot's base link in the world: on the floor, or as high above it as the robot file says."""
+        """The base link's pose in the world: on the floor, or at its robot file's base_height."""
         T = base_transform(self.x, self.y, self.yaw)
         T[2, 3] = self.model.base_height
         return T
