@@ -44,7 +44,7 @@ from planners.search import Failure
 FORMAT = "foldenv-transitions-2"  # 2: stances as {arm: grasp} mappings
 # What the answers depend on besides the task: edits to these files change the identity.
 CODE_FILES = ("reachability.py", "stance_graph.py", "world.py", "robot.py", "robots.py", "stance.py", "gripper.py",
-              "rules.py")
+              "rules.py", "geometry.py", "grasp_generation.py")
 
 
 @dataclass(frozen=True)
@@ -73,7 +73,8 @@ def reach_identity(task: Task) -> str:
     parts = [
         code_fingerprint(),
         scene.object.urdf_text(),
-        Path(scene.object.grasps_file).read_text(),
+        repr((scene.object.pose, scene.object.on_floor, scene.object.hold, scene.object.may_touch)),
+        repr(sorted(scene.grasps.items())),  # hand-listed or generated
         scene.robot.file.read_text(),
         scene.robot_model.urdf_text,
         repr((scene.robot.x, scene.robot.y, scene.robot.yaw, scene.robot.joints)),
