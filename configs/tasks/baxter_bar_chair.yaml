@@ -18,5 +18,7 @@ start: unfolded
 goal: {rear_leg_hinge: 2.0, seat_hinge: 1.7107963267948967}
 planner:
   seed: 0
-  time_limit: 120
+  # The search needs about 22 s of CPU (1362 reachability checks); the budget is wall time,
+  # which stretches past 120 s when the cores are shared.
+  time_limit: 300
   max_expansions: 5000
