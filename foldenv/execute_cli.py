@@ -33,9 +33,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--friction", type=flags.nonnegative, default=0.0, metavar="NM",
                    help="extra hinge friction in Nm, on top of the chair's own (foldenv.execution.ExecSettings.hinge_friction, 8 Nm)")
     p.add_argument("--tol-deg", type=flags.nonnegative, default=None,
-                   help="replan when a joint estimate is this far off the plan (default: 3, the p95 perception error "
-                        "at 2 deg marker noise)")
+                   help="replan when a joint estimate is this far off the plan (default: 1.5; an estimate from 30 "
+                        "frames at 2 deg marker noise is within 0.85 deg)")
     p.add_argument("--no-replan", action="store_true", help="execute blind: never replan; a failed step ends the trial")
+    p.add_argument("--fixed-base", action="store_true",
+                   help="never drive the robot's base: a chair base seen off the plan's is met by replanning from "
+                        "where the robot stands (default: with nothing held, the base drives to the plan's placement)")
     p.add_argument("--out", type=flags.output_dir, default="runs/execute", help="output folder (default: %(default)s)")
     p.add_argument("--record", type=flags.output_file, default=None, metavar="GIF",
                    help="record a GIF of the first trial that replans (else trial 0)")
@@ -82,7 +85,7 @@ def run(args) -> int:
     if violations:
         print(f"INVALID plan: {violations[0]}")
         return EXIT_FAIL
-    settings = ExecSettings(replan=not args.no_replan)
+    settings = ExecSettings(replan=not args.no_replan, move_base=not args.fixed_base)
     if args.tol_deg is not None:
         settings = replace(settings, replan_tol_deg=args.tol_deg)
     pert = Perturbation(args.base_offset, args.base_yaw, args.joint_offset, args.noise_deg, None, args.push,
@@ -96,31 +99,39 @@ def run(args) -> int:
         rows.append(r.row())
         print(f"trial {k}: {'ok  ' if r.success else 'FAIL'} {r.reason}; replans {r.replans}, final error "
               f"{r.final_error_deg:.2f} deg, tracking {r.track_error_deg:.2f} deg, {r.wall_s:.1f} s wall for "
-              f"{r.sim_s:.1f} s simulated")
+              f"{r.sim_s:.1f} s simulated ({r.cpu_s:.1f} s CPU); max contact {r.max_contact_n:.0f} N", flush=True)
     with open(out / "results.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
     ok = sum(r["success"] for r in rows)
     plan_s = plan_duration(doc, settings)
-    med_wall = sorted(r["wall_s"] for r in rows)[len(rows) // 2]
+
+    def ratios(col: str) -> str:
+        v = sorted(r[col] / plan_s for r in rows)
+        return f"median {v[len(v) // 2]:.2f}x, max {v[-1]:.2f}x"
+
     summary = [
         f"# foldenv execute: {task.name}", "",
         f"- perturbations: base {pert.base_offset} m, {pert.base_yaw} deg; joints {pert.joint_offset} deg; "
         f"marker noise {pert.noise_deg} deg / {pert.marker_mm} mm; push {pert.push} N; extra friction {pert.friction} Nm",
-        f"- replanning: {'on' if settings.replan else 'off'} (joint tolerance {settings.replan_tol_deg} deg, base "
-        f"{settings.base_tol * 1000:.0f} mm / {settings.base_yaw_tol_deg} deg)",
+        f"- replanning: " + (f"on (joint tolerance {settings.replan_tol_deg} deg, base {settings.base_tol * 1000:.0f} mm"
+                             f" / {settings.base_yaw_tol_deg} deg; the base "
+                             f"{'drives to the plan placement' if settings.move_base else 'fixed'})"
+                             if settings.replan else "off"),
         f"- **{ok} of {len(rows)} trials succeed**; replans {sum(r['replans'] for r in rows)} in all",
-        f"- plan duration {plan_s:.1f} s; median trial wall time {med_wall:.1f} s "
-        f"({med_wall / plan_s:.2f}x the plan's duration)",
+        f"- plan duration {plan_s:.1f} s; trial time over the plan's duration: wall {ratios('wall_s')}; "
+        f"CPU (this process, whatever shares the cores) {ratios('cpu_s')}",
         f"- worst tracking error {max(r['track_error_deg'] for r in rows):.2f} deg; worst final error "
         f"{max(r['final_error_deg'] for r in rows):.2f} deg", "",
-        "| trial | success | replans | wall_s | final_error_deg | reason |", "|---|---|---|---|---|---|",
-        *[f"| {r['trial']} | {r['success']} | {r['replans']} | {r['wall_s']} | {r['final_error_deg']} | {r['reason']} |"
-          for r in rows],
+        "| trial | success | replans | wall_s | cpu_s | final_error_deg | track_error_deg | max_contact_n | reason |",
+        "|---|---|---|---|---|---|---|---|---|",
+        *[f"| {r['trial']} | {r['success']} | {r['replans']} | {r['wall_s']} | {r['cpu_s']} | {r['final_error_deg']} | "
+          f"{r['track_error_deg']} | {r['max_contact_n']} | {r['reason']} |" for r in rows],
     ]
     (out / "summary.md").write_text("\n".join(summary) + "\n")
     (out / "run.json").write_text(json.dumps({"successes": ok, "trials": len(rows), "plan_s": plan_s}, indent=1))
+    print("\n".join(summary[2:7]))
     print(f"{ok}/{len(rows)} trials succeed; wrote {out / 'results.csv'}, {out / 'summary.md'}")
     if args.record and recorded is not None:
         write_gif(recorded.frames, Path(args.record), fps=6.0)
