@@ -12,5 +12,5 @@ start: unfolded
 goal: folded
 planner:
   seed: 0
-  time_limit: 120
+  time_limit: 300   # the full fold with generated grasps: 9987 checks, about 180 s with the machine shared
   max_expansions: 5000
