@@ -19,7 +19,7 @@ from planners.search import search
 from test_learned import Chain
 from training.tasks import task_document
 
-REAR, SEAT = 0, 1  # the default chair's joints: rear_leg_hinge (0 -> 2.0), seat_hinge (0 -> 1.7108)
+REAR, SEAT = 0, 1  # the default chair's joints: rear_leg_hinge, seat_hinge (0 -> folded)
 BACK, SEAT_G, REAR_G = "back_right_tube_55", "seat_right_edge_26", "rear_right_leg_16"
 
 
@@ -42,12 +42,13 @@ def parts(r: Remaining):
 
 
 def test_unheld_joints_cost_their_grasps_plus_their_fold_steps(h, task):
-    both = (task.goal[REAR] + task.goal[SEAT]) / 0.5  # fold steps of both joints from the start
+    step = task.fold_steps()
+    rear, both = task.goal[REAR] / step[REAR], task.goal[REAR] / step[REAR] + task.goal[SEAT] / step[SEAT]
     # Nothing held: each joint needs its two links (back frame shared, counted per joint).
     assert parts(h.remaining(state(task.start))) == (both, 4, 0)
     # Only the rear legs left: one grasp on them, and the seat's gripper must let go.
     q = (0.0, task.goal[SEAT])
-    assert parts(h.remaining(state(q, right=BACK, left=SEAT_G))) == (4.0, 1, 1)
+    assert parts(h.remaining(state(q, right=BACK, left=SEAT_G))) == (rear, 1, 1)
     # Both joints held on their moving links only: each needs the back frame, an arm must be freed.
     assert parts(h.remaining(state(task.start, right=SEAT_G, left=REAR_G))) == (both, 2, 1)
     # Holding what the rear legs need: no grasp or release for them; the seat still needs its link.
@@ -97,8 +98,8 @@ def test_hand_plan_validates_with_far_fewer_checks_than_bfs(tmp_path, task, caps
     assert "valid: replayed densely" in capsys.readouterr().out
     doc = read_plan(tmp_path / "plan.json")
     checks = doc["stats"]["reachability_checks"]
-    # Measured: hand (A*) 74 checks, BFS 375 on this task. BFS with 3x hand's checks finds nothing.
-    bfs = plan_task(task, "bfs", max_checks=3 * checks)
+    # Measured on the full fold: hand (A*) 828 checks, BFS 1465. BFS with 1.25x hand's checks finds nothing.
+    bfs = plan_task(task, "bfs", max_checks=int(1.25 * checks), time_limit=900)
     assert not bfs.solved and "check budget" in bfs.search.reason
 
 
