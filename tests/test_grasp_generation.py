@@ -167,6 +167,9 @@ def test_grasps_command_bad_input(tmp_path, capsys):
     assert main(["grasps", "--task", str(tmp_path / "none.yaml")]) == 2
     err = capsys.readouterr().err.strip()
     assert "none.yaml" in err and "\n" not in err
+    assert main(["grasps", "--at", "start,nowhere", "--no-image", "--out", str(tmp_path / "g.yaml")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.endswith("--at: unknown configuration 'nowhere'; known: start, half-way, goal, unfolded, folded"), err
     blocker = tmp_path / "a_file"
     blocker.write_text("x")
     with pytest.raises(SystemExit) as info:
