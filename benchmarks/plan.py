@@ -1,7 +1,7 @@
-"""Plan a task (default: the default task) with BFS and print wall time and the work done.
+"""Plan the default task with BFS and print wall time and the work done.
 
 Last line: one JSON object (wall_s, steps, expansions, reachability_checks, ik_solves,
-collision_checks, valid: the plan passes foldenv.validate). Run: python benchmarks/plan.py [--task F] [--profile]
+collision_checks, valid: the plan passes foldenv.validate). Run: python benchmarks/plan.py [--profile]
 """
 
 import argparse
@@ -9,7 +9,7 @@ import cProfile
 import json
 import pstats
 
-from foldenv.config import DEFAULT_TASK, load_task
+from foldenv.config import load_task
 from foldenv.plan_io import plan_document
 from foldenv.planning import plan_task
 from foldenv.validate import validate_plan
@@ -17,13 +17,12 @@ from foldenv.validate import validate_plan
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--task", default=str(DEFAULT_TASK), help="task file (default: %(default)s)")
     ap.add_argument("--profile", action="store_true", help="print where the time goes")
     args = ap.parse_args()
     prof = cProfile.Profile() if args.profile else None
     if prof:
         prof.enable()
-    result = plan_task(load_task(args.task))
+    result = plan_task(load_task())
     if prof:
         prof.disable()
         pstats.Stats(prof).sort_stats("tottime").print_stats(12)

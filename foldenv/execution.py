@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from foldenv.assets import pr2_urdf, renderable_urdf, suppress_stdout
+from foldenv.assets import pr2_urdf, suppress_stdout
 from foldenv.bullet import BulletClient, pybullet as p
 from foldenv.config import Task
 from foldenv.perception import (default_markers, estimate_joints, joint_frames, links_from_markers, perturb,
@@ -273,7 +273,7 @@ class PhysicsExecutor(BulletClient):
         # The chair's real pose in the world (the planned chair frame is the world frame).
         self.chair_T = base_transform(drawn.dx, drawn.dy, drawn.dyaw)
         with suppress_stdout():
-            self.robot = p.loadURDF(str(renderable_urdf(pr2_urdf())), scene.robot_base_position(), scene.robot_base_orientation(),
+            self.robot = p.loadURDF(str(pr2_urdf()), scene.robot_base_position(), scene.robot_base_orientation(),
                                     useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c)
             with tempfile.TemporaryDirectory() as tmp:
                 path = Path(tmp) / "object.urdf"
@@ -300,7 +300,7 @@ class PhysicsExecutor(BulletClient):
         self.palm = {arm: self.links[f"{PREFIX[arm]}_gripper_palm_link"] for arm in ARMS}
         self.tool = {arm: self.links[f"{PREFIX[arm]}_gripper_tool_frame"] for arm in ARMS}
         self.calibration = gripper.calibration()
-        self.fits = gripper.fit_grasps(scene.grasps, scene.object.urdf_text(), base=scene.object.urdf_dir)
+        self.fits = gripper.fit_grasps(scene.grasps, scene.object.urdf_text())
         self.chair_links = {p.getBodyInfo(self.chair, physicsClientId=c)[0].decode(): -1}
         cj = {}
         for j in range(p.getNumJoints(self.chair, physicsClientId=c)):

@@ -14,9 +14,10 @@ import tempfile
 
 import numpy as np
 
-from foldenv.assets import pr2_srdf, pr2_urdf, renderable_urdf, suppress_stdout
+from foldenv.assets import pr2_srdf, pr2_urdf, suppress_stdout
 from foldenv.bullet import BulletClient, pybullet as p
 from foldenv.config import Scene
+from foldenv.visuals import renderable_urdf
 from foldenv.robot import ARMS, PREFIX, arm_joint_names
 
 PENETRATION_TOL = 1e-3  # m: contacts shallower than this are touching, not colliding
@@ -55,7 +56,7 @@ class World(BulletClient):
         plane_vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[3, 3, 0.05], rgbaColor=[0.85, 0.85, 0.8, 1], physicsClientId=c)
         self.floor = p.createMultiBody(0, plane_col, plane_vis, [0, 0, -0.05], physicsClientId=c)
         with suppress_stdout():
-            self.robot = p.loadURDF(  # the visual meshes renderable in colour (assets.renderable_urdf)
+            self.robot = p.loadURDF(  # visual meshes the renderer can shade (foldenv.visuals)
                 str(renderable_urdf(pr2_urdf())), scene.robot_base_position(), scene.robot_base_orientation(),
                 useFixedBase=True, flags=p.URDF_USE_SELF_COLLISION, physicsClientId=c,
             )
