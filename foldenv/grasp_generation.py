@@ -162,17 +162,18 @@ class _Generator:
         self.s = settings
 
     def _place(self, shape: Shape, link: str, centre, approach, closing, along_len, along, note,
-               edge: bool = True) -> list[_Candidate]:
+               edge: bool = True, width: float | None = None) -> list[_Candidate]:
         """Candidates with the part's centre (shape frame) between the pads, stepped along `along`.
 
         `edge`: a part deeper than the pads is held by its edge (a flat face across the approach);
-        otherwise (a round part) its middle stays at the pads' middle.
+        otherwise (a round part) its middle stays at the pads' middle. `width`: the part's width
+        between the pads (default: the whole shape's along the closing axis).
         """
         R_shape, t_shape = shape.pose[:3, :3], shape.pose[:3, 3]
         a, c = R_shape @ approach, R_shape @ closing
         centre = R_shape @ centre + t_shape
         along = R_shape @ along
-        width = 2 * shape.extent(c)
+        width = 2 * shape.extent(c) if width is None else width
         (x0, x1), (z0, z1) = self.g.pad(width)
         depth = 2 * _chord(shape, centre, a)
         if depth <= x1 - x0 or not edge:  # thin along the approach: the part's middle at the pads' middle
@@ -271,12 +272,12 @@ class _Generator:
         out = []
         for p, ti in zip(pts, tri):
             n = normals[ti]
-            for d in (-n, n):  # into the part: whichever way the first surface lies
+            for d in (-n, n):  # into the part, whichever way the file winds its triangles
                 s, hit = ident._hits((p + 1e-6 * d)[None, :], d)
                 row = np.where(hit[0] & (s[0] > 1e-5), s[0], np.inf)
-                j = int(np.argmin(row))
-                if not np.isfinite(row[j]):
+                if np.isfinite(row).sum() % 2 == 0:  # an even number of crossings ahead: d leads outside
                     continue
+                j = int(np.argmin(row))
                 width = float(row[j])
                 if width + 2 * self.g.clearance > self.g.max_opening:
                     break
@@ -290,7 +291,7 @@ class _Generator:
                     psi = 2 * math.pi * i / self.s.around
                     a = math.cos(psi) * e1 + math.sin(psi) * e2
                     out += self._place(ident, link, centre, a, d, 0.0, np.cross(a, d),
-                                       f"{mesh.name}: surface pair {width * 1000:.0f} mm apart")
+                                       f"{mesh.name}: surface pair {width * 1000:.0f} mm apart", width=width)
                 break
         # The candidates were placed in the mesh's own frame: move them into the link's.
         return [_Candidate(c.link, mesh.name, mesh.pose @ c.pose, c.note, c.width) for c in out]

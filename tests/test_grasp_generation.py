@@ -90,14 +90,10 @@ def test_cylinder_sphere_and_mesh_parts(gripper, tmp_path):
     stl = tmp_path / "bar.stl"
     write_box_stl(stl, (0.03, 0.03, 0.2))
     mesh = one_link(collision('<mesh filename="bar.stl"/>'))
-    grasps = part_grasps_at(mesh, gripper, tmp_path)
-    assert len(grasps) >= 4
-    fits = fit_grasps(grasps, mesh, base=tmp_path)
+    made = [g for g in generate(mesh, gripper, base=tmp_path) if g.grasp.link == "part"]
+    assert len(made) >= 4 and all(g.width == pytest.approx(0.03, abs=1e-4) for g in made)
+    fits = fit_grasps({g.grasp.id: g.grasp for g in made}, mesh, base=tmp_path)
     assert all(not f.problems and f.width == pytest.approx(0.03, abs=1e-4) for f in fits.values())
-
-
-def part_grasps_at(urdf, gripper, base):
-    return {g: gp for g, gp in generate_grasps(urdf, gripper, base=base).items() if gp.link == "part"}
 
 
 def write_box_stl(path, size):
