@@ -258,6 +258,10 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc
         scene.grasps  # validate (or generate) now, not mid-search
     except NoGraspError as exc:
         raise ConfigError(f"{at}: object.{exc}") from None
+    except ConfigError:
+        raise
+    except ValueError as exc:  # the links' collision geometry, read for `grasps: auto`
+        raise ConfigError(f"{at}: object.grasps: auto: {exc}") from None
     try:
         start = obj.values(f.start, f"{at}: start")
         goal = obj.values(f.goal, f"{at}: goal")

@@ -123,6 +123,14 @@ def test_shapes_measure_lines_as_geometry_says():
         link_shapes(one_link(collision('<mesh filename="missing.stl"/>')))
 
 
+def test_unreadable_geometry_is_a_task_file_error(tmp_path):
+    (tmp_path / "part.urdf").write_text(one_link(collision('<mesh filename="missing.stl"/>')))
+    task = tmp_path / "task.yaml"
+    task.write_text("object: {urdf: part.urdf, grasps: auto, named: {unfolded: {hinge: 0}, folded: {hinge: 1}}}\n")
+    with pytest.raises(ConfigError, match=rf"^{task}: object\.grasps: auto: link part: c: mesh file not found: "):
+        load_task(task)
+
+
 def test_chair_grasps_are_deterministic_fit_the_gripper_and_are_fast(gripper, task):
     import time
 
