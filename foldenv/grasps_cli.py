@@ -34,22 +34,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from foldenv.config import load_task
-    from foldenv.grasp_generation import Generated, generate, gripper_geometry
+    from foldenv.grasp_generation import Generated, generate, robot_gripper
     from foldenv.grasps import write_grasps
     from foldenv.gripper import fit_grasps
 
     task = load_task(args.task)
     configs = _configurations(task, args.at)
     spec = task.scene.object
+    gripper = robot_gripper(task.scene.robot_model)
     if args.listed:
         grasps = task.scene.grasps
-        fits = fit_grasps(grasps, spec.urdf_text(), base=spec.urdf_dir)
+        fits = fit_grasps(grasps, spec.urdf_text(), gripper.calibration, gripper, base=spec.urdf_dir)
         generated = [Generated(g, "", fits[gid].width) for gid, g in grasps.items()]
         print(f"the task's {len(generated)} grasps ({spec.grasps_file or 'generated'})")
     else:
         t0 = time.perf_counter()
-        generated = generate(spec.urdf_text(), gripper_geometry(), spec.generation, obj=task.scene.articulated,
-                             base=spec.urdf_dir)
+        generated = generate(spec.urdf_text(), gripper.geometry, spec.generation, obj=task.scene.articulated,
+                             base=spec.urdf_dir, calib=gripper.calibration)
         gen_s = time.perf_counter() - t0
         links = sorted({g.grasp.link for g in generated})
         per_link = ", ".join(f"{link} {sum(g.grasp.link == link for g in generated)}" for link in links)
@@ -86,7 +87,7 @@ def _image(task, generated, configs, path: Path, seed: int) -> None:
     from tqdm import tqdm
 
     from foldenv.config import Scene
-    from foldenv.grasp_generation import gripper_geometry
+    from foldenv.grasp_generation import robot_gripper
     from foldenv.grasp_validity import check_grasps, validity_figure
     from foldenv.reachability import Reachability
     from foldenv.world import World
@@ -104,7 +105,7 @@ def _image(task, generated, configs, path: Path, seed: int) -> None:
             panels.append((title, q, verdicts))
         bar.close()
         widths = {g.grasp.id: g.width for g in generated}
-        image = validity_figure(world, gripper_geometry(), grasps, widths, panels)
+        image = validity_figure(world, robot_gripper(task.scene.robot_model).geometry, grasps, widths, panels)
     import imageio.v2 as imageio
 
     path.parent.mkdir(parents=True, exist_ok=True)

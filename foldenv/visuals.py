@@ -5,7 +5,7 @@ facet normals are all zero. pybullet shades by the file's normals, so TinyRender
 links black whatever their URDF material says. `renderable_urdf` writes, once per machine (in
 the temp folder, named by the URDF's content), copies of such meshes with each facet's normal
 computed from its corners, and a copy of the URDF whose visuals use them, with every
-`package://` path made absolute (a copied URDF cannot find its meshes otherwise).
+`package://` or relative path made absolute (a copied URDF cannot find its meshes otherwise).
 """
 
 from __future__ import annotations
@@ -55,7 +55,7 @@ def renderable_urdf(urdf: Path) -> Path:
 
     text = urdf.read_text()
     share = erd_share()
-    key = hashlib.sha1(text.encode() + str(share).encode()).hexdigest()[:12]
+    key = hashlib.sha1(text.encode() + str(share).encode() + str(urdf).encode()).hexdigest()[:12]
     folder = Path(tempfile.gettempdir()) / f"foldenv-visuals-{key}"
     out = folder / urdf.name
     if out.is_file():
@@ -81,7 +81,8 @@ def renderable_urdf(urdf: Path) -> Path:
         return block
 
     text = re.sub(r"<visual>.*?</visual>|<visual .*?</visual>", visual, text, flags=re.S)
-    text = re.sub(r'filename="(package://[^"]+)"', lambda m: f'filename="{absolute(m.group(1))}"', text)
+    # Every other mesh (collisions) where the original points, as the copy lies elsewhere.
+    text = re.sub(r'filename="([^"/][^"]*|package://[^"]+)"', lambda m: f'filename="{absolute(m.group(1))}"', text)
     tmp = out.with_suffix(f".{os.getpid()}.tmp")
     tmp.write_text(text)
     os.replace(tmp, out)
