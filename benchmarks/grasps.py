@@ -17,8 +17,7 @@ from pathlib import Path
 from foldenv.articulated import ArticulatedObject
 from foldenv.assets import CONFIG_DIR
 from foldenv.config import load_task
-from foldenv.grasp_generation import NoGraspError, generate, gripper_geometry
-from foldenv.gripper import calibration
+from foldenv.grasp_generation import NoGraspError, generate, robot_gripper
 
 
 def objects() -> dict[str, tuple[str, ArticulatedObject, Path | None]]:
@@ -50,8 +49,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args(argv)
-    gripper = gripper_geometry()
-    calibration()  # measured once per process, not part of generation
+    hand = robot_gripper()  # the default robot's (configs/robots/pr2.yaml)
+    gripper, calib = hand.geometry, hand.calibration  # measured once per process, not part of generation
     figures = {}
     for name, (text, obj, base) in objects().items():
         times = []
@@ -59,7 +58,7 @@ def main(argv: list[str] | None = None) -> int:
         for _ in range(args.repeat):
             t0 = time.perf_counter()
             try:
-                grasps = generate(text, gripper, obj=obj, base=base)
+                grasps = generate(text, gripper, obj=obj, base=base, calib=calib)
             except NoGraspError as exc:
                 print(f"{name}: {exc}")
                 break

@@ -48,9 +48,10 @@ def run(args: argparse.Namespace) -> int:
         generated = [Generated(g, "", fits[gid].width) for gid, g in grasps.items()]
         print(f"the task's {len(generated)} grasps ({spec.grasps_file or 'generated'})")
     else:
+        geometry, calib = gripper.geometry, gripper.calibration  # measured once per process, not generation
         t0 = time.perf_counter()
-        generated = generate(spec.urdf_text(), gripper.geometry, spec.generation, obj=task.scene.articulated,
-                             base=spec.urdf_dir, calib=gripper.calibration)
+        generated = generate(spec.urdf_text(), geometry, spec.generation, obj=task.scene.articulated,
+                             base=spec.urdf_dir, calib=calib)
         gen_s = time.perf_counter() - t0
         links = sorted({g.grasp.link for g in generated})
         per_link = ", ".join(f"{link} {sum(g.grasp.link == link for g in generated)}" for link in links)
