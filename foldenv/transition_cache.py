@@ -73,6 +73,7 @@ def reach_identity(task: Task) -> str:
     parts = [
         code_fingerprint(),
         scene.object.urdf_text(),
+        repr((scene.object.pose, scene.object.on_floor, scene.object.hold, scene.object.may_touch)),
         repr(sorted(scene.grasps.items())),  # hand-listed or generated
         scene.robot.file.read_text(),
         scene.robot_model.urdf_text,

@@ -274,14 +274,14 @@ def test_gripper_pushed_through_the_seat_while_approaching(doc, world, reach, de
     i = first(doc, "grasp", "right")
     insert_waypoint(doc["steps"][i], 1, _pushed(reach, doc, i, depth))
     v = broken(doc, world)
-    assert v.step == i and v.what.startswith("collision: robot r_gripper") and "hits chair seat" in v.what
+    assert v.step == i and v.what.startswith("collision: robot r_gripper") and "hits object seat" in v.what
 
 
 def test_gripper_pushed_through_the_seat_while_retreating(doc, world, reach):
     i = first(doc, "release", "right")
     insert_waypoint(doc["steps"][i], 1, _pushed(reach, doc, i, 0.06))
     v = broken(doc, world)
-    assert v.step == i and v.what.startswith("collision: robot r_gripper") and "hits chair seat" in v.what
+    assert v.step == i and v.what.startswith("collision: robot r_gripper") and "hits object seat" in v.what
 
 
 def test_grasp_closing_away_from_its_grasp_point(doc, world):
@@ -309,7 +309,7 @@ def test_fold_with_one_link_not_held(doc, world):
     for f in fold["finger_waypoints"]:
         f[1] = world.holding_angle("left", None)  # the left gripper free and open
     v = broken(doc, world)
-    assert v.step == i and "seat_hinge moves without both back_frame and seat held (held: ['seat'])" in v.what
+    assert v.step == i and "seat_hinge moves only while held on back_frame and seat; held: ['seat']" in v.what
 
 
 def test_object_moves_in_a_move_step(doc, world):
