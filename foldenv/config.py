@@ -138,11 +138,12 @@ class Scene:
 
 def auto_grasps(scene: Scene) -> dict[str, GraspPoint]:
     """`grasps: auto`: candidates generated from the links' collision geometry for the robot's gripper."""
-    from foldenv.grasp_generation import generate_grasps, gripper_geometry
+    from foldenv.grasp_generation import generate_grasps, robot_gripper
 
     spec = scene.object
-    return generate_grasps(spec.urdf_text(), gripper_geometry(), spec.generation, obj=scene.articulated,
-                           base=spec.urdf_dir)
+    gripper = robot_gripper(scene.robot_model)
+    return generate_grasps(spec.urdf_text(), gripper.geometry, spec.generation, obj=scene.articulated,
+                           base=spec.urdf_dir, calib=gripper.calibration)
 
 
 @dataclass(frozen=True)
@@ -346,6 +347,10 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc
         scene.grasps  # validate (or generate) now, not mid-search
     except NoGraspError as exc:
         raise ConfigError(f"{at}: object.{exc}") from None
+    except ConfigError:
+        raise
+    except ValueError as exc:  # the links' collision geometry, read for `grasps: auto`
+        raise ConfigError(f"{at}: object.grasps: auto: {exc}") from None
     try:
         start = obj.values(f.start, f"{at}: start")
         goal = obj.values(f.goal, f"{at}: goal")

@@ -33,7 +33,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from foldenv.assets import renderable_urdf, suppress_stdout
+from foldenv.assets import suppress_stdout
+from foldenv.visuals import renderable_urdf
 from foldenv.bullet import BulletClient, pybullet as p
 from foldenv.config import Task
 from foldenv.perception import (default_markers, estimate_joints, joint_frames, links_from_markers, perturb,

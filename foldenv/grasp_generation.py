@@ -33,7 +33,8 @@ from foldenv.grasps import GraspPoint
 from foldenv.loader import (FORBID, Bool, Float, Fraction, NonNegativeFloat, NonNegativeInt, PositiveFloat,
                             PositiveInt)
 
-__all__ = ["GenerationSettings", "Generated", "GripperGeometry", "NoGraspError", "generate", "generate_grasps", "gripper_geometry",
+__all__ = ["GenerationSettings", "Generated", "GripperGeometry", "NoGraspError", "generate", "generate_grasps",
+           "gripper_geometry", "robot_gripper",
            "rpy_of"]
 
 
@@ -55,8 +56,8 @@ class GripperGeometry:
     pad_x: tuple[tuple[float, float], ...]  # the flat pads' span along the approach axis, per width
     pad_z: tuple[tuple[float, float], ...]  # and along the part (the third tool axis)
     # The hand behind the pads (palm, wrist), a box (lo, hi) in the tool frame that must be
-    # clear of the object: the arm reaches in through it.
-    hand: tuple[tuple[float, float, float], tuple[float, float, float]]
+    # clear of the object: the arm reaches in through it (None: not checked).
+    hand: tuple[tuple[float, float, float], tuple[float, float, float]] | None
     approach_axis: tuple[float, float, float] = (1.0, 0.0, 0.0)
     closing_axis: tuple[float, float, float] = (0.0, 1.0, 0.0)
     # A half-turn about the approach gives the same grasp: the jaw is symmetric and the wrist
@@ -95,16 +96,34 @@ class GripperGeometry:
         return cls(max_opening=float(widths[-1]), clearance=float(clearance), widths=tuple(float(w) for w in widths),
                    pad_x=tuple((float(a), float(b)) for a, b in calib.pad_x),
                    pad_z=tuple((float(a), float(b)) for a, b in calib.pad_z),
-                   hand=hand, approach_axis=tuple(approach_axis), closing_axis=tuple(closing_axis),
+                   hand=hand, approach_axis=tuple(float(v) for v in approach_axis),
+                   closing_axis=tuple(float(v) for v in closing_axis),
                    flip_equivalent=flip_equivalent)
 
 
-def gripper_geometry(calib=None) -> GripperGeometry:
-    """The robot's gripper as foldenv.gripper measures it on the meshes (today the PR2's)."""
-    from foldenv import gripper
+def robot_gripper(robot=None):
+    """The gripper grasps are generated for: the robot's first arm's (`foldenv.robots.Gripper`;
+    default robot: configs/robots/pr2.yaml). Both shipped robots carry one gripper model."""
+    from foldenv.robots import load_robot
 
-    return GripperGeometry.from_calibration(calib or gripper.default_calibration(), gripper.HAND, gripper.CLEARANCE,
-                                            gripper.FLIP_EQUIVALENT)
+    robot = robot or load_robot()
+    return robot.arm(robot.arm_names[0]).gripper
+
+
+def gripper_geometry(gripper=None) -> GripperGeometry:
+    """A robot's gripper (a `foldenv.robots.Gripper`, default `robot_gripper()`) as its robot file
+    describes it and foldenv.gripper measures it on the meshes."""
+    from foldenv.gripper import CLEARANCE
+
+    gripper = gripper or robot_gripper()
+    axis = np.eye(3)
+    return GripperGeometry.from_calibration(gripper.calibration, gripper.hand, CLEARANCE, gripper.flip_equivalent,
+                                            axis[gripper.approach_axis], axis[gripper.closing_axis])
+
+
+def _axis_index(v) -> int:
+    """Which tool axis (0, 1, 2) a unit vector along it is."""
+    return int(np.argmax(np.abs(np.asarray(v, float))))
 
 
 @dataclass(frozen=True)
@@ -162,17 +181,18 @@ class _Generator:
         self.s = settings
 
     def _place(self, shape: Shape, link: str, centre, approach, closing, along_len, along, note,
-               edge: bool = True) -> list[_Candidate]:
+               edge: bool = True, width: float | None = None) -> list[_Candidate]:
         """Candidates with the part's centre (shape frame) between the pads, stepped along `along`.
 
         `edge`: a part deeper than the pads is held by its edge (a flat face across the approach);
-        otherwise (a round part) its middle stays at the pads' middle.
+        otherwise (a round part) its middle stays at the pads' middle. `width`: the part's width
+        between the pads (default: the whole shape's along the closing axis).
         """
         R_shape, t_shape = shape.pose[:3, :3], shape.pose[:3, 3]
         a, c = R_shape @ approach, R_shape @ closing
         centre = R_shape @ centre + t_shape
         along = R_shape @ along
-        width = 2 * shape.extent(c)
+        width = 2 * shape.extent(c) if width is None else width
         (x0, x1), (z0, z1) = self.g.pad(width)
         depth = 2 * _chord(shape, centre, a)
         if depth <= x1 - x0 or not edge:  # thin along the approach: the part's middle at the pads' middle
@@ -271,12 +291,12 @@ class _Generator:
         out = []
         for p, ti in zip(pts, tri):
             n = normals[ti]
-            for d in (-n, n):  # into the part: whichever way the first surface lies
+            for d in (-n, n):  # into the part, whichever way the file winds its triangles
                 s, hit = ident._hits((p + 1e-6 * d)[None, :], d)
                 row = np.where(hit[0] & (s[0] > 1e-5), s[0], np.inf)
-                j = int(np.argmin(row))
-                if not np.isfinite(row[j]):
+                if np.isfinite(row).sum() % 2 == 0:  # an even number of crossings ahead: d leads outside
                     continue
+                j = int(np.argmin(row))
                 width = float(row[j])
                 if width + 2 * self.g.clearance > self.g.max_opening:
                     break
@@ -290,7 +310,7 @@ class _Generator:
                     psi = 2 * math.pi * i / self.s.around
                     a = math.cos(psi) * e1 + math.sin(psi) * e2
                     out += self._place(ident, link, centre, a, d, 0.0, np.cross(a, d),
-                                       f"{mesh.name}: surface pair {width * 1000:.0f} mm apart")
+                                       f"{mesh.name}: surface pair {width * 1000:.0f} mm apart", width=width)
                 break
         # The candidates were placed in the mesh's own frame: move them into the link's.
         return [_Candidate(c.link, mesh.name, mesh.pose @ c.pose, c.note, c.width) for c in out]
@@ -317,6 +337,8 @@ def rpy_of(R: np.ndarray) -> tuple[float, float, float]:
 def _clear(cands: list[_Candidate], gripper: GripperGeometry, obj: ArticulatedObject,
            shapes: dict[str, list[Shape]], configs: list[tuple[float, ...]]) -> np.ndarray:
     """Per candidate: is the hand's corridor clear of the object and the floor in some configuration?"""
+    if gripper.hand is None:
+        return np.ones(len(cands), dtype=bool)
     (x0, y0, z0), (x1, y1, z1) = gripper.hand
     A, C = np.array(gripper.approach_axis, float), np.array(gripper.closing_axis, float)
     Z = np.cross(A, C)
@@ -369,8 +391,9 @@ def generate(urdf_text: str, gripper: GripperGeometry, settings: GenerationSetti
             kind = {Box: gen.box, Cylinder: gen.cylinder, Sphere: gen.sphere, Mesh: gen.mesh}[type(sh)]
             cands += kind(sh, link)
     proposed = len(cands)
+    axes = (_axis_index(gripper.approach_axis), _axis_index(gripper.closing_axis))
     held = [c for c in cands if not fit_grasp(GraspPoint("candidate", c.link, tuple(c.pose[:3, 3]),
-                                                         rpy_of(c.pose[:3, :3])), shapes[c.link], calib).problems]
+                                                         rpy_of(c.pose[:3, :3])), shapes[c.link], calib, axes).problems]
     configs = list(obj.named.values()) or [tuple(np.clip(0.0, obj.lower, obj.upper))]
     ok = _clear(held, gripper, obj, shapes, configs) if held else np.zeros(0, dtype=bool)
     kept = [c for c, good in zip(held, ok) if good]

@@ -9,16 +9,15 @@ process from the real meshes in pybullet (rays from the tool frame's centre line
 closing axis onto the pads), not taken from a constant.
 
 A grasp fits when the pads close flat on a face of the held link: `fit_grasp` measures the
-part between the pads from the link's collision shapes (foldenv.geometry) along the closing
-axis and gives the closing value (pads on the part's surface), the opening that clears the
-part, and what is wrong with the grasp (shallow, across a tube's diagonal, wider than the
-gripper opens, off-centre).
+part between the pads from the link's collision shapes (foldenv.geometry; along the closing axis) and gives
+the closing value (pads on the part's surface), the opening that clears the part, and what
+is wrong with the grasp (shallow, across a tube's diagonal, wider than the gripper opens,
+off-centre).
 """
 
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -27,7 +26,7 @@ import numpy as np
 
 from foldenv import geometry
 from foldenv.geometry import Box, Shape
-from foldenv.grasps import GraspPoint, pose_matrix
+from foldenv.grasps import GraspPoint
 
 MIN_COVERAGE = 0.5  # the part must lie between the pads over at least this share of their area
 FACE_TOL = math.radians(10.0)  # pads closing more than this off a face's normal meet its edges
@@ -38,18 +37,6 @@ CLEARANCE = 0.01  # m each side between pad and part when approaching or retreat
 SEARCH_APPROACH = 0.045
 SEARCH_SIDE = 0.025
 SEARCH_GAP = 0.08
-
-
-@dataclass(frozen=True)
-class GripperGeometry:
-    """What a grasp generator needs of a gripper, in its tool frame, measured on the meshes."""
-
-    max_gap: float  # m between the pads fully open
-    min_gap: float  # m between the pads at the most closed value measured
-    pad_depth: tuple[float, float]  # m: the flat pads' span along the approach axis, fully open
-    pad_width: tuple[float, float]  # m: their span along the third axis
-    approach_axis: int  # 0, 1, 2: the tool frame's x, y, z
-    closing_axis: int
 
 
 @dataclass(frozen=True)
@@ -82,11 +69,6 @@ class Calibration:
         x = tuple(float(np.interp(theta, xp, self.pad_x[o, k])) for k in range(2))
         z = tuple(float(np.interp(theta, xp, self.pad_z[o, k])) for k in range(2))
         return x, z  # type: ignore[return-value]
-
-    def geometry(self, approach_axis: int, closing_axis: int) -> GripperGeometry:
-        (x0, x1), (z0, z1) = self.pad(self.open)
-        return GripperGeometry(2 * float(self.half_gap[-1]), 2 * float(self.half_gap[0]), (x0, x1), (z0, z1),
-                               approach_axis, closing_axis)
 
 
 def _tool_point(a: float, c: float, t: float, approach: int, closing: int) -> list[float]:
@@ -169,15 +151,6 @@ def default_calibration() -> Calibration:
     return calibration(model.file, model.arm_names[0])
 
 
-# What grasp generation needs beyond the calibration (foldenv.grasp_generation.gripper_geometry).
-# The hand behind the pads, a box (lo, hi) in the tool frame: the palm (gripper_palm.stl spans
-# x -0.151..-0.055, y +-0.05, z +-0.024 there) and the wrist behind it, to 0.30 m back.
-HAND = ((-0.30, -0.05, -0.024), (-0.055, 0.05, 0.024))
-# The fingers are mirror images and wrist_roll is continuous: a grasp turned half a turn
-# about the approach is the same grasp.
-FLIP_EQUIVALENT = True
-
-
 # The part between the pads --------------------------------------------------------------
 def link_shapes(urdf_text: str, base: Path | None = None) -> dict[str, list[Shape]]:
     """Each link's collision shapes (foldenv.geometry): what the pads can close on."""
@@ -256,7 +229,7 @@ def fit_grasp(g: GraspPoint, shapes: list[Shape] | None, calib: Calibration | No
 def fit_grasps(grasps: dict[str, GraspPoint], urdf_text: str, calib: Calibration | None = None,
                gripper=None, *, base: Path | None = None) -> dict[str, GraspFit]:
     """Each grasp's fit for one gripper (`gripper`: a foldenv.robots.Gripper for its axes);
-    `base` is the URDF's folder (for relative mesh files)."""
+    `base`: the URDF's folder (for relative mesh files)."""
     shapes = link_shapes(urdf_text, base)
     axes = (0, 1) if gripper is None else (gripper.approach_axis, gripper.closing_axis)
     return {gid: fit_grasp(g, shapes.get(g.link), calib, axes) for gid, g in grasps.items()}

@@ -158,8 +158,10 @@ class Gripper:
 
     @property
     def geometry(self):
-        """What a grasp generator needs: max pad gap, pad extents, approach and closing axes."""
-        return self.calibration.geometry(self.approach_axis, self.closing_axis)
+        """What grasp generation needs (foldenv.grasp_generation.GripperGeometry): opening, pads, hand, axes."""
+        from foldenv.grasp_generation import gripper_geometry
+
+        return gripper_geometry(self)
 
 
 @dataclass(frozen=True)

@@ -14,9 +14,10 @@ import tempfile
 
 import numpy as np
 
-from foldenv.assets import renderable_urdf, suppress_stdout
+from foldenv.assets import suppress_stdout
 from foldenv.bullet import BulletClient, pybullet as p
 from foldenv.config import Scene
+from foldenv.visuals import renderable_urdf
 
 PENETRATION_TOL = 1e-3  # m: contacts shallower than this are touching, not colliding
 # For planners that check states a step apart: `collision(margin=PLAN_MARGIN)` counts every
@@ -57,7 +58,7 @@ class World(BulletClient):
         plane_vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[3, 3, 0.5], rgbaColor=[0.85, 0.85, 0.8, 1], physicsClientId=c)
         self.floor = p.createMultiBody(0, plane_col, plane_vis, [0, 0, -0.5], physicsClientId=c)
         with suppress_stdout():
-            self.robot = p.loadURDF(  # the visual meshes renderable in colour (assets.renderable_urdf)
+            self.robot = p.loadURDF(  # visual meshes the renderer can shade (foldenv.visuals)
                 str(renderable_urdf(model.bullet_urdf())), scene.robot_base_position(), scene.robot_base_orientation(),
                 useFixedBase=True, flags=p.URDF_USE_SELF_COLLISION, physicsClientId=c,
             )

@@ -90,14 +90,10 @@ def test_cylinder_sphere_and_mesh_parts(gripper, tmp_path):
     stl = tmp_path / "bar.stl"
     write_box_stl(stl, (0.03, 0.03, 0.2))
     mesh = one_link(collision('<mesh filename="bar.stl"/>'))
-    grasps = part_grasps_at(mesh, gripper, tmp_path)
-    assert len(grasps) >= 4
-    fits = fit_grasps(grasps, mesh, base=tmp_path)
+    made = [g for g in generate(mesh, gripper, base=tmp_path) if g.grasp.link == "part"]
+    assert len(made) >= 4 and all(g.width == pytest.approx(0.03, abs=1e-4) for g in made)
+    fits = fit_grasps({g.grasp.id: g.grasp for g in made}, mesh, base=tmp_path)
     assert all(not f.problems and f.width == pytest.approx(0.03, abs=1e-4) for f in fits.values())
-
-
-def part_grasps_at(urdf, gripper, base):
-    return {g: gp for g, gp in generate_grasps(urdf, gripper, base=base).items() if gp.link == "part"}
 
 
 def write_box_stl(path, size):
@@ -125,6 +121,14 @@ def test_shapes_measure_lines_as_geometry_says():
     assert isinstance(box, Box) and box.spans(line + [0.1, 0, 0], y)[0] == pytest.approx([0.9, 1.1])
     with pytest.raises(ValueError, match="link part: c: mesh file not found"):
         link_shapes(one_link(collision('<mesh filename="missing.stl"/>')))
+
+
+def test_unreadable_geometry_is_a_task_file_error(tmp_path):
+    (tmp_path / "part.urdf").write_text(one_link(collision('<mesh filename="missing.stl"/>')))
+    task = tmp_path / "task.yaml"
+    task.write_text("object: {urdf: part.urdf, grasps: auto, named: {unfolded: {hinge: 0}, folded: {hinge: 1}}}\n")
+    with pytest.raises(ConfigError, match=rf"^{task}: object\.grasps: auto: link part: c: mesh file not found: "):
+        load_task(task)
 
 
 def test_chair_grasps_are_deterministic_fit_the_gripper_and_are_fast(gripper, task):
@@ -167,6 +171,9 @@ def test_grasps_command_bad_input(tmp_path, capsys):
     assert main(["grasps", "--task", str(tmp_path / "none.yaml")]) == 2
     err = capsys.readouterr().err.strip()
     assert "none.yaml" in err and "\n" not in err
+    assert main(["grasps", "--at", "start,nowhere", "--no-image", "--out", str(tmp_path / "g.yaml")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.endswith("--at: unknown configuration 'nowhere'; known: start, half-way, goal, unfolded, folded"), err
     blocker = tmp_path / "a_file"
     blocker.write_text("x")
     with pytest.raises(SystemExit) as info:

@@ -43,9 +43,11 @@ def test_calibration_agrees_with_the_meshes(world):
     assert -0.025 < x0 < -0.01 and 0.01 < x1 < 0.025, "the flat pad spans about 3 cm around the tool frame"
     assert z0 == pytest.approx(-z1, abs=1e-3) and 0.008 < z1 < 0.015
     geo = PR2.arm("left").gripper.geometry  # what a grasp generator reads
-    assert geo.max_gap == pytest.approx(cal.gap(cal.open)) and 0.08 < geo.max_gap < 0.1
-    assert (geo.approach_axis, geo.closing_axis) == (0, 1)
-    assert geo.pad_depth == pytest.approx(cal.pad(cal.open)[0]) and geo.pad_depth[0] < 0 < geo.pad_depth[1]
+    assert geo.max_opening == pytest.approx(cal.gap(cal.open)) and 0.08 < geo.max_opening < 0.1
+    assert (geo.approach_axis, geo.closing_axis) == ((1, 0, 0), (0, 1, 0))
+    depth = geo.pad(geo.max_opening)[0]
+    assert depth == pytest.approx(cal.pad(cal.open)[0]) and depth[0] < 0 < depth[1]
+    assert geo.hand is not None and geo.flip_equivalent, "from configs/robots/pr2.yaml"
 
 
 def test_fingers_move_as_the_linkage_does(world):

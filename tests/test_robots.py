@@ -112,7 +112,8 @@ def test_a_toy_robot_of_other_arms_and_dof(toy):
     for q in (0.0, 0.01, 0.02, 0.03):
         assert cal.gap(q) == pytest.approx(0.01 + 2 * q, abs=1e-6)
     geo = m.arm("starboard").gripper.geometry
-    assert geo.max_gap == pytest.approx(0.07, abs=1e-6) and geo.pad_depth == pytest.approx((-0.02, 0.0195), abs=6e-4)
+    assert geo.max_opening == pytest.approx(0.07, abs=1e-6)
+    assert geo.pad(geo.max_opening)[0] == pytest.approx((-0.02, 0.0195), abs=6e-4)
 
 
 def test_fingers_that_open_toward_the_lower_limit(tmp_path):
