@@ -79,9 +79,9 @@ def bench_arm_plans(w: World, r: Reachability, task, simplify: bool, seeds=range
         for arm in ARMS:
             q = r.grasp_ik(arm, g, task.start, np.array(HOME[arm]), rng)
             if isinstance(q, np.ndarray):
-                pre = r.ik(arm, r.grasp_target(g, task.start) @ r._approach, q, rng)
-                if pre is not None:
-                    goals.append((arm, pre))
+                line = r.approach_line(arm, g, task.start, q, rng)  # pre-grasp pose first
+                if line is not None:
+                    goals.append((arm, line[0]))
     times = []
     for arm in ARMS:
         w.set_robot(HOME_Q)
@@ -111,16 +111,28 @@ def bench_arm_plans(w: World, r: Reachability, task, simplify: bool, seeds=range
 
 
 def two_handed(r: Reachability, task) -> WorldState:
+    """The first pair (left on the back frame, right on the seat) both arms reach from HOME
+    and that folds the seat to 0.5 rad."""
     s0 = WorldState(Configuration(Stance(), task.start), HOME_Q)
-    t1 = r.reachable(s0, WorldState(Configuration(Stance(left="back_right_tube_55"), task.start)))
-    t2 = r.reachable(t1.end, WorldState(Configuration(Stance(right="seat_right_edge_12", left="back_right_tube_55"), task.start)))
-    assert isinstance(t2, Transition), t2
-    return t2.end
+    links = {g: p.link for g, p in r.grasps.items()}
+    for back in (g for g in sorted(r.grasps) if links[g] == "back_frame"):
+        t1 = r.reachable(s0, WorldState(Configuration(Stance(left=back), task.start)))
+        if not isinstance(t1, Transition):
+            continue
+        for seat in (g for g in sorted(r.grasps) if links[g] == "seat"):
+            t2 = r.reachable(t1.end, WorldState(Configuration(Stance(right=seat, left=back), task.start)))
+            if isinstance(t2, Transition) and isinstance(r.reachable(t2.end, half_folded(r, t2.end)), Transition):
+                return t2.end
+    raise SystemExit("no two-handed stance on the back frame and seat folds the seat from HOME")
+
+
+def half_folded(r: Reachability, s: WorldState) -> WorldState:
+    return WorldState(Configuration(s.stance, r.obj.values({SEAT_JOINT: 0.5})))
 
 
 def bench_fold(r: Reachability, task, n: int = 8) -> float:
     both = two_handed(r, task)
-    half = WorldState(Configuration(both.stance, r.obj.values({SEAT_JOINT: 0.5})))
+    half = half_folded(r, both)
     times = []
     for _ in range(n):
         t = time.perf_counter()
