@@ -85,9 +85,11 @@ class ExecSettings:
     finger_speed: float = 0.5  # rad/s of finger angle
     replan: bool = True
     position_gain: float = 0.1  # pybullet's default; 0.5 let a wrist run away after a release
-    # s per replan: none, as replans are bounded by reachability checks (replan_planners), so that
-    # a trial's replans are the same on a loaded machine (the task's 120 s cut one short at load 9).
-    plan_time_limit: float = math.inf
+    # s per replanning planner: only an outer guard. Replans are bounded by reachability checks
+    # (replan_planners), so a trial's replans are the same on a loaded machine (the task's 120 s
+    # cut one short at load 9); but one check at a high sampling cap can take minutes (a
+    # fixed-base replan of the full-fold plan ran over 10 minutes), and then the guard says so.
+    plan_time_limit: float = 180.0
     # Replans are bounded by work (reachability checks), not time. First the plan's own remaining
     # actions are checked again in the estimated world (plan repair: a chair a few centimetres
     # off usually takes the same grasps), then the learned planner (2-6 s and 90-170 checks on
