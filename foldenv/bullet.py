@@ -11,7 +11,18 @@ from foldenv.assets import suppress_stdout
 with suppress_stdout(stderr=True):
     import pybullet
 
-__all__ = ["BulletClient", "pybullet"]
+__all__ = ["BulletClient", "body_names", "pybullet"]
+
+
+def body_names(body: int, client: int) -> tuple[dict[str, int], dict[str, int]]:
+    """A loaded body's link and joint indices by name: (links, with the base at -1; joints)."""
+    links = {pybullet.getBodyInfo(body, physicsClientId=client)[0].decode(): -1}
+    joints = {}
+    for j in range(pybullet.getNumJoints(body, physicsClientId=client)):
+        info = pybullet.getJointInfo(body, j, physicsClientId=client)
+        links[info[12].decode()] = j
+        joints[info[1].decode()] = j
+    return links, joints
 
 
 class BulletClient:

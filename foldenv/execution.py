@@ -35,7 +35,7 @@ import numpy as np
 
 from foldenv.assets import suppress_stdout
 from foldenv.visuals import renderable_urdf
-from foldenv.bullet import BulletClient, pybullet as p
+from foldenv.bullet import BulletClient, body_names, pybullet as p
 from foldenv.config import Task
 from foldenv.perception import (default_markers, estimate_joints, joint_frames, links_from_markers, perturb,
                                 wrap_angle)
@@ -303,12 +303,10 @@ class PhysicsExecutor(BulletClient):
             self.robot = p.loadURDF(str(renderable_urdf(self.model.bullet_urdf())), scene.robot_base_position(), scene.robot_base_orientation(),
                                     useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c)
             self.chair = load_object(c, scene, (real[0], real[1], z, real[2]), flags=p.URDF_USE_INERTIA_FROM_FILE)
-        self.links = {p.getBodyInfo(self.robot, physicsClientId=c)[0].decode(): -1}
-        joints, self.efforts, self.movable = {}, {}, []
-        for j in range(p.getNumJoints(self.robot, physicsClientId=c)):
+        self.links, joints = body_names(self.robot, c)
+        self.efforts, self.movable = {}, []
+        for j in joints.values():
             info = p.getJointInfo(self.robot, j, physicsClientId=c)
-            self.links[info[12].decode()] = j
-            joints[info[1].decode()] = j
             if info[2] != p.JOINT_FIXED:
                 self.movable.append(j)
                 self.efforts[j] = max(float(info[10]), 1.0)
@@ -324,12 +322,7 @@ class PhysicsExecutor(BulletClient):
         self.calibration = {arm: model.arm(arm).gripper.calibration for arm in arms}
         self.fits = {arm: gripper.fit_grasps(scene.grasps, scene.object.urdf_text(), self.calibration[arm],
                                              model.arm(arm).gripper, base=scene.object.urdf_dir) for arm in arms}
-        self.chair_links = {p.getBodyInfo(self.chair, physicsClientId=c)[0].decode(): -1}
-        cj = {}
-        for j in range(p.getNumJoints(self.chair, physicsClientId=c)):
-            info = p.getJointInfo(self.chair, j, physicsClientId=c)
-            self.chair_links[info[12].decode()] = j
-            cj[info[1].decode()] = j
+        self.chair_links, cj = body_names(self.chair, c)
         self.chair_joints = [cj[n] for n in self.obj.joint_names]
         # The base and torso rest on the floor by design; the chair's base stands on it.
         arm_links = {self.links[n] for n in model.arm_links() if n in self.links}

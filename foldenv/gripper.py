@@ -81,7 +81,7 @@ def _tool_point(a: float, c: float, t: float, approach: int, closing: int) -> li
 @lru_cache(maxsize=None)
 def calibration(robot_file: Path, arm: str) -> Calibration:
     """Measure one arm's gripper in a pybullet client of its own."""
-    import pybullet as p
+    from foldenv.bullet import body_names, pybullet as p
 
     from foldenv.assets import suppress_stdout
     from foldenv.loader import ConfigError
@@ -95,8 +95,7 @@ def calibration(robot_file: Path, arm: str) -> Calibration:
     try:
         with suppress_stdout():
             robot = p.loadURDF(str(model.bullet_urdf()), useFixedBase=True, physicsClientId=c)
-        joints = {p.getJointInfo(robot, j, physicsClientId=c)[1].decode(): j for j in range(p.getNumJoints(robot, physicsClientId=c))}
-        links = {p.getJointInfo(robot, j, physicsClientId=c)[12].decode(): j for j in joints.values()}
+        links, joints = body_names(robot, c)
         drive = [(joints[n], m, o) for n, m, o in grip.linkage()]
         pads = {links[n] for n in grip.pad_links}
         tool = links[grip.tool_frame]

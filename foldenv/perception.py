@@ -31,7 +31,7 @@ import pinocchio as pin
 
 from foldenv.articulated import ArticulatedObject
 from foldenv.assets import REPO_ROOT, suppress_stdout
-from foldenv.bullet import BulletClient, pybullet as p
+from foldenv.bullet import BulletClient, body_names, pybullet as p
 from foldenv.grasps import pose_matrix
 from foldenv.loader import FORBID, ConfigError, Float, load
 from foldenv.world import bullet_pose
@@ -406,12 +406,7 @@ class MarkerSimulator(BulletClient):
             path = Path(tmp) / "object.urdf"
             path.write_text(urdf_text)
             self.body = p.loadURDF(str(path), [0, 0, 0], useFixedBase=True, physicsClientId=c)
-        self.link_index = {p.getBodyInfo(self.body, physicsClientId=c)[0].decode(): -1}
-        joints = {}
-        for j in range(p.getNumJoints(self.body, physicsClientId=c)):
-            info = p.getJointInfo(self.body, j, physicsClientId=c)
-            self.link_index[info[12].decode()] = j
-            joints[info[1].decode()] = j
+        self.link_index, joints = body_names(self.body, c)
         self.joints = [joints[n] for n in obj.joint_names]
         # pybullet reports the base's inertial frame; the URDF link frame is offset from it.
         pos, orn = p.getDynamicsInfo(self.body, -1, physicsClientId=c)[3:5]

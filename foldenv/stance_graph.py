@@ -182,8 +182,6 @@ class StanceGraph:
         """Whether joint j may fold in this stance (its hold rule, `foldenv.rules.may_move`)."""
         return may_move(stance.held(), self.reach.grasps, self.obj.joints[j])
 
-    holds_both_links = may_move  # the name the environment's masks call it by
-
     def lattice(self, j: int) -> np.ndarray:
         """The values joint j may take: start + k*step (its own step), plus its goal value and limits."""
         return self._lattices[j]

@@ -15,7 +15,7 @@ import tempfile
 import numpy as np
 
 from foldenv.assets import suppress_stdout
-from foldenv.bullet import BulletClient, pybullet as p
+from foldenv.bullet import BulletClient, body_names, pybullet as p
 from foldenv.config import Scene
 from foldenv.visuals import renderable_urdf
 
@@ -63,12 +63,10 @@ class World(BulletClient):
                 useFixedBase=True, flags=p.URDF_USE_SELF_COLLISION, physicsClientId=c,
             )
             self.chair = self._load_object(scene)
-        self.robot_links = self._links(self.robot)
-        self.chair_links = self._links(self.chair)
+        self.robot_links, joints = body_names(self.robot, c)
+        self.chair_links, cj = body_names(self.chair, c)
         self.robot_link_name = {i: n for n, i in self.robot_links.items()}
         self.chair_link_name = {i: n for n, i in self.chair_links.items()}
-        joints = {p.getJointInfo(self.robot, j, physicsClientId=c)[1].decode(): j
-                  for j in range(p.getNumJoints(self.robot, physicsClientId=c))}
         self.arm_joints = {arm: [joints[n] for n in model.arm(arm).joints] for arm in self.arms}
         self._robot_joints = [j for arm in self.arms for j in self.arm_joints[arm]]
         from foldenv import gripper
@@ -81,8 +79,6 @@ class World(BulletClient):
         # arm -> grasp id -> GraspFit: how each gripper holds each grasp
         self.fits = {arm: gripper.fit_grasps(scene.grasps, urdf_text, self.calibration[arm],
                                              model.arm(arm).gripper, base=scene.object.urdf_dir) for arm in self.arms}
-        cj = {p.getJointInfo(self.chair, j, physicsClientId=c)[1].decode(): j
-              for j in range(p.getNumJoints(self.chair, physicsClientId=c))}
         self.chair_joints = [cj[n] for n in self.obj.joint_names]
         self.pad_links = {arm: frozenset(self.robot_links[n] for n in model.arm(arm).gripper.pad_links)
                           for arm in self.arms}
@@ -108,13 +104,6 @@ class World(BulletClient):
 
     def _object_filters(self) -> None:
         object_filters(self.client, self.chair, self.chair_links, self.obj, self.floor)
-
-    def _links(self, body: int) -> dict[str, int]:
-        c = self.client
-        out = {p.getBodyInfo(body, physicsClientId=c)[0].decode(): -1}
-        for j in range(p.getNumJoints(body, physicsClientId=c)):
-            out[p.getJointInfo(body, j, physicsClientId=c)[12].decode()] = j
-        return out
 
     def _apply_srdf(self) -> None:
         """Turn off the robot's self-collision pairs its SRDF disables (kept in `disabled_pairs`)."""

@@ -365,7 +365,7 @@ def test_fuzz_random_actions_keep_the_model_invariants():
         if moved:
             folds += 1
             assert info["transition"] == "fold" and len(moved) == 1
-            assert after.stance == before.stance and u.graph.holds_both_links(before.stance, moved[0])
+            assert after.stance == before.stance and u.graph.may_move(before.stance, moved[0])
             expected = u.graph.step_value(moved[0], before.object_q[moved[0]], 1 if u.action_names[a].endswith(
                 "up one step") else -1)
             assert after.object_q[moved[0]] == pytest.approx(expected, abs=1e-9)

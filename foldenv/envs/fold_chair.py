@@ -532,7 +532,7 @@ class FoldChairEnv(gym.Env):
             action = Action("grasp", a, b)
         else:
             joint = graph.obj.joints[a]
-            if not graph.holds_both_links(state.stance, a):
+            if not graph.may_move(state.stance, a):
                 return Failure(f"not allowed in stance {state.stance}: {joint.name} folds only while the grippers "
                                f"hold {joint.parent} and {joint.child}", "illegal")
             target = graph.step_value(a, state.object_q[a], b)
@@ -649,7 +649,7 @@ class FoldChairEnv(gym.Env):
             arms = self.robot.arm_names
             part = np.zeros(J + len(arms) * (G + 1), np.float32)
             for j in range(J):
-                part[j] = ctx.graph.holds_both_links(stance, j)
+                part[j] = ctx.graph.may_move(stance, j)
             for k, arm in enumerate(arms):
                 g = stance.grasp(arm)
                 part[J + k * (G + 1) + self._grasp_slot.get(g, G)] = 1.0
