@@ -86,16 +86,22 @@ class ExecSettings:
     replan: bool = True
     position_gain: float = 0.1  # pybullet's default; 0.5 let a wrist run away after a release
     # s per replanning planner: only an outer guard. Replans are bounded by reachability checks
-    # (replan_planners), so a trial's replans are the same on a loaded machine (the task's 120 s
-    # cut one short at load 9); but one check at a high sampling cap can take minutes (a
-    # fixed-base replan of the full-fold plan ran over 10 minutes), and then the guard says so.
-    plan_time_limit: float = 180.0
-    # Replans are bounded by work (reachability checks), not time. First the plan's own remaining
-    # actions are checked again in the estimated world (plan repair: a chair a few centimetres
-    # off usually takes the same grasps), then the learned planner (2-6 s and 90-170 checks on
-    # the perturbed default chair, against BFS's 8-33 s and 600-2400), then BFS, which is
-    # complete, should the policy lead it astray.
-    replan_planners: tuple[tuple[str, int], ...] = (("replay", 300), ("learned", 500), ("bfs", 4000))
+    # (replan_planners) and their sampling caps (replan_max_cap), so a trial's replans are the
+    # same on a loaded machine (the task's 120 s cut one short at load 9).
+    plan_time_limit: float = 120.0
+    # Replans are bounded by work (reachability checks), not time:
+    # - repair: the plan's own remaining actions checked again in the estimated world, each grasp's
+    #   IK seeded where the plan took it (a chair a few centimetres off usually takes the same
+    #   arm solutions); where an action no longer works, the hand planner searches on from the
+    #   last state replayed (within the same checks);
+    # - hand: A* from where the robot is (about 900-1000 checks on the full-fold chair 2 cm / 3 deg
+    #   off, where the learned planner found none in 500 on two of four);
+    # - bfs, complete, should the heuristic lead astray.
+    replan_planners: tuple[tuple[str, int], ...] = (("repair", 200), ("hand", 2000), ("bfs", 4000))
+    # The largest sampling cap a replan relaxes to: uncapped, a replayed grasp that is out of
+    # reach doubled its cap until one check sampled for minutes (a fixed-base replan of the
+    # full-fold plan spent 180 s and 15,000 IK solves on one grasp).
+    replan_max_cap: int = 4
     # With nothing held, a chair base seen off the plan's is met by driving the (holonomic) base
     # to the plan's placement relative to the chair as seen, and the plan goes on; False: the
     # base stays and the planner replans for where it stands (the robot as a fixed manipulator).
@@ -718,14 +724,24 @@ def plan_actions(steps: list[dict], joint_names: list[str], first: int = 0) -> l
     return out
 
 
-def plan_from_here(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator, actions: list):
+def plan_grasp_seeds(steps: list[dict], model) -> list:
+    """Where the plan's arms were as they closed on each grasp (seeds for repairing the plan)."""
+    from foldenv.stance_graph import GraspSeed
+
+    return [GraspSeed(st["arm"], st["stance_after"][st["arm"]], tuple(st["object_waypoints"][-1]),
+                      tuple(st["robot_waypoints"][-1][model.slot(st["arm"])]))
+            for st in steps if st["kind"] == "grasp"]
+
+
+def plan_from_here(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator, actions: list, seeds: list):
     """Plan from where the robot is (its stance and joints, the chair as estimated).
 
-    Nothing is released unless the current state is not a valid start in the estimated world;
-    only then do the grippers open, retreat and go HOME (`recover`), and the plan starts there.
-    Returns (PlanResult, None) or (None, why not).
+    `actions`: the plan's remaining actions (for the repair); `seeds`: where the plan held its
+    grasps (`plan_grasp_seeds`). Nothing is released unless the current state is not a valid
+    start in the estimated world; only then do the grippers open, retreat and go HOME
+    (`recover`), and the plan starts there. Returns (PlanResult, None) or (None, why not).
     """
-    from foldenv.planning import plan_task
+    from foldenv.planning import plan_task, repair_plan
     from foldenv.reachability import Reachability
     from foldenv.world import World
 
@@ -740,12 +756,15 @@ def plan_from_here(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator
             start = None  # HOME, nothing held: the task's own start
         whys = []
         for planner, checks in s.replan_planners:
-            result = plan_task(task_est, planner="bfs" if planner == "replay" else planner,
-                               time_limit=s.plan_time_limit, world=world, max_checks=checks, start=start,
-                               actions=actions if planner == "replay" else None)
+            bounds = dict(time_limit=s.plan_time_limit, world=world, max_checks=checks, start=start,
+                          grasp_seeds=seeds, max_cap=s.replan_max_cap)
+            if planner == "repair":
+                result = repair_plan(task_est, actions, **bounds)
+            else:
+                result = plan_task(task_est, planner=planner, **bounds)
             if result.solved:
-                if whys:
-                    ex.replan_notes.append("; ".join(whys))
+                whys.append(f"{result.planner}: {result.search.reason} ({result.search.stats.reachability_checks} checks)")
+                ex.replan_notes.append("; ".join(whys))
                 return result, None
             whys.append(f"{planner}: {result.search.reason}")
     return None, f"replanning failed: {'; '.join(whys)}"
@@ -896,7 +915,8 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
                     log(f"  trial {trial}: replan after step {i}: {why}")
                 if start_is_goal(task_est.start, task_est.goal):
                     break
-                result, fail = plan_from_here(ex, task_est, rng, plan_actions(steps, names, redo))
+                result, fail = plan_from_here(ex, task_est, rng, plan_actions(steps, names, redo),
+                                              plan_grasp_seeds(steps, ex.model))
                 if ex.replan_notes:
                     replan_log[-1] += f" ({'; '.join(ex.replan_notes)})"
                     ex.replan_notes = []

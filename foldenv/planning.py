@@ -84,7 +84,8 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
               time_limit: float | None = None, world: World | None = None,
               max_checks: int | None = None, start: WorldState | None = None,
               frontier: Frontier | None = None, actions: list | None = None,
-              hand_weights: tuple[float, float] = HAND_WEIGHTS) -> PlanResult:
+              hand_weights: tuple[float, float] = HAND_WEIGHTS, grasp_seeds: list | None = None,
+              max_cap: int | None = None) -> PlanResult:
     """Search the task's stance graph; the world is built here unless one is given.
 
     `max_checks` bounds the search by reachability checks (work, not time), as training does.
@@ -93,6 +94,9 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
     `actions`: check these stance-graph actions in order instead of searching
     (`planners.search.replay`, plan repair; give max_checks); the result's planner is "replay".
     `hand_weights`: the hand planner's (g_weight, h_weight), for comparing its variants.
+    `grasp_seeds` (`foldenv.stance_graph.GraspSeed`s: where a plan being repaired held its grasps)
+    start each grasp's first IK sample there; `max_cap` bounds the sampling cap relaxation may
+    reach (a replan's checks then stay cheap: one at a high cap can sample for minutes).
     """
     t0 = time.monotonic()
     own = world is None
@@ -106,7 +110,8 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
         arm = ArmMotionSettings.for_time_limit(task.budget.arm_time_limit, deadline=deadline)
         if start is not None and np.abs(np.subtract(start.object_q, task.start)).max() > 1e-9:
             raise ValueError("plan_task: the start state's object joints must be the task's start")
-        graph = StanceGraph(task, Reachability(world, seed=task.budget.seed, settings=ReachSettings(arm=arm)), start)
+        graph = StanceGraph(task, Reachability(world, seed=task.budget.seed, settings=ReachSettings(arm=arm)), start,
+                            grasp_seeds=grasp_seeds, max_cap=max_cap)
         graph.deadline = deadline
         if actions is not None:
             planner = "replay"
@@ -118,8 +123,46 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
         wall = time.monotonic() - t0  # the search's time; shortening the found plan is not search work
         work = dict(world.work)
         result.plan = [replace(step, path=graph.reach.shorten(step.path)) for step in result.plan]
+        result.partial = [replace(step, path=graph.reach.shorten(step.path)) for step in result.partial]
         work["shortcuts_rejected"] = world.work["shortcuts_rejected"]  # failed their dense recheck
         return PlanResult(task, planner, result, work, wall)
+    finally:
+        if own:
+            world.close()
+
+
+def repair_plan(task: Task, actions: list, planner: str = "hand", *, max_checks: int, world: World | None = None,
+                start: WorldState | None = None, time_limit: float | None = None, grasp_seeds: list | None = None,
+                max_cap: int | None = None) -> PlanResult:
+    """Plan repair: a plan's own actions checked again from `start` (`planners.search.replay`);
+    where one no longer works, `planner` searches on from the last state the replay reached.
+
+    The plan is the replayed steps and then the search's; `max_checks` bounds both together and
+    `time_limit` (s) both together. A replay that fails at its first action is returned as it is
+    (a search from `start` is the caller's next step, not a repair)."""
+    t0 = time.monotonic()
+    own = world is None
+    world = world or World(task.scene)
+    limit = time_limit if time_limit is not None else task.budget.time_limit
+    try:
+        first = plan_task(task, world=world, start=start, actions=actions, max_checks=max_checks, time_limit=limit,
+                          grasp_seeds=grasp_seeds, max_cap=max_cap)
+        done = first.search.partial
+        if first.solved or not done:
+            return first
+        used = first.search.stats.reachability_checks
+        here = done[-1].state_after
+        rest = plan_task(replace(task, start=here.object_q), planner, world=world, start=here,
+                         max_checks=max(1, max_checks - used), time_limit=max(1.0, limit - (time.monotonic() - t0)),
+                         grasp_seeds=grasp_seeds, max_cap=max_cap)
+        stats = rest.search.stats
+        stats.reachability_checks += used
+        for k, n in first.search.stats.checks_by_outcome.items():
+            stats.checks_by_outcome[k] = stats.checks_by_outcome.get(k, 0) + n
+        stats.failure_reasons.update(first.search.stats.failure_reasons)
+        why = (f"{len(done)} steps replayed ({first.search.reason}), then {planner}: {rest.search.reason}")
+        search_result = SearchResult(rest.search.status, why, done + rest.plan if rest.solved else [], stats)
+        return PlanResult(task, "repair", search_result, rest.work, time.monotonic() - t0)
     finally:
         if own:
             world.close()

@@ -15,6 +15,10 @@ transition logic.
   far as its samples went: it comes back as a capped Failure, and `relax()` doubles the
   cap when the search runs out of other edges (`planners.search`). A grasp point beyond
   the arm's reach is refused outright: no number of samples helps there.
+- A plan being repaired (an executor replanning in a world a little off the plan's) gives the
+  arm joints where it took each grasp (`grasp_seeds`): a grasp's first IK sample starts there,
+  so it lands on the plan's arm solution (one it knows is collision-free) rather than on the
+  nearest one to wherever the arm is; `max_cap` bounds how far `relax()` raises the cap.
 """
 
 from __future__ import annotations
@@ -49,6 +53,16 @@ class Action:
         if self.kind == "release":
             return f"{self.arm} gripper: release"
         return f"fold {self.joint} to {self.target:.3f}"
+
+
+@dataclass(frozen=True)
+class GraspSeed:
+    """Where a plan had `arm`'s joints when it held `grasp` with the object at `object_q`."""
+
+    arm: str
+    grasp: str
+    object_q: tuple[float, ...]
+    arm_q: tuple[float, ...]
 
 
 def _seed(*parts) -> int:
@@ -96,7 +110,8 @@ class IntersectionIndex:
 class StanceGraph:
     """The stance graph of a task, with reachability checks by `Reachability`."""
 
-    def __init__(self, task: Task, reach: Reachability, start: WorldState | None = None):
+    def __init__(self, task: Task, reach: Reachability, start: WorldState | None = None,
+                 grasp_seeds: "list[GraspSeed] | None" = None, max_cap: int | None = None):
         self.task = task
         # Where the search starts: the task's start (robot at HOME, nothing held) unless given,
         # e.g. an executor replanning from the stance and joints the robot is in.
@@ -120,6 +135,10 @@ class StanceGraph:
         # time.monotonic() past which a grasp check samples no more (the search's time budget):
         # at a large cap one check could otherwise sample for many seconds past it.
         self.deadline: float | None = None
+        self.grasp_seeds: dict[tuple[str, str], list[GraspSeed]] = {}
+        for gs in grasp_seeds or ():
+            self.grasp_seeds.setdefault((gs.arm, gs.grasp), []).append(gs)
+        self.max_cap = max_cap
 
     # SearchProblem -------------------------------------------------------------------
     def start(self) -> WorldState:
@@ -145,7 +164,7 @@ class StanceGraph:
 
     def relax(self) -> bool:
         """Double the sampling cap if a grasp was refused at it (`planners.search.Relaxable`)."""
-        if not self._capped:
+        if not self._capped or (self.max_cap is not None and self.index.limit >= self.max_cap):
             return False
         self.index.limit *= 2
         self._capped = False
@@ -266,13 +285,22 @@ class StanceGraph:
                 break
             n = self.index.tries(key)
             rng = np.random.default_rng([self.reach.seed, _seed(key, n) % (2**63)])
-            # The first sample starts IK from the arm's current joints; later ones from random ones.
-            seed_q = np.array(state.robot_q[slot]) if n == 0 else self.reach.arms[arm].sample(rng)
+            # The first sample starts IK from where a plan being repaired took this grasp, else from
+            # the arm's current joints; later ones from random ones.
+            seed_q = self._first_seed(arm, action.grasp, target.object_q, state) if n == 0 \
+                else self.reach.arms[arm].sample(rng)
             self.index.add(key, self.reach.grasp_ik(arm, action.grasp, target.object_q, seed_q, rng))
         self._tried[memo] = (tried, last)
         self._capped = True
         out = last or self.index.last_failure.get(key) or Failure(f"no grasp sampled for {action.label()}", "ik")
         return replace(out, capped=True)
+
+    def _first_seed(self, arm: str, grasp: str, object_q, state: WorldState) -> np.ndarray:
+        seeds = self.grasp_seeds.get((arm, grasp))
+        if not seeds:
+            return np.array(state.robot_q[self.robot.slot(arm)])
+        near = min(seeds, key=lambda gs: float(np.abs(np.subtract(gs.object_q, object_q)).max()))
+        return np.array(near.arm_q)
 
     def _fold(self, state: WorldState, action: Action, target: WorldState) -> "Transition | Failure":
         """Fold toward the target; a chain that cannot get there stops at the last lattice value it passed."""

@@ -211,6 +211,9 @@ class SearchResult:
     reason: str
     plan: list[PlanStep]
     stats: SearchStats
+    # A replay that failed: the steps it replayed before the failing action (a search can go on
+    # from the last one's state).
+    partial: list[PlanStep] = field(default_factory=list)
 
     @property
     def solved(self) -> bool:
@@ -365,24 +368,31 @@ def replay(problem: SearchProblem, actions: Iterable, *, max_checks: int | None 
     first: far fewer checks than a search when they still work. An action that is no longer
     a candidate from where the replay stands (its grasp is held already, its fold reached) is
     skipped; a capped refusal relaxes the problem and is checked again (within max_checks).
+    A problem with a ``target(state, action)`` method is asked for the state an action heads
+    for when it is not among the candidates: a search's fold that stopped short at a stop is
+    replayed as a fold to that stop, which no candidate names.
     Solved only when the actions end at a goal; otherwise the result says which action failed,
     and a search can take over.
     """
     t0 = time.monotonic()
     stats = SearchStats()
     relax = getattr(problem, "relax", None)
+    target = getattr(problem, "target", None)
     state, plan = problem.start(), []
 
     def finish(status: str, reason: str) -> SearchResult:
         stats.nodes_reached = len(plan) + 1
         stats.wall_s = time.monotonic() - t0
-        return SearchResult(status, reason, plan if status == "solved" else [], stats)
+        done = status == "solved"
+        return SearchResult(status, reason, plan if done else [], stats, [] if done else plan)
 
     for action in actions:
         if problem.is_goal(state):
             break
         nxt = next((n for a, n in problem.candidates(state) if a == action), None)
-        if nxt is None:
+        if nxt is None and target is not None:
+            nxt = target(state, action)
+        if nxt is None or problem.key(nxt) == problem.key(state):
             continue
         while True:
             if max_checks is not None and stats.reachability_checks >= max_checks:
