@@ -2,11 +2,12 @@
 
 Samples chair states uniformly over every joint's range, observes them through the
 simulated markers (each off by --noise-deg about a random axis and --noise-mm in a random
-direction) and prints each joint's angle error: mean and 95th percentile, in degrees.
+direction) and prints each joint's angle error: mean and 95th percentile, in degrees (a prismatic joint's
+travel error in mm).
 The error is that of the projected angle itself, before it is held to the joint limits.
 With --frames N each state is observed N times and the N angles averaged, as `foldenv execute`
 does between steps (30 frames): the figure its replan tolerance rests on.
-Last line: one JSON object {joint: {"mean_deg": .., "p95_deg": ..}}.
+Last line: one JSON object {joint: {"mean_deg": .., "p95_deg": ..}} ("mean_mm", "p95_mm" for a prismatic joint).
 """
 
 from __future__ import annotations
@@ -47,7 +48,8 @@ def main(argv: list[str] | None = None) -> int:
             seen = [observe_state(obj, sim, q, args.noise_deg, args.noise_mm, rng, frames=frames)
                     for _ in range(args.frames)]
             for k, j in enumerate(seen[0]):
-                raw = float(np.mean([wrap_angle(f[k].raw - j.true) for f in seen]))
+                raw = float(np.mean([f[k].raw - j.true if j.prismatic else wrap_angle(f[k].raw - j.true)
+                                     for f in seen]))
                 errors[j.joint].append(abs(raw))
                 residuals[j.joint].append(float(np.mean([f[k].residual for f in seen])))
     dt = time.perf_counter() - t0
@@ -57,11 +59,14 @@ def main(argv: list[str] | None = None) -> int:
           f"({1e3 * dt / args.samples:.2f} ms per observation)")
     print(f"{'joint':16s} {'mean deg':>9s} {'p95 deg':>9s} {'max deg':>9s} {'mean residual deg':>18s}")
     figures = {}
-    for name in obj.joint_names:
-        e = np.degrees(errors[name])
+    for f in frames:
+        name = f.name
+        e = 1e3 * np.asarray(errors[name]) if f.prismatic else np.degrees(errors[name])  # a prismatic joint's in mm
         mean, p95 = float(np.mean(e)), float(np.percentile(e, 95))
-        figures[name] = {"mean_deg": round(mean, 4), "p95_deg": round(p95, 4)}
-        print(f"{name:16s} {mean:9.3f} {p95:9.3f} {e.max():9.3f} {math.degrees(np.mean(residuals[name])):18.3f}")
+        unit = "mm" if f.prismatic else "deg"
+        figures[name] = {f"mean_{unit}": round(mean, 4), f"p95_{unit}": round(p95, 4)}
+        print(f"{name:16s} {mean:9.3f} {p95:9.3f} {e.max():9.3f} {math.degrees(np.mean(residuals[name])):18.3f}"
+              + ("  (prismatic: mm)" if f.prismatic else ""))
     print(json.dumps(figures))
     return 0
 

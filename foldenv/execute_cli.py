@@ -91,6 +91,11 @@ def run(args) -> int:
     pert = Perturbation(args.base_offset, args.base_yaw, args.joint_offset, args.noise_deg, None, args.push,
                         args.friction)
     rows, recorded = [], None
+    prismatic = any(j.prismatic for j in task.scene.articulated.joints)
+
+    def mm(r, what: str) -> str:  # a prismatic joint's error, when the object has one
+        return f" / {getattr(r, what):.1f} mm" if prismatic else ""
+
     for k in range(args.trials):
         r = run_trial(task, doc, pert, args.seed + k, settings, trial=k, record=bool(args.record) and recorded is None,
                       log=print)
@@ -98,7 +103,8 @@ def run(args) -> int:
             recorded = r
         rows.append(r.row())
         print(f"trial {k}: {'ok  ' if r.success else 'FAIL'} {r.reason}; replans {r.replans}, final error "
-              f"{r.final_error_deg:.2f} deg, tracking {r.track_error_deg:.2f} deg, {r.wall_s:.1f} s wall for "
+              f"{r.final_error_deg:.2f} deg{mm(r, 'final_error_mm')}, tracking {r.track_error_deg:.2f} deg"
+              f"{mm(r, 'track_error_mm')}, {r.wall_s:.1f} s wall for "
               f"{r.sim_s:.1f} s simulated ({r.cpu_s:.1f} s CPU); max contact {r.max_contact_n:.0f} N", flush=True)
     with open(out / "results.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
@@ -123,7 +129,9 @@ def run(args) -> int:
         f"- plan duration {plan_s:.1f} s; trial time over the plan's duration: wall {ratios('wall_s')}; "
         f"CPU (this process, whatever shares the cores) {ratios('cpu_s')}",
         f"- worst tracking error {max(r['track_error_deg'] for r in rows):.2f} deg; worst final error "
-        f"{max(r['final_error_deg'] for r in rows):.2f} deg", "",
+        f"{max(r['final_error_deg'] for r in rows):.2f} deg"
+        + (f"; prismatic joints: tracking {max(r['track_error_mm'] for r in rows):.1f} mm, final "
+           f"{max(r['final_error_mm'] for r in rows):.1f} mm" if prismatic else ""), "",
         "| trial | success | replans | wall_s | cpu_s | final_error_deg | track_error_deg | max_contact_n | reason |",
         "|---|---|---|---|---|---|---|---|---|",
         *[f"| {r['trial']} | {r['success']} | {r['replans']} | {r['wall_s']} | {r['cpu_s']} | {r['final_error_deg']} | "

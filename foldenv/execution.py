@@ -69,11 +69,16 @@ class ExecSettings:
     # its error is 0.25 deg mean, p95 0.63, max 0.85 (`benchmarks/perception.py --frames 30`), so
     # 1.5 deg is a real difference, not noise (one frame alone: mean 1.3, p95 3.1).
     replan_tol_deg: float = 1.5
+    # A prismatic joint (a drawer) the same way: from 30 frames at 2 deg / 2 mm its travel is off
+    # by 1.1-2.5 mm mean, p95 2.6-5.7, max 7.2 (the chest's drawers, the table's; the cabinet
+    # marker's tilt noise at the drawer's lever arm), so 8 mm.
+    replan_tol_mm: float = 8.0
     base_tol: float = 0.005  # m: chair base estimate vs plan (one observation: p95 1.6 mm, 0.39 deg)
     base_yaw_tol_deg: float = 1.5
     # True final joints vs the goal: the replan tolerance plus the largest observation error
     # (0.85), rounded up: a smaller miss may be seen as within the replan tolerance, and stays.
     goal_tol_deg: float = 2.5
+    goal_tol_mm: float = 16.0  # the same rule for a prismatic joint: 8 + 7.2, rounded up
     contact_force: float = 20.0  # N: an unintended contact above this fails the trial
     frames: int = 30  # marker frames averaged per observation (a camera sees many between steps)
     # Frames of the chair watched before the first step (10 s of a 30 Hz camera, ~1 s of work): the
@@ -177,16 +182,19 @@ class TrialResult:
     cpu_s: float  # this process's CPU time: the trial's cost whatever else shares the cores
     sim_s: float  # simulated time
     plan_s: float  # the original plan's own (time-parameterised) duration
-    final_error_deg: float
-    track_error_deg: float  # max |true chair joint - plan| while executing, deg
+    final_error_deg: float  # revolute joints (0 with none)
+    track_error_deg: float  # max |true chair joint - plan| while executing, deg (revolute joints)
     max_contact_n: float
     replan_log: list[str] = field(default_factory=list)
     frames: list = field(default_factory=list, repr=False)
+    final_error_mm: float = 0.0  # prismatic joints (0 with none)
+    track_error_mm: float = 0.0
 
     def row(self) -> dict:
         return {"trial": self.trial, "seed": self.seed, "success": int(self.success), "replans": self.replans,
                 "wall_s": round(self.wall_s, 2), "cpu_s": round(self.cpu_s, 2), "sim_s": round(self.sim_s, 2), "plan_s": round(self.plan_s, 2),
                 "final_error_deg": round(self.final_error_deg, 3), "track_error_deg": round(self.track_error_deg, 3),
+                "final_error_mm": round(self.final_error_mm, 2), "track_error_mm": round(self.track_error_mm, 2),
                 "max_contact_n": round(self.max_contact_n, 1), "reason": self.reason,
                 "replan_reasons": " | ".join(self.replan_log)}
 
@@ -543,10 +551,10 @@ class PhysicsExecutor(BulletClient):
         self._pads_released = []
 
     def follow(self, phases: list[Phase], on_phase=None) -> tuple[StepOutcome, float]:
-        """Track timed phases; returns the outcome and the largest |chair - plan| (rad) seen."""
+        """Track timed phases; returns the outcome and the largest |chair - plan| seen per chair joint."""
         s = self.settings
         t0 = self.t
-        worst_chair = 0.0
+        worst_chair = np.zeros(len(self.chair_joints))
         for k, ph in enumerate(phases):
             if on_phase is not None and (why := on_phase(k, ph)):
                 return StepOutcome(why, duration=self.t - t0), worst_chair
@@ -563,7 +571,7 @@ class PhysicsExecutor(BulletClient):
                         name = self.model.joint_names[j]
                         return StepOutcome(f"the arm cannot track: {name} {err[j]:.2f} rad off (at {q[j]:.3f}, "
                                            f"wanted {q_des[j]:.3f})", duration=self.t - t0), worst_chair
-                    worst_chair = max(worst_chair, float(np.abs(self.chair_q() - ph.obj(tt)).max()))
+                    worst_chair = np.maximum(worst_chair, np.abs(self.chair_q() - ph.obj(tt)))
                     if self.grasps and self.held_slip() > s.slip_tol:
                         return StepOutcome("dropped: a held part slipped out of the gripper", dropped=True,
                                            duration=self.t - t0), worst_chair
@@ -575,7 +583,7 @@ class PhysicsExecutor(BulletClient):
             if self.grasps and self.held_slip() > s.slip_tol:
                 return StepOutcome("dropped: a held part slipped out of the gripper", dropped=True,
                                    duration=self.t - t0), worst_chair
-            worst_chair = max(worst_chair, float(np.abs(self.chair_q() - last.obj(last.duration)).max()))
+            worst_chair = np.maximum(worst_chair, np.abs(self.chair_q() - last.obj(last.duration)))
         return StepOutcome(duration=self.t - t0), worst_chair
 
     def drive_base(self, T_new: np.ndarray) -> float:
@@ -636,15 +644,34 @@ def base_off(T_seen: np.ndarray, plan_T: np.ndarray, s: ExecSettings) -> str | N
     return None
 
 
-def _deviation(obs: Observation, planned_q, plan_T: np.ndarray, s: ExecSettings, names) -> str | None:
+def joint_errors(joints, a, b) -> tuple[np.ndarray, np.ndarray]:
+    """|a - b| per joint: in degrees for revolute joints (0 for prismatic ones), and in mm for
+    prismatic joints (0 for revolute ones)."""
+    d = np.abs(np.asarray(a, float) - np.asarray(b, float))
+    prismatic = np.array([j.prismatic for j in joints], bool)
+    return np.where(prismatic, 0.0, np.degrees(d)), np.where(prismatic, 1e3 * d, 0.0)
+
+
+def _deviation(obs: Observation, planned_q, plan_T: np.ndarray, s: ExecSettings, joints) -> str | None:
     """Why what is seen differs from the plan beyond the tolerances, or None."""
     if why := base_off(base_transform(*obs.base), plan_T, s):
         return why
-    err = np.degrees(np.abs(np.asarray(obs.joints) - np.asarray(planned_q)))
-    if err.max() > s.replan_tol_deg:
-        j = int(np.argmax(err))
-        return f"{names[j]} seen {err[j]:.1f} deg off the plan"
+    deg, mm = joint_errors(joints, obs.joints, planned_q)
+    over = np.maximum(deg / s.replan_tol_deg, mm / s.replan_tol_mm)
+    if over.max() > 1.0:
+        j = int(np.argmax(over))
+        return (f"{joints[j].name} seen {mm[j]:.1f} mm off the plan" if joints[j].prismatic
+                else f"{joints[j].name} seen {deg[j]:.1f} deg off the plan")
     return None
+
+
+def on_plan(obs: Observation, planned_q, s: ExecSettings, joints) -> Observation:
+    """The estimate with each joint within the replan tolerance of the plan taken at the plan's
+    value: a difference that small is noise as `_deviation` judges, and a planner given it would
+    fold a joint back by a fraction of a degree, or not replay the plan's own folds."""
+    deg, mm = joint_errors(joints, obs.joints, planned_q)
+    near = (deg <= s.replan_tol_deg) & (mm <= s.replan_tol_mm)
+    return replace(obs, joints=tuple(float(p if n else o) for o, p, n in zip(obs.joints, planned_q, near)))
 
 
 def estimated_task(task: Task, obs: Observation, robot_T: np.ndarray | None = None) -> Task:
@@ -874,9 +901,10 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
     vlim, alim = _arm_limits(s, task.scene.robot_model)
     plan_s = plan_duration(doc, s)
     names = task.scene.articulated.joint_names
+    joints = task.scene.articulated.joints
     noise = (perturbation.noise_deg, perturbation.marker_mm)
     replan_log: list[str] = []
-    track = 0.0
+    track = np.zeros(len(joints))
     reason, dropped = "", False
     with PhysicsExecutor(task, drawn, s) as ex:
         ex.held, ex.pushed, ex.push_from, ex.replan_notes = {}, False, -1.0, []
@@ -886,7 +914,7 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
         steps, plan_T, i = doc["steps"], ex.plan_T, 0
         obs = ex.observe(rng, *noise, n_frames=s.first_frames)
         expect_q = steps[0]["object_waypoints"][0]
-        why = _deviation(obs, expect_q, plan_T, s, names)
+        why = _deviation(obs, expect_q, plan_T, s, joints)
         redo = 0  # the plan's transition to take up again on a replan
         while True:
             if why and s.replan:
@@ -906,9 +934,9 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
                     ex.drive_base(T_new)
                     plan_T = T_seen
                     obs = ex.observe(rng, *noise, n_frames=s.first_frames)
-                    why = _deviation(obs, expect_q, plan_T, s, names)
+                    why = _deviation(obs, expect_q, plan_T, s, joints)
                     continue
-                task_est = estimated_task(task, obs, ex.robot_T)
+                task_est = estimated_task(task, on_plan(obs, expect_q, s, joints), ex.robot_T)
                 ex.caption = f"replan: {why}"
                 replan_log.append(f"after step {i}: {why}")
                 if log:
@@ -929,7 +957,7 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
             if i == len(steps):
                 break
             out, worst = run_step(ex, steps[i], vlim, alim)
-            track = max(track, worst)
+            track = np.maximum(track, worst)
             if out.failure:
                 if out.dropped or not s.replan:
                     reason, dropped = out.failure, out.dropped
@@ -939,18 +967,22 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
                 continue
             obs = ex.observe(rng, *noise)
             expect_q = steps[i]["object_waypoints"][-1]
-            why = _deviation(obs, expect_q, plan_T, s, names)
+            why = _deviation(obs, expect_q, plan_T, s, joints)
             redo = steps[i]["transition"]
             i += 1
         final = ex.chair_q()
-        final_err = float(np.degrees(np.abs(final - np.asarray(task.goal)).max()))
+        final_deg, final_mm = (float(e.max()) for e in joint_errors(joints, final, task.goal))
+        track_deg, track_mm = (float(e.max()) for e in joint_errors(joints, track, np.zeros(len(joints))))
         contact, sim_s, frames = ex.max_contact, ex.t, ex.frames
         contact_what = ex.contact_what
     if not reason:
-        if final_err > s.goal_tol_deg:
-            reason = f"goal missed by {final_err:.1f} deg"
+        if final_deg > s.goal_tol_deg:
+            reason = f"goal missed by {final_deg:.1f} deg"
+        elif final_mm > s.goal_tol_mm:
+            reason = f"goal missed by {final_mm:.1f} mm"
         elif contact > s.contact_force:
             reason = f"unintended contact of {contact:.0f} N ({contact_what})"
     success = not reason
     return TrialResult(trial, seed, success, reason or "goal reached", len(replan_log), time.monotonic() - wall0,
-                       time.process_time() - cpu0, sim_s, plan_s, final_err, math.degrees(track), contact, replan_log, frames)
+                       time.process_time() - cpu0, sim_s, plan_s, final_deg, track_deg, contact, replan_log, frames,
+                       final_mm, track_mm)

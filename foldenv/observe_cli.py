@@ -51,9 +51,14 @@ def run(args: argparse.Namespace) -> int:
         if j.unobserved:
             note = f"unobserved: {j.unobserved}"
         elif not j.within_limits:
-            note = f"clipped to limits from {math.degrees(j.raw):.3f} deg"
+            note = f"clipped to limits from {j.raw * 1000:.1f} mm" if j.prismatic else \
+                f"clipped to limits from {math.degrees(j.raw):.3f} deg"
         else:
             note = ""
+        if j.prismatic:  # a travel: its values in the rad columns are metres
+            note = "; ".join(x for x in ("prismatic: m, not rad", note) if x)
+            rows.append((j.joint, "-", "-", "-", _deg(j.residual), _rad(j.true), _rad(j.estimate), _rad(j.error), note))
+            continue
         rows.append((j.joint, _deg(j.true), _deg(j.estimate), _deg(j.error), _deg(j.residual),
                      _rad(j.true), _rad(j.estimate), _rad(j.error), note))
     widths = [max(len(str(r[i])) for r in [head, *rows]) for i in range(len(head))]

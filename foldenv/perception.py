@@ -2,7 +2,7 @@
 
 The chair is perceived like another robot: markers fixed to its links at known offsets
 give the links' world poses, and each revolute joint's angle is read off the rotation
-between its two links. That rotation, taken relative to the joint frame at zero angle,
+between its two links (a prismatic joint's travel off their offset along its axis, below). That rotation, taken relative to the joint frame at zero angle,
 
     R_rel = R_origin^T R_parent^T R_child,
 
@@ -11,6 +11,10 @@ quaternion q = (w, v), the rotations the joint allows are {(cos t/2, sin t/2 a)}
 unit circle in the plane spanned by (1, 0) and (0, a). Projecting q onto that plane,
 w' = w and s' = v.a, gives the angle 2 atan2(s', w'); the component of q orthogonal to
 the plane, v - (v.a) a, is what no joint angle explains (the residual).
+
+A prismatic joint (a drawer) allows the child only a translation d a in the joint frame at
+zero: d = a . p_rel, p_rel the child origin there; the rotation between the links and the
+part of p_rel off the axis are what no travel explains (its residuals).
 
 Joint axes, links and origins come from the URDF through `ArticulatedObject`, so
 nothing here is chair-specific. Simulated markers read the truth from pybullet, a
@@ -205,7 +209,7 @@ def project_onto_axis(q, axis) -> AxisProjection:
 # The object's joints, as the estimate needs them -------------------------------------
 @dataclass(frozen=True, eq=False)
 class JointFrame:
-    """A revolute joint from the URDF: where its frame sits on the parent and its axis there."""
+    """A joint from the URDF: where its frame sits on the parent and its axis there."""
 
     name: str
     parent: str
@@ -215,6 +219,7 @@ class JointFrame:
     offset: np.ndarray  # 4x4: child link frame in the joint frame (identity for URDF links)
     lower: float
     upper: float
+    prismatic: bool = False  # its value is a travel in m along the axis, not an angle
 
 
 def _joint_axis_in_joint_frame(obj: ArticulatedObject, jid: int, name: str) -> np.ndarray:
@@ -226,15 +231,15 @@ def _joint_axis_in_joint_frame(obj: ArticulatedObject, jid: int, name: str) -> n
 
 
 def joint_frames(obj: ArticulatedObject) -> tuple[JointFrame, ...]:
-    """Every joint of `obj`, in `obj.joint_names` order. Prismatic joints are refused."""
+    """Every joint of `obj` (revolute or prismatic), in `obj.joint_names` order."""
     model = obj.model
     out = []
     for j in obj.joints:
         jid = model.getJointId(j.name)
         short = model.joints[jid].shortname()
-        if "Prismatic" in short or short.startswith("JointModelP"):
-            raise PerceptionError(
-                f"joint {j.name!r} is prismatic ({short}); only revolute joints' angles are estimated")
+        prismatic = "Prismatic" in short or short.startswith("JointModelP")
+        if not prismatic and not ("Revolute" in short or short.startswith("JointModelR")):
+            raise PerceptionError(f"joint {j.name!r} is {short}; only revolute and prismatic joints are estimated")
         parent_frame = model.frames[model.getFrameId(j.parent, pin.BODY)]
         child_frame = model.frames[model.getFrameId(j.child, pin.BODY)]
         # The parent link may sit on its pinocchio joint at an offset (merged fixed joints).
@@ -244,7 +249,7 @@ def joint_frames(obj: ArticulatedObject) -> tuple[JointFrame, ...]:
         out.append(JointFrame(
             j.name, j.parent, j.child, origin.homogeneous.copy(),
             _joint_axis_in_joint_frame(obj, jid, j.name), child_frame.placement.homogeneous.copy(),
-            j.lower, j.upper,
+            j.lower, j.upper, prismatic,
         ))
     return tuple(out)
 
@@ -253,7 +258,9 @@ def joint_frames(obj: ArticulatedObject) -> tuple[JointFrame, ...]:
 @dataclass(frozen=True)
 class JointEstimate:
     joint: str
-    angle: float  # rad: the projected angle, the 2pi-turn nearest the limits, not clipped
+    # rad: the projected angle, the 2pi-turn nearest the limits, not clipped; for a prismatic
+    # joint its travel in m (the name stays: callers read every joint's value from it)
+    angle: float
     residual: float  # rad: rotation between the observation and the nearest allowed one
     position_residual: float  # m: observed child origin vs. where the joint puts it
     lower: float
@@ -295,6 +302,12 @@ def estimate_joint(frame: JointFrame, link_poses: Mapping[str, np.ndarray]) -> J
     Tp, Tc = link_poses[frame.parent], link_poses[frame.child]
     # Child link relative to the joint frame at zero angle, its URDF offset taken off.
     T_joint0 = Tp @ frame.origin
+    if frame.prismatic:
+        T_rel = np.linalg.inv(T_joint0) @ Tc @ np.linalg.inv(frame.offset)
+        d = float(frame.axis @ T_rel[:3, 3])
+        turn = math.acos(min(1.0, max(-1.0, (np.trace(_orthonormalize(T_rel[:3, :3])) - 1) / 2)))
+        return JointEstimate(frame.name, d, turn, float(np.linalg.norm(T_rel[:3, 3] - d * frame.axis)),
+                             frame.lower, frame.upper)
     R_rel = T_joint0[:3, :3].T @ Tc[:3, :3] @ frame.offset[:3, :3].T
     R_rel = _orthonormalize(R_rel)
     proj = project_onto_axis(quaternion_from_rotation(R_rel), frame.axis)
@@ -455,13 +468,14 @@ def check_missing(obj: ArticulatedObject, missing: Iterable[str]) -> frozenset[s
 @dataclass(frozen=True)
 class JointObservation:
     joint: str
-    true: float  # rad
+    true: float  # rad (m for a prismatic joint, here and below)
     estimate: float | None  # rad, held to the limits; None when unobserved
     raw: float | None  # rad, the projected angle before clipping
     error: float | None  # rad, |estimate - true|
     residual: float | None  # rad
     within_limits: bool | None  # was the raw angle inside the limits
     unobserved: str | None = None  # why there is no estimate
+    prismatic: bool = False  # values in m
 
 
 @dataclass(frozen=True)
@@ -498,10 +512,11 @@ def observe_state(obj: ArticulatedObject, sim: MarkerSimulator, q, noise_deg: fl
         if e is None:
             gone = [link for link in (f.parent, f.child) if link not in seen]
             why = "no marker seen on " + " or ".join(repr(g) for g in gone)
-            out.append(JointObservation(f.name, true, None, None, None, None, None, why))
+            out.append(JointObservation(f.name, true, None, None, None, None, None, why, f.prismatic))
         else:
-            out.append(JointObservation(f.name, true, e.clipped, e.angle, abs(wrap_angle(e.clipped - true)), e.residual,
-                                        e.within_limits))
+            error = abs(e.clipped - true) if f.prismatic else abs(wrap_angle(e.clipped - true))
+            out.append(JointObservation(f.name, true, e.clipped, e.angle, error, e.residual,
+                                        e.within_limits, prismatic=f.prismatic))
     return tuple(out)
 
 

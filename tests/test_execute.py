@@ -1,12 +1,17 @@
 """foldenv.execution: a plan run in pybullet dynamics, the chair watched through markers, replans."""
 
+import math
+
+import numpy as np
 import pytest
 
 from foldenv.config import task_from_dict
-from foldenv.execution import ExecSettings, Perturbation, run_trial
+from foldenv.execution import (ExecSettings, Observation, Perturbation, estimated_task, plan_actions, plan_grasp_seeds,
+                               run_trial)
 from foldenv.plan_io import plan_document
-from foldenv.planning import plan_task
-from foldenv.stance_graph import Action
+from foldenv.planning import plan_task, repair_plan
+from foldenv.robot import base_transform
+from foldenv.stance_graph import Action, StanceGraph
 
 
 @pytest.fixture(scope="module")
@@ -94,3 +99,72 @@ def test_replanning_from_a_held_stance_releases_nothing(short):
     # An action that no longer gets there is said so, for a search to take over.
     released = plan_task(task, start=held, actions=[Action("release", "right")], max_checks=10)
     assert not released.solved and released.search.reason == "the replayed actions end short of the goal"
+
+
+def _seen_off(task, seed: int, offset: float = 0.02, yaw_deg: float = 3.0):
+    """The task as the executor estimates it with the chair base drawn off as trial `seed` draws it
+    (the base seen where it really is), the robot's base where the task has it."""
+    rng = np.random.default_rng(seed)
+    d = Perturbation(offset, yaw_deg).draw(task, rng)
+    x, y, _, yaw = task.scene.object.pose
+    T = base_transform(x, y, yaw) @ base_transform(d.dx, d.dy, d.dyaw)
+    seen = Observation(tuple(task.start), (T[0, 3], T[1, 3], math.atan2(T[1, 0], T[0, 0])))
+    return estimated_task(task, seen, task.scene.robot.transform()).with_seed(int(rng.integers(0, 2**31 - 1)))
+
+
+@pytest.mark.slow
+def test_the_full_fold_plan_is_repaired_for_a_chair_2cm_3deg_off(task, default_plan):
+    """Pure replanning (the base stays): the plan's own actions, checked again where the chair is."""
+    doc = plan_document(default_plan)
+    names = task.scene.articulated.joint_names
+    actions = plan_actions(doc["steps"], names)
+    # The plan's folds stop short at 1 rad (regrasps part way): replayed as folds to 1 rad, which no
+    # fold candidate names; skipped, they left every later grasp tried on an unfolded chair.
+    assert [a.target for a in actions if a.kind == "fold"][:2] == [1.0, 1.0]
+    est = _seen_off(task, seed=3)
+    r = repair_plan(est, actions, max_checks=50, grasp_seeds=plan_grasp_seeds(doc["steps"], task.scene.robot_model),
+                    max_cap=4)
+    assert r.solved and r.planner == "replay", r.search.reason
+    # The same stances and chair configurations, the arms' paths and fold chains re-solved.
+    assert [s.state_after.config.key() for s in r.plan] == [s.state_after.config.key() for s in default_plan.plan]
+    assert r.search.stats.reachability_checks <= len(actions) + 3
+    # Each grasp's IK seeded from where the arm is instead: the left gripper takes rear_leg_diag_26 on
+    # another arm solution and the last fold cannot follow it.
+    unseeded = plan_task(est, actions=actions, max_checks=50, max_cap=4)
+    assert not unseeded.solved and "fold rear_leg_hinge" in unseeded.search.reason, unseeded.search.reason
+
+
+def test_a_failed_replay_is_repaired_by_a_search_from_the_last_state_it_reached(short):
+    from foldenv.validate import validate_plan
+
+    task, _, result = short
+    grasps = result.plan[:2]
+    # The right gripper lets go before the fold: the fold is illegal then, and the hand planner
+    # goes on from the state after the release rather than from the start.
+    actions = [s.action for s in grasps] + [Action("release", "right"), result.plan[2].action]
+    r = repair_plan(task, actions, max_checks=60)
+    assert r.solved and r.planner == "repair", r.search.reason
+    assert r.search.reason.startswith("3 steps replayed (replayed action fold seat_hinge to 0.500 fails: illegal")
+    assert [s.action for s in r.plan[:3]] == actions[:3]
+    assert [s.action.kind for s in r.plan[3:]] == ["grasp", "fold"]
+    assert r.search.stats.reachability_checks <= 60
+    assert validate_plan(plan_document(r), task=task) == []
+
+
+def test_replans_bound_the_sampling_cap(task, shared_reach):
+    graph = StanceGraph(task, shared_reach, max_cap=2)
+    graph._capped = True  # a grasp was refused at its cap
+    assert graph.relax() and graph.index.limit == 2
+    graph._capped = True
+    assert not graph.relax() and graph.index.limit == 2  # a search then says the caps cannot be raised
+
+
+@pytest.mark.slow
+def test_a_fixed_base_replans_for_where_the_robot_stands(short):
+    task, doc, _ = short
+    r = run_trial(task, doc, Perturbation(base_offset=0.02, base_yaw=3.0, noise_deg=2.0), seed=0,
+                  settings=ExecSettings(move_base=False))
+    assert r.success, r.reason
+    assert r.replans == 1 and "chair base 20 mm" in r.replan_log[0] and "the base drives" not in r.replan_log[0]
+    assert "replay: goal reached in 3 replayed steps" in r.replan_log[0], r.replan_log[0]
+    assert r.final_error_deg < 1.0

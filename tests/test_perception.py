@@ -300,10 +300,37 @@ def test_unknown_links_and_unobserved_joints_raise_clear_errors():
         assert issubclass(cls, ValueError)
 
 
-def test_prismatic_joints_are_refused_by_name():
-    urdf = OTHER_URDF.replace('name="wrist" type="revolute"', 'name="wrist" type="prismatic"')
-    with pytest.raises(PerceptionError, match="'wrist' is prismatic"):
-        joint_frames(ArticulatedObject(urdf))
+def test_a_prismatic_joint_is_estimated_as_its_travel_along_the_axis():
+    """The wrist made a prismatic joint with an unaligned axis and an rpy origin: pybullet's link
+    poses give back the travel it was set to, and a child turned off the slide is a residual."""
+    urdf = OTHER_URDF.replace('name="wrist" type="revolute"', 'name="wrist" type="prismatic"').replace(
+        '<axis xyz="0 0 -1"/>\n    <limit lower="-1.0" upper="3.0"', '<axis xyz="0 0.6 -0.8"/>\n    <limit lower="-0.1" upper="0.4"')
+    obj = ArticulatedObject(urdf)
+    frames = joint_frames(obj)
+    wrist = next(f for f in frames if f.name == "wrist")
+    assert wrist.prismatic and not next(f for f in frames if f.name == "shoulder").prismatic
+    with MarkerSimulator(obj, urdf) as sim:
+        for q in ([0.3, 0.25], [-1.2, -0.08], [2.0, 0.0]):
+            sim.set_state(q)
+            poses = {link: sim.link_pose(link) for link in obj.link_names}
+            est = estimate_joints(obj, poses, frames)
+            assert est["wrist"].angle == pytest.approx(q[1], abs=1e-6)  # metres
+            assert est["wrist"].residual < 1e-6 and est["wrist"].position_residual < 1e-6
+            assert est["shoulder"].angle == pytest.approx(q[0], abs=1e-6)
+        turned = dict(poses)
+        turned["hand"] = poses["hand"] @ pose_from_quaternion([0.01, 0, 0], _axis_quaternion([1, 0, 0], 0.1))
+        e = estimate_joint(wrist, turned)
+        assert e.residual == pytest.approx(0.1, abs=1e-6) and e.position_residual > 0.005
+    # Through noisy markers, averaged as the executor does: within millimetres.
+    task = load_task("configs/tasks/chest_of_drawers.yaml")
+    obj = task.scene.articulated
+    rng = np.random.default_rng(0)
+    with MarkerSimulator(obj, task.scene.object.urdf_text()) as sim:
+        q = [0.5 * j.upper for j in obj.joints]
+        seen = [observe_state(obj, sim, q, 2.0, 2.0, rng) for _ in range(30)]
+    for k, j in enumerate(seen[0]):
+        assert j.prismatic
+        assert abs(np.mean([f[k].raw for f in seen]) - q[k]) < 0.008, j.joint  # ExecSettings.replan_tol_mm
 
 
 # The CLI ----------------------------------------------------------------------------

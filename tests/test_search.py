@@ -530,3 +530,23 @@ def test_replay_skips_what_is_no_longer_a_candidate_and_says_which_action_fails(
     assert short.status == "exhausted" and short.reason == "the replayed actions end short of the goal"
     budget = replay(CappedGrid(5, 3, (4, 2), {((0, 0), (1, 0)): float("inf")}), ["E"], max_checks=5)
     assert budget.status == "budget" and budget.stats.reachability_checks == 5
+
+
+class JumpGrid(ToyProblem):
+    """A grid whose problem also answers target(): "E2" jumps two cells east, which no candidate names
+    (as a fold to a stop a search's fold stopped at: not a fold target the stance graph offers)."""
+
+    def target(self, state, action):
+        return (state[0] + 2, state[1]) if action == "E2" else None
+
+
+def test_replay_goes_to_a_target_no_candidate_names_and_keeps_the_steps_before_a_failure():
+    plain = grid(5, 3, (2, 2))
+    jumping = JumpGrid(plain.start(), plain._succ, plain._goal, plain._reject)
+    result = replay(jumping, ["E2", "N", "N"])
+    assert result.solved and [s.state_after for s in result.plan] == [(2, 0), (2, 1), (2, 2)]
+    assert replay(plain, ["E2", "N", "N"]).reason == "the replayed actions end short of the goal"  # E2 skipped
+    walled = grid(5, 3, (2, 2), walls=[(2, 2)])
+    failed = replay(JumpGrid(walled.start(), walled._succ, walled._goal, walled._reject), ["E2", "N", "N"])
+    assert not failed.solved and not failed.plan
+    assert [(s.action, s.state_after) for s in failed.partial] == [("E2", (2, 0)), ("N", (2, 1))]  # a search goes on from (2, 1)
