@@ -1,6 +1,6 @@
 """Success of executed plans against the size of the chair's base perturbation, with and without replanning.
 
-Plans the task once, then for each scale s in --scales runs --trials physics trials with the base
+Plans the task once (or reads --plan), then for each scale s in --scales runs --trials physics trials with the base
 s * 1 cm and s * 1.5 deg off (and --noise-deg marker noise), in each of --modes: replan (the
 executor's default: the base drives to the plan's placement, the planner replans the rest), fixed
 (replanning with the base fixed, `foldenv execute --fixed-base`) and blind (`--no-replan`).
@@ -24,6 +24,7 @@ from foldenv.planning import plan_task
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--task", default=str(DEFAULT_TASK))
+    ap.add_argument("--plan", default=None, help="plan.json to execute (default: plan --task first)")
     ap.add_argument("--scales", default="0,1,2,3")
     ap.add_argument("--trials", type=int, default=5)
     ap.add_argument("--noise-deg", type=float, default=2.0)
@@ -31,11 +32,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--modes", default="replan,blind", help="comma-separated: replan, fixed, blind")
     ap.add_argument("--out", default="runs/execute_sweep")
     args = ap.parse_args(argv)
-    task = load_task(args.task)
-    result = plan_task(task)
-    if not result.solved:
-        raise SystemExit(f"planning failed: {result.search.reason}")
-    doc = plan_document(result)
+    if args.plan:
+        from foldenv.config import task_from_dict
+        from foldenv.plan_io import read_plan
+
+        doc = read_plan(args.plan)
+        task = task_from_dict(doc["task"], f"{args.plan}: task")
+    else:
+        task = load_task(args.task)
+        result = plan_task(task)
+        if not result.solved:
+            raise SystemExit(f"planning failed: {result.search.reason}")
+        doc = plan_document(result)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     modes = {"replan": ExecSettings(), "fixed": ExecSettings(move_base=False), "blind": ExecSettings(replan=False)}

@@ -21,8 +21,10 @@ marker model, on the links' true poses in this simulation) and compared with the
 tolerance, or when a step fails (a grasp that cannot close at its pose, an arm that cannot track),
 the executor replans (`run_trial`): with nothing held, a chair base seen elsewhere is met by
 driving the base to the plan's placement relative to it; otherwise `plan_from_here` plans from
-the robot's current stance and joints in the estimated world (the plan's remaining actions
-first, then a search), releasing nothing unless that state is not a valid start there.
+the robot's current stance and joints in the estimated world (the plan repaired first: its
+remaining actions re-solved with each grasp's IK seeded where the plan took it, a search on from
+where that stops; then searches), releasing nothing unless that state is not a valid start there.
+Prismatic joints (drawers) are perceived and judged in mm, revolute ones in degrees.
 """
 
 from __future__ import annotations
