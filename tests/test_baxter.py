@@ -13,11 +13,10 @@ import yaml
 from foldenv.assets import REPO_ROOT
 from foldenv.bullet import pybullet as p
 from foldenv.config import load_task
-from foldenv.loader import ConfigError
 from foldenv.plan_io import plan_document
 from foldenv.planning import plan_task
 from foldenv.reachability import Reachability
-from foldenv.robots import RobotModel, load_robot
+from foldenv.robots import load_robot
 from foldenv.validate import validate_plan
 from foldenv.world import World
 
@@ -84,28 +83,6 @@ def test_prismatic_fingers_measured_on_the_meshes(world):
     fit = world.fits["left"]["back_right_tube_86"]  # a 25 mm tube
     assert fit.width == pytest.approx(0.025, abs=1e-4) and not fit.problems
     assert left.gap(fit.closed) == pytest.approx(0.025, abs=2e-4)
-
-
-BAXTER_TEXT = BAXTER_FILE.read_text()
-
-
-@pytest.mark.parametrize("old, new, field, what", [
-    ("right_e0, right_e1,", "right_e0, right_e2,", "arms.right.joints[3]", "'right_e2' is no joint of baxter.urdf"),
-    ("home: [0.8, -1.2, -1.19, 2.2,", "home: [0.8, -1.2, -1.19, 2.7,", "arms.left.home[3]",
-     "2.7 is outside left_e1's limits"),
-    ("base_height: 0.926", "base_height: -0.1", "base_height", "must be >= 0, got -0.1"),
-    ("tool_offset: {xyz: [0.0, 0.0, -0.015], rpy", "tool_offset: {xyz: [0.0, -0.015], rpy",
-     "arms.right.tool_offset.xyz[2]", "required"),
-    ("tool_frame: left_gripper", "tool_frame: left_grip", "arms.left.tool_frame", "'left_grip' is no link"),
-])
-def test_bad_baxter_file(tmp_path, old, new, field, what):
-    assert old in BAXTER_TEXT, old
-    path = tmp_path / "baxter.yaml"
-    path.write_text(BAXTER_TEXT.replace(old, new, 1))
-    with pytest.raises(ConfigError) as e:
-        RobotModel(path)
-    msg = str(e.value)
-    assert msg.startswith(f"{path}: {field}: ") and what in msg and "\n" not in msg, msg
 
 
 def test_baxter_folds_the_seat_part_way_and_the_plan_validates(tmp_path):

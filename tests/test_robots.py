@@ -168,45 +168,55 @@ def test_the_toy_robot_in_a_task_world_and_env(toy, tmp_path):
 
 # Bad robot files --------------------------------------------------------------------------
 PR2_TEXT = PR2_FILE.read_text()
+ROBOT_TEXTS = {"pr2": PR2_TEXT, "baxter": (REPO_ROOT / "configs" / "robots" / "baxter.yaml").read_text()}
 URDF = "example-robot-data/robots/pr2_description/urdf/pr2.urdf"
 
 
-@pytest.mark.parametrize("old, new, field, what", [
-    ("r_elbow_flex_joint,", "r_elbow_bend_joint,", "arms.right.joints[3]", "'r_elbow_bend_joint' is no joint of pr2.urdf"),
-    ("tool_frame: l_gripper_tool_frame", "tool_frame: l_hand", "arms.left.tool_frame", "'l_hand' is no link"),
-    ("home: [-1.6, -0.2, -1.5, -1.7, 0.0, -0.8, 0.0]", "home: [-1.6, -0.2]", "arms.right.home",
+@pytest.mark.parametrize("robot, old, new, field, what", [
+    ("pr2", "r_elbow_flex_joint,", "r_elbow_bend_joint,", "arms.right.joints[3]", "'r_elbow_bend_joint' is no joint of pr2.urdf"),
+    ("pr2", "tool_frame: l_gripper_tool_frame", "tool_frame: l_hand", "arms.left.tool_frame", "'l_hand' is no link"),
+    ("pr2", "home: [-1.6, -0.2, -1.5, -1.7, 0.0, -0.8, 0.0]", "home: [-1.6, -0.2]", "arms.right.home",
      "has 2 values for 7 joints"),
-    ("home: [-1.6, -0.2, -1.5, -1.7, 0.0, -0.8, 0.0]", "home: [-1.6, -0.2, -1.5, 1.7, 0.0, -0.8, 0.0]",
+    ("pr2", "home: [-1.6, -0.2, -1.5, -1.7, 0.0, -0.8, 0.0]", "home: [-1.6, -0.2, -1.5, 1.7, 0.0, -0.8, 0.0]",
      "arms.right.home[3]", "1.7 is outside r_elbow_flex_joint's limits"),
-    (f"urdf: {URDF}", "urdf: robots/nowhere.urdf", "urdf", "file not found: robots/nowhere.urdf"),
-    ("locked: {torso_lift_joint: 0.15}", "locked: {torso_lift_joint: 0.5}", "locked.torso_lift_joint",
+    ("pr2", f"urdf: {URDF}", "urdf: robots/nowhere.urdf", "urdf", "file not found: robots/nowhere.urdf"),
+    ("pr2", "locked: {torso_lift_joint: 0.15}", "locked: {torso_lift_joint: 0.5}", "locked.torso_lift_joint",
      "must be within torso_lift_joint's limits [0, 0.31], got 0.5"),
-    ("locked: {torso_lift_joint: 0.15}", "locked: {torso_joint: 0.1}", "locked.torso_joint", "no joint of pr2.urdf"),
-    ("pad_links: [l_gripper_l_finger_tip_link,", "pad_links: [l_pad,", "arms.left.gripper.pad_links[0]", "'l_pad'"),
-    ("pad_links: [l_gripper_l_finger_tip_link,", "pad_links: [r_gripper_l_finger_tip_link,",
+    ("pr2", "locked: {torso_lift_joint: 0.15}", "locked: {torso_joint: 0.1}", "locked.torso_joint", "no joint of pr2.urdf"),
+    ("pr2", "pad_links: [l_gripper_l_finger_tip_link,", "pad_links: [l_pad,", "arms.left.gripper.pad_links[0]", "'l_pad'"),
+    ("pr2", "pad_links: [l_gripper_l_finger_tip_link,", "pad_links: [r_gripper_l_finger_tip_link,",
      "arms.left.gripper.pad_links[0]", "does not move with the left arm"),
-    ("joint: l_gripper_l_finger_joint", "joint: l_gripper_palm_joint", "arms.left.gripper.joint", "cannot move"),
-    ("base_link: base_footprint", "base_link: base_plate", "base_link", "'base_plate' is no link"),
-    ("base_link: base_footprint", "base_link: torso_lift_link", "base_link",
+    ("pr2", "joint: l_gripper_l_finger_joint", "joint: l_gripper_palm_joint", "arms.left.gripper.joint", "cannot move"),
+    ("pr2", "base_link: base_footprint", "base_link: base_plate", "base_link", "'base_plate' is no link"),
+    ("pr2", "base_link: base_footprint", "base_link: torso_lift_link", "base_link",
      "torso_lift_link is not the root link of pr2.urdf (base_footprint)"),
-    ("tool_axes: {approach: x, closing: y}\n    home: [1.6", "tool_axes: {approach: x, closing: x}\n    home: [1.6",
+    ("pr2", "tool_axes: {approach: x, closing: y}\n    home: [1.6", "tool_axes: {approach: x, closing: x}\n    home: [1.6",
      "arms.left.tool_axes", "approach and closing must be different axes"),
-    ("tool_axes: {approach: x, closing: y}\n    home: [1.6", "tool_axes: {approach: w}\n    home: [1.6",
+    ("pr2", "tool_axes: {approach: x, closing: y}\n    home: [1.6", "tool_axes: {approach: w}\n    home: [1.6",
      "arms.left.tool_axes.approach", "must be one of"),
-    ("joints: [l_shoulder_pan_joint,", "joints: [r_shoulder_pan_joint,", "arms.left.joints[0]",
+    ("pr2", "joints: [l_shoulder_pan_joint,", "joints: [r_shoulder_pan_joint,", "arms.left.joints[0]",
      "already a joint of arm right"),
-    ("l_wrist_flex_joint, l_wrist_roll_joint]", "l_wrist_roll_joint, l_wrist_flex_joint]", "arms.left.joints[6]",
+    ("pr2", "l_wrist_flex_joint, l_wrist_roll_joint]", "l_wrist_roll_joint, l_wrist_flex_joint]", "arms.left.joints[6]",
      "does not follow"),
-    ("torso: torso_lift_joint", "torso: head_pan_joint", "torso", "not one of the locked joints"),
-    ("hand: {lo: [-0.30, -0.05, -0.024], hi: [-0.055, 0.05, 0.024]}\n      flip",
+    ("pr2", "torso: torso_lift_joint", "torso: head_pan_joint", "torso", "not one of the locked joints"),
+    ("pr2", "hand: {lo: [-0.30, -0.05, -0.024], hi: [-0.055, 0.05, 0.024]}\n      flip",
      "hand: {lo: [-0.30, -0.05, -0.024], hi: [-0.055, -0.06, 0.024]}\n      flip", "arms.right.gripper.hand",
      "must be below hi"),
-    ("flip_equivalent: true", "flip_equivalent: 'yes'", "arms.right.gripper.flip_equivalent", "must be true or false"),
+    ("pr2", "flip_equivalent: true", "flip_equivalent: 'yes'", "arms.right.gripper.flip_equivalent", "must be true or false"),
+    ("baxter", "right_e0, right_e1,", "right_e0, right_e2,", "arms.right.joints[3]", "'right_e2' is no joint of baxter.urdf"),
+    ("baxter", "home: [0.8, -1.2, -1.19, 2.2,", "home: [0.8, -1.2, -1.19, 2.7,", "arms.left.home[3]",
+     "2.7 is outside left_e1's limits"),
+    ("baxter", "base_height: 0.926", "base_height: -0.1", "base_height", "must be >= 0, got -0.1"),
+    ("baxter", "tool_offset: {xyz: [0.0, 0.0, -0.015], rpy", "tool_offset: {xyz: [0.0, -0.015], rpy",
+     "arms.right.tool_offset.xyz[2]", "required"),
+    ("baxter", "tool_frame: left_gripper", "tool_frame: left_grip", "arms.left.tool_frame", "'left_grip' is no link"),
 ])
-def test_bad_robot_file(tmp_path, old, new, field, what):
-    assert old in PR2_TEXT, old
+def test_bad_robot_file(tmp_path, robot, old, new, field, what):
+    """One mistake in a shipped robot file (PR2 or Baxter): one line naming the file and field."""
+    text = ROBOT_TEXTS[robot]
+    assert old in text, old
     path = tmp_path / "robot.yaml"
-    path.write_text(PR2_TEXT.replace(old, new, 1))
+    path.write_text(text.replace(old, new, 1))
     with pytest.raises(ConfigError) as e:
         RobotModel(path)
     msg = str(e.value)
