@@ -37,6 +37,15 @@ class Shape:
         [s_in, s_out], NaN where a line misses."""
         raise NotImplementedError
 
+    def _crossings(self, point: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+        """Where the line `point + s*d` enters and leaves the shape (rows, in its own frame) and d
+        there; None where it misses."""
+        s = self.spans(point, d)[0]
+        if np.isnan(s[0]):
+            return None
+        o, dd = self._local(point, d)
+        return o[0] + s[:, None] * dd, dd
+
     def tilt(self, point: np.ndarray, d: np.ndarray) -> float:
         """Angle (rad) between the line `point + s*d` and the surface normals where it enters and leaves."""
         raise NotImplementedError
@@ -105,13 +114,12 @@ class Cylinder(Shape):
         return out
 
     def tilt(self, point, d):
-        s = self.spans(point, d)[0]
-        if np.isnan(s[0]):
+        hit = self._crossings(point, d)
+        if hit is None:
             return math.pi / 2
-        o, dd = self._local(point, d)
+        points, dd = hit
         worst = 0.0
-        for si in s:
-            p = o[0] + si * dd
+        for p in points:
             if abs(abs(p[2]) - self.length / 2) < 1e-9:  # on an end cap
                 n = np.array([0.0, 0.0, 1.0])
             else:
@@ -139,11 +147,11 @@ class Sphere(Shape):
         return out
 
     def tilt(self, point, d):
-        s = self.spans(point, d)[0]
-        if np.isnan(s[0]):
+        hit = self._crossings(point, d)
+        if hit is None:
             return math.pi / 2
-        o, dd = self._local(point, d)
-        p = o[0] + s[0] * dd
+        points, dd = hit
+        p = points[0]
         return math.acos(min(1.0, abs(float(p @ dd)) / self.radius))
 
     def extent(self, d):
