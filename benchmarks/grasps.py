@@ -2,7 +2,8 @@
 
 For every shipped task file's object (the chair from its dimensions, any `object.urdf`) and
 any URDF under configs/objects/ no task names, generates the grasp candidates
-(`foldenv.grasp_generation`, the default settings and the robot's gripper) `--repeat` times
+(`foldenv.grasp_generation`, with the task's own settings and its robot's gripper; the default
+settings and the PR2's for an object no task names) `--repeat` times
 and prints the median wall time and the grasps kept, in total and per link. Last line: one JSON object {object: {"seconds": .., "grasps": .., "per_link": {..}}}.
 """
 
@@ -17,12 +18,13 @@ from pathlib import Path
 from foldenv.articulated import ArticulatedObject
 from foldenv.assets import CONFIG_DIR
 from foldenv.config import load_task
-from foldenv.grasp_generation import NoGraspError, generate, robot_gripper
+from foldenv.grasp_generation import GenerationSettings, NoGraspError, generate, robot_gripper
 
 
-def objects() -> dict[str, tuple[str, ArticulatedObject, Path | None]]:
-    """name -> (URDF text, articulated object with its named configurations, URDF folder)."""
-    out: dict[str, tuple[str, ArticulatedObject, Path | None]] = {}
+def objects() -> dict[str, tuple[str, ArticulatedObject, Path | None, GenerationSettings, object]]:
+    """name -> (URDF text, articulated object with its named configurations, URDF folder,
+    generation settings, robot model or None for the default robot)."""
+    out: dict[str, tuple] = {}
     seen: set[str] = set()
     for path in sorted((CONFIG_DIR / "tasks").glob("*.yaml")):
         try:
@@ -36,12 +38,12 @@ def objects() -> dict[str, tuple[str, ArticulatedObject, Path | None]]:
             continue
         seen.add(text)
         name = spec.urdf_file.stem if spec.urdf_file else f"chair ({path.stem})"
-        out[name] = (text, task.scene.articulated, spec.urdf_dir)
+        out[name] = (text, task.scene.articulated, spec.urdf_dir, spec.generation, task.scene.robot_model)
     for urdf in sorted((CONFIG_DIR / "objects").glob("**/*.urdf")):
         text = urdf.read_text()
         if text not in seen:
             seen.add(text)
-            out[urdf.stem] = (text, ArticulatedObject(text), urdf.parent)
+            out[urdf.stem] = (text, ArticulatedObject(text), urdf.parent, GenerationSettings(), None)
     return out
 
 
@@ -49,16 +51,16 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args(argv)
-    hand = robot_gripper()  # the default robot's (configs/robots/pr2.yaml)
-    gripper, calib = hand.geometry, hand.calibration  # measured once per process, not part of generation
     figures = {}
-    for name, (text, obj, base) in objects().items():
+    for name, (text, obj, base, settings, robot) in objects().items():
+        hand = robot_gripper(robot)  # None: the default robot, configs/robots/pr2.yaml
+        gripper, calib = hand.geometry, hand.calibration  # measured once per process, not part of generation
         times = []
         grasps = []
         for _ in range(args.repeat):
             t0 = time.perf_counter()
             try:
-                grasps = generate(text, gripper, obj=obj, base=base, calib=calib)
+                grasps = generate(text, gripper, settings, obj=obj, base=base, calib=calib)
             except NoGraspError as exc:
                 print(f"{name}: {exc}")
                 break
