@@ -168,3 +168,27 @@ def test_a_fixed_base_replans_for_where_the_robot_stands(short):
     assert r.replans == 1 and "chair base 20 mm" in r.replan_log[0] and "the base drives" not in r.replan_log[0]
     assert "replay: goal reached in 3 replayed steps" in r.replan_log[0], r.replan_log[0]
     assert r.final_error_deg < 1.0
+
+
+def test_a_drawer_is_judged_in_millimetres_and_a_hinge_in_degrees():
+    from foldenv.config import load_task
+    from foldenv.execution import _deviation, on_plan
+
+    s, plan_T = ExecSettings(), np.eye(4)
+    table = load_task("configs/tasks/drop_leaf_table.yaml").scene.articulated.joints  # a drawer and a leaf hinge
+    names = [j.name for j in table]
+    drawer, leaf = names.index("drawer_slide"), names.index("leaf_hinge")
+
+    def seen(d_drawer, d_leaf):
+        q = [0.0, 0.0]
+        q[drawer], q[leaf] = 0.1 + d_drawer, 1.0 + d_leaf
+        return Observation(tuple(q), (0.0, 0.0, 0.0))
+
+    planned = [0.0, 0.0]
+    planned[drawer], planned[leaf] = 0.1, 1.0
+    assert _deviation(seen(0.006, math.radians(1.0)), planned, plan_T, s, table) is None
+    assert _deviation(seen(0.010, 0.0), planned, plan_T, s, table) == "drawer_slide seen 10.0 mm off the plan"
+    assert _deviation(seen(0.0, math.radians(2.0)), planned, plan_T, s, table) == "leaf_hinge seen 2.0 deg off the plan"
+    # Within the tolerances a replan starts from the plan's values; beyond them, from what is seen.
+    assert on_plan(seen(0.006, math.radians(1.0)), planned, s, table).joints == tuple(planned)
+    assert on_plan(seen(0.010, 0.0), planned, s, table).joints[drawer] == pytest.approx(0.11)

@@ -343,6 +343,13 @@ def test_cli_prints_a_table_and_a_json_last_line(capsys):
     assert last["seat_hinge"] is None and 0 <= last["rear_leg_hinge"] < math.radians(8)
 
 
+def test_cli_gives_a_drawers_travel_in_metres_not_degrees(capsys):
+    assert observe_main(["--task", "configs/tasks/drop_leaf_table.yaml", "--noise-deg", "0", "--noise-mm", "0"]) == 0
+    rows = {line.split()[0]: line for line in capsys.readouterr().out.splitlines()[1:-1]}
+    assert rows["drawer_slide"].split()[1:4] == ["-", "-", "-"] and "prismatic: m, not rad" in rows["drawer_slide"]
+    assert "prismatic" not in rows["leaf_hinge"]
+
+
 def test_cli_reports_bad_input_without_a_traceback(capsys):
     assert observe_main(["--missing", "sofa"]) == 2
     assert "'sofa'" in capsys.readouterr().err
