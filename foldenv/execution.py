@@ -93,22 +93,22 @@ class ExecSettings:
     replan: bool = True
     position_gain: float = 0.1  # pybullet's default; 0.5 let a wrist run away after a release
     # s per replanning planner: only an outer guard. Replans are bounded by reachability checks
-    # (replan_planners) and their sampling caps (replan_max_cap), so a trial's replans are the
-    # same on a loaded machine (the task's 120 s cut one short at load 9).
+    # and sampling caps (replan_planners), so a trial's replans are the same on a loaded machine
+    # (the task's 120 s cut one short at load 9).
     plan_time_limit: float = 120.0
-    # Replans are bounded by work (reachability checks), not time:
+    # Replans are bounded by work, not time: (planner, reachability checks, sampling cap) each.
     # - repair: the plan's own remaining actions checked again in the estimated world, each grasp's
     #   IK seeded where the plan took it (a chair a few centimetres off usually takes the same
     #   arm solutions); where an action no longer works, the hand planner searches on from the
     #   last state replayed (within the same checks);
     # - hand: A* from where the robot is (about 900-1000 checks on the full-fold chair 2 cm / 3 deg
-    #   off, where the learned planner found none in 500 on two of four);
-    # - bfs, complete, should the heuristic lead astray.
-    replan_planners: tuple[tuple[str, int], ...] = (("repair", 200), ("hand", 2000), ("bfs", 4000))
-    # The largest sampling cap a replan relaxes to: uncapped, a replayed grasp that is out of
-    # reach doubled its cap until one check sampled for minutes (a fixed-base replan of the
-    # full-fold plan spent 180 s and 15,000 IK solves on one grasp).
-    replan_max_cap: int = 4
+    #   off, where the learned planner found none in 500 on two of four). Complete up to its cap:
+    #   one placement in 10 exhausted the whole stance graph at cap 4 (BFS after it too: at one cap
+    #   both are complete, so they agree), so it may relax to 16 IK samples per grasp.
+    # The caps are bounded: uncapped, a replayed grasp that is out of reach doubled its cap until
+    # one check sampled for minutes (a fixed-base replan of the full-fold plan spent 180 s and
+    # 15,000 IK solves on one grasp).
+    replan_planners: tuple[tuple[str, int, int], ...] = (("repair", 200, 4), ("hand", 4000, 16))
     # With nothing held, a chair base seen off the plan's is met by driving the (holonomic) base
     # to the plan's placement relative to the chair as seen, and the plan goes on; False: the
     # base stays and the planner replans for where it stands (the robot as a fixed manipulator).
@@ -784,9 +784,9 @@ def plan_from_here(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator
                 return None, f"recovery failed: {fail}"
             start = None  # HOME, nothing held: the task's own start
         whys = []
-        for planner, checks in s.replan_planners:
+        for planner, checks, cap in s.replan_planners:
             bounds = dict(time_limit=s.plan_time_limit, world=world, max_checks=checks, start=start,
-                          grasp_seeds=seeds, max_cap=s.replan_max_cap)
+                          grasp_seeds=seeds, max_cap=cap)
             if planner == "repair":
                 result = repair_plan(task_est, actions, **bounds)
             else:
