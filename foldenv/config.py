@@ -11,7 +11,7 @@ import math
 from dataclasses import asdict, dataclass, field, fields, replace
 from functools import cached_property
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Callable, Literal
 
 import numpy as np
 from pydantic import BaseModel, Field, PlainValidator, Strict, create_model
@@ -137,13 +137,25 @@ class Scene:
 
 
 def auto_grasps(scene: Scene) -> dict[str, GraspPoint]:
-    """`grasps: auto`: candidates generated from the links' collision geometry for the robot's gripper."""
-    from foldenv.grasp_generation import generate_grasps, robot_gripper
-
+    """`grasps: auto`: candidates generated from the links' collision geometry for the robot's
+    gripper (with `reachable_only`, those the robot reaches from where it stands)."""
     spec = scene.object
-    gripper = robot_gripper(scene.robot_model)
-    return generate_grasps(spec.urdf_text(), gripper.geometry, spec.generation, obj=scene.articulated,
-                           base=spec.urdf_dir, calib=gripper.calibration)
+    key = (spec, repr(spec.named), scene.robot)  # spec's equality leaves out `named`
+    if key not in _AUTO_CACHE:
+        from foldenv.grasp_generation import generate_grasps, robot_gripper
+        from foldenv.grasp_validity import reached
+
+        gripper = robot_gripper(scene.robot_model)
+        keep = reached(scene) if spec.generation.reachable_only else None
+        _AUTO_CACHE[key] = generate_grasps(spec.urdf_text(), gripper.geometry, spec.generation, obj=scene.articulated,
+                                           base=spec.urdf_dir, calib=gripper.calibration, keep=keep,
+                                           toward=scene.robot_base_position())
+    return dict(_AUTO_CACHE[key])
+
+
+# Generated lists per (object section, robot placement): the same task loaded twice in a process
+# (a suite, the tests) generates once; with `reachable_only` that saves seconds of IK.
+_AUTO_CACHE: dict = {}
 
 
 @dataclass(frozen=True)
@@ -313,8 +325,13 @@ def _resolve(path: str, base: Path) -> Path:
     return REPO_ROOT / p
 
 
-def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc: tuple = ()) -> Task:
-    """A Task from a task file's contents; ConfigError names `where` and the field."""
+def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc: tuple = (),
+                   grasp_list: Callable[[frozenset[str]], dict[str, GraspPoint]] | None = None) -> Task:
+    """A Task from a task file's contents; ConfigError names `where` and the field.
+
+    `grasp_list`: given the object's link names, the grasp list to use instead of the task's own
+    (a plan's embedded list, checked against those links: the grasps it was planned with, not
+    generated or read again)."""
     f = validate(_TaskFile, data, where, loc)
     at = f"{where}: {field_path(loc)}" if loc else where
     o = f.object
@@ -343,6 +360,8 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc
     except ObjectError as exc:
         what = f"urdf ({urdf})" if exc.field == "urdf" and urdf is not None else exc.field
         raise ConfigError(f"{at}: object.{what}: {exc.message}") from None
+    if grasp_list is not None:
+        scene.__dict__["grasps"] = grasp_list(obj.link_names)  # the cached property, set: not loaded or generated
     try:
         scene.grasps  # validate (or generate) now, not mid-search
     except NoGraspError as exc:

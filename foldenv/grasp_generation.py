@@ -24,6 +24,7 @@ import hashlib
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
@@ -145,6 +146,11 @@ class GenerationSettings:
     # position and turn): every grasp multiplies the stance graph's branching. 0: no cap.
     max_per_link: NonNegativeInt = 12
     turn_weight: NonNegativeFloat = 0.1  # m per rad of turn when comparing two grasps of a link
+    # Keep only the candidates an arm of the task's robot holds from where it stands (IK, then no
+    # collision: the planner's own checks) in a named configuration of the object or half-way
+    # between them, before the cap: the search then spends its checks on grasps it can use.
+    # The list then depends on the robot's placement; the checks cost a few seconds per task.
+    reachable_only: Bool = False
 
 
 @dataclass(frozen=True)
@@ -372,13 +378,21 @@ def _clear(cands: list[_Candidate], gripper: GripperGeometry, obj: ArticulatedOb
 
 def generate(urdf_text: str, gripper: GripperGeometry, settings: GenerationSettings = GenerationSettings(),
              obj: ArticulatedObject | None = None, base: Path | None = None,
-             calib=None) -> list[Generated]:
+             calib=None, keep: Callable[[list[GraspPoint]], list[float]] | None = None,
+             toward=None) -> list[Generated]:
     """Grasp points (each with how it was made and its width) for every link of the URDF that
     the gripper can hold and approach. Ids are `<link>_<nn>`, numbered in generation order.
 
     `obj` gives the configurations the hand's corridor is checked in (its named ones, else its
-    joints at zero within their limits). Raises NoGraspError when no grasp fits (its message
-    starts `grasps: auto:`, for the caller to put after the file and section).
+    joints at zero within their limits). `keep`, a check plugged in from outside (generation
+    knows nothing of the robot), scores the candidates before the per-link cap: 0 drops one,
+    and the cap takes the higher scores first (e.g. in how many configurations the robot
+    reaches it, `foldenv.grasp_validity.reached`). `toward` (a world point, where the robot
+    stands) picks which mirror image of a mirror-symmetric object's list the cap keeps: the
+    chair from its left side gets the mirror image of what its right side gets. Raises
+    NoGraspError when no
+    grasp is left (its message starts `grasps: auto:`, for the caller to put after the file and
+    section).
     """
     from foldenv.gripper import fit_grasp
 
@@ -398,9 +412,27 @@ def generate(urdf_text: str, gripper: GripperGeometry, settings: GenerationSetti
     ok = _clear(held, gripper, obj, shapes, configs) if held else np.zeros(0, dtype=bool)
     kept = [c for c, good in zip(held, ok) if good]
     kept = _dedupe(kept, settings)
+    deduped = len(kept)
+    score = [1.0] * len(kept)
+    if keep is not None and kept:
+        score = keep([GraspPoint(f"candidate_{i}", c.link, tuple(c.pose[:3, 3]), rpy_of(c.pose[:3, :3]))
+                      for i, c in enumerate(kept)])
+        kept, score = [c for c, v in zip(kept, score) if v > 0], [v for v in score if v > 0]
     if settings.max_per_link:
-        kept = [c for link in sorted({c.link for c in kept})
-                for c in _most_different([c for c in kept if c.link == link], settings)]
+        picked = []
+        for link in sorted({c.link for c in kept}):
+            mine = [i for i, c in enumerate(kept) if c.link == link]
+            picked += [mine[j] for j in _most_different([kept[i] for i in mine], settings, [score[i] for i in mine])]
+        if toward is not None and len(picked) < len(kept):  # the cap chose
+            # Farthest-point sampling from the first candidate is not mirror-symmetric: where the
+            # object is (the chair about its middle), a robot on a plane's positive side gets the
+            # mirror image of the list a robot at the mirrored point gets (distances are
+            # mirror-invariant, so the mirrored list's picks are these picks' images).
+            where = np.linalg.inv(obj.link_poses(configs[0])[obj.base_link]) @ np.append(np.asarray(toward, float), 1.0)
+            for k, match in _mirrors(kept, settings, gripper, obj, configs[0], score):
+                if where[k] > 1e-9:
+                    picked = [int(match[i]) for i in picked]
+        kept = [kept[i] for i in sorted(picked)]
     if not kept:
         opening = (f"the gripper opens {gripper.max_opening * 1000:.0f} mm and keeps "
                    f"{gripper.clearance * 1000:.0f} mm clearance each side")
@@ -409,9 +441,11 @@ def generate(urdf_text: str, gripper: GripperGeometry, settings: GenerationSetti
         elif not held:
             why = (f"no part fits between the pads ({proposed} pairs proposed): {opening}, and the "
                    f"thinnest part is {min_part(shapes) * 1000:.0f} mm across")
-        else:
+        elif not deduped:
             why = (f"{len(held)} fit the gripper, but the hand behind the pads hits the object or the "
                    "floor in every named configuration")
+        else:
+            why = f"of {deduped} candidates, the robot reaches none from where it stands"
         raise NoGraspError(f"grasps: auto: no grasp generated: {why}")
     out: list[Generated] = []
     count: dict[str, int] = {}
@@ -426,9 +460,10 @@ def generate(urdf_text: str, gripper: GripperGeometry, settings: GenerationSetti
 
 def generate_grasps(urdf_text: str, gripper: GripperGeometry, settings: GenerationSettings = GenerationSettings(),
                     obj: ArticulatedObject | None = None, base: Path | None = None,
-                    calib=None) -> dict[str, GraspPoint]:
+                    calib=None, keep=None, toward=None) -> dict[str, GraspPoint]:
     """Grasp points (id -> GraspPoint) for every link that the gripper can hold and approach (see `generate`)."""
-    return {g.grasp.id: g.grasp for g in generate(urdf_text, gripper, settings, obj, base, calib)}
+    return {g.grasp.id: g.grasp for g in generate(urdf_text, gripper, settings, obj, base, calib, keep, toward)}
+
 
 
 def min_part(shapes: dict[str, list[Shape]]) -> float:
@@ -441,27 +476,75 @@ def min_part(shapes: dict[str, list[Shape]]) -> float:
     return best
 
 
-def _most_different(cands: list[_Candidate], s: GenerationSettings) -> list[_Candidate]:
-    """At most `s.max_per_link` of a link's candidates, in generation order: farthest-point
-    sampling from the first, each pick the candidate furthest (position, plus turn weighted
-    by `turn_weight`) from all picked so far. Ties go to the earlier candidate."""
+def _mirrors(cands: list[_Candidate], s: GenerationSettings, gripper: GripperGeometry, obj: ArticulatedObject,
+             q, score) -> list[tuple[int, np.ndarray]]:
+    """The object's mirror symmetries as its candidates show them: for each plane through the
+    root link's origin square to its axis k that maps every candidate (with the object at q)
+    onto another of the same link and score (within the dedupe distance and angle), (k, the
+    index of each candidate's mirror image).
+
+    A mirrored tool frame keeps its approach and closing axes reflected and turns its third
+    axis round (so it stays a rotation); a gripper whose half-turn about the approach is the
+    same grasp matches either finger order."""
+    poses = obj.link_poses(q)
+    root = np.linalg.inv(poses[obj.base_link])
+    W = np.array([root @ poses[c.link] @ c.pose for c in cands])  # in the root link's frame
+    P, R = W[:, :3, 3], W[:, :3, :3]
+    A, C = np.array(gripper.approach_axis, float), np.array(gripper.closing_axis, float)
+    Z = np.cross(A, C)
+    F = np.eye(3) - 2 * np.outer(Z, Z)  # the tool's third axis reversed
+    turns = [np.eye(3)] + ([2 * np.outer(A, A) - np.eye(3)] if gripper.flip_equivalent else [])
+    links = np.array([c.link for c in cands])
+    score = np.asarray(score)
+    out = []
+    for k in range(3):
+        S = np.eye(3)
+        S[k, k] = -1.0
+        PM = P @ S
+        RM = np.einsum("ij,njk,kl->nil", S, R, F)
+        match = np.full(len(cands), -1)
+        for i in range(len(cands)):
+            near = np.nonzero((np.linalg.norm(P - PM[i], axis=1) <= s.dedupe_distance) & (links == links[i])
+                              & (score == score[i]))[0]
+            for j in near:
+                if any(math.acos(max(-1.0, min(1.0, (np.trace(R[j].T @ RM[i] @ H) - 1) / 2))) < s.dedupe_angle
+                       for H in turns):
+                    match[i] = j
+                    break
+            if match[i] < 0:
+                break
+        if (match >= 0).all():
+            out.append((k, match))
+    return out
+
+
+def _most_different(cands: list[_Candidate], s: GenerationSettings, score: list[float]) -> list[int]:
+    """Which of a link's candidates to keep, at most `s.max_per_link`: farthest-point sampling
+    from the first, each pick the candidate furthest (position, plus turn weighted by
+    `turn_weight`) from all picked so far. Ties go to the earlier candidate. The
+    highest-scored candidates are picked first (farthest-point among them), then the next."""
     n = s.max_per_link
     if len(cands) <= n:
-        return cands
+        return list(range(len(cands)))
     P = np.array([c.pose[:3, 3] for c in cands])
     R = np.array([c.pose[:3, :3] for c in cands])
+    rank = np.asarray(score, float)
 
     def distance(i: int) -> np.ndarray:
         cos = (np.einsum("kij,ij->k", R, R[i]) - 1) / 2
         return np.linalg.norm(P - P[i], axis=1) + s.turn_weight * np.arccos(np.clip(cos, -1, 1))
 
-    picked = [0]
-    nearest = distance(0)
+    picked = [int(np.argmax(rank))]
+    nearest = distance(picked[0])
+    nearest[picked] = -np.inf
     while len(picked) < n:
-        i = int(np.argmax(nearest))
+        top = nearest > -np.inf
+        top &= rank == rank[top].max()
+        i = int(np.argmax(np.where(top, nearest, -np.inf)))
         picked.append(i)
         nearest = np.minimum(nearest, distance(i))
-    return [cands[i] for i in sorted(picked)]
+        nearest[picked] = -np.inf
+    return picked
 
 
 def _dedupe(cands: list[_Candidate], s: GenerationSettings) -> list[_Candidate]:

@@ -13,9 +13,9 @@ from typing import Annotated
 import numpy as np
 from pydantic import Field
 
-from foldenv.loader import FORBID, ConfigError, Float, Name, Str, load
+from foldenv.loader import FORBID, ConfigError, Float, Name, Str, load, validate
 
-__all__ = ["ConfigError", "GraspPoint", "load_grasps", "pose_matrix", "write_grasps"]
+__all__ = ["ConfigError", "GraspPoint", "grasp_entries", "load_grasps", "parse_grasps", "pose_matrix", "write_grasps"]
 
 
 @dataclass(frozen=True)
@@ -68,7 +68,22 @@ class GraspFile:
 
 def load_grasps(path: str | Path, link_names: set[str] | frozenset[str]) -> dict[str, GraspPoint]:
     """Read and validate a grasp list. Raises ConfigError naming the file and the entry."""
-    data = load(path, GraspFile)
+    return _grasps(load(path, GraspFile), link_names, str(path))
+
+
+def parse_grasps(entries, link_names: set[str] | frozenset[str], where: str) -> dict[str, GraspPoint]:
+    """A grasp list given as data (a grasp file's `grasps:` entries, e.g. embedded in a plan),
+    validated as a grasp file is. Raises ConfigError naming `where` and the entry."""
+    return _grasps(validate(GraspFile, {"grasps": entries}, where), link_names, where)
+
+
+def grasp_entries(grasps: dict[str, GraspPoint]) -> list[dict]:
+    """Grasps as a grasp file's entries (JSON- and YAML-safe), the inverse of `parse_grasps`."""
+    return [{"id": g.id, "link": g.link, "xyz": [float(v) for v in g.xyz], "rpy": [float(v) for v in g.rpy]}
+            for g in grasps.values()]
+
+
+def _grasps(data: GraspFile, link_names, path: str) -> dict[str, GraspPoint]:
     grasps: dict[str, GraspPoint] = {}
     for i, e in enumerate(data.grasps):
         where = f"{path}: grasps[{i}] (id {e.id!r})"
@@ -94,7 +109,7 @@ def write_grasps(path: str | Path, grasps: list[tuple[GraspPoint, str]], object_
         lines.append(f"object: {yaml.safe_dump(object_name, default_style=None).splitlines()[0]}")
     lines.append("grasps:")
     for g, note in grasps:
-        entry = {"id": g.id, "link": g.link, "xyz": [float(v) for v in g.xyz], "rpy": [float(v) for v in g.rpy]}
+        entry = grasp_entries({g.id: g})[0]
         if note:
             entry["note"] = note
         lines.append("  - " + yaml.safe_dump(entry, default_flow_style=True, sort_keys=False, width=10**6).strip())

@@ -87,17 +87,14 @@ def _configurations(task, at: str) -> list[tuple[str, tuple[float, ...]]]:
 def _image(task, generated, configs, path: Path, seed: int) -> None:
     from tqdm import tqdm
 
-    from foldenv.config import Scene
     from foldenv.grasp_generation import robot_gripper
-    from foldenv.grasp_validity import check_grasps, validity_figure
+    from foldenv.grasp_validity import check_grasps, scene_with_grasps, validity_figure
     from foldenv.reachability import Reachability
     from foldenv.world import World
 
     grasps = {g.grasp.id: g.grasp for g in generated}
     # The world of the task with the generated grasps (whatever grasp list the task names).
-    scene = Scene(task.scene.object, task.scene.robot)
-    scene.__dict__["grasps"] = grasps  # the cached property, set: the same grasps, not generated again
-    with World(scene) as world:
+    with World(scene_with_grasps(task.scene, grasps)) as world:
         reach = Reachability(world, seed=seed)
         bar = tqdm(total=len(grasps) * len(configs), desc="IK and collision checks", unit="grasp", dynamic_ncols=True)
         panels = []

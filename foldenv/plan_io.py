@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 from pathlib import Path
 
+from foldenv.config import Task, task_from_dict
+from foldenv.grasps import GraspPoint, grasp_entries, parse_grasps
 from foldenv.planning import PlanResult
 from foldenv.stance import Stance
 
@@ -60,13 +63,34 @@ def plan_steps(result: PlanResult) -> list[dict]:
 
 
 def plan_document(result: PlanResult) -> dict:
+    """The plan as JSON-safe data. `grasps` pins the plan to the grasp list it was planned with
+    (generated or hand-written): the validator replays against it, not a list regenerated or
+    re-read from a file that may have changed since."""
     return {
         "task": result.task.to_dict(),
+        "grasps": grasp_entries(result.task.scene.grasps),
         "object_joints": result.task.scene.articulated.joint_names,
         "robot_joints": result.task.scene.robot_model.joint_names,
         "stats": result.stats(),
         "steps": plan_steps(result),
     }
+
+
+def plan_task(doc: dict, where: str = "plan", task: Task | None = None) -> Task:
+    """The task a plan is checked against: its embedded task (or `task`), with the plan's
+    embedded grasps when it has them (older plans have none: their task's own grasps).
+    Raises ConfigError naming `where` and the field."""
+    if "grasps" not in doc:
+        return task or task_from_dict(doc["task"], f"{where}: task")
+
+    def embedded(link_names) -> dict[str, GraspPoint]:
+        return parse_grasps(doc["grasps"], link_names, where)
+
+    if task is None:
+        return task_from_dict(doc["task"], f"{where}: task", grasp_list=embedded)
+    from foldenv.grasp_validity import scene_with_grasps
+
+    return replace(task, scene=scene_with_grasps(task.scene, embedded(task.scene.articulated.link_names)))
 
 
 def write_plan(result: PlanResult, path: Path) -> dict:

@@ -8,6 +8,8 @@ The first broken rule is reported as a `Violation(step, what)`:
 - stances change only through their steps: a grasp step adds a grasp on its arm and closes
   that gripper, a release step removes it and opens it, move and fold steps change nothing;
   in a grasp, move or release step only the step's arm moves, and a move's arm holds nothing;
+- every grasp held fits its gripper (foldenv.gripper.fit_grasp: pads flat on the part, over
+  half their area, centred, no wider than the opening);
 - the object moves only in a fold, one joint at a time, held as that joint's rule says
   (foldenv.rules.may_move);
 - replayed densely: joint limits (arms, object), no collision (World.collision: any robot
@@ -19,7 +21,8 @@ The first broken rule is reported as a `Violation(step, what)`:
   first state, is replayed with the gripper open and no longer holding;
 - the plan ends at the task's goal.
 
-The task is the plan's embedded one unless another is given (`foldenv validate --task`).
+The task is the plan's embedded one unless another is given (`foldenv validate --task`); the
+grasps are the plan's embedded list (`grasps`, the list it was planned with) when it has one.
 """
 
 from __future__ import annotations
@@ -30,8 +33,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from foldenv.bullet import pybullet as p
-from foldenv.config import Task, task_from_dict
-from foldenv.plan_io import PlanFileError, check_plan
+from foldenv.config import Task
+from foldenv.plan_io import PlanFileError, check_plan, plan_task
 from foldenv.robots import RobotModel
 from foldenv.rules import hold_needs, may_move
 from foldenv.stance import RESOLUTION, Stance
@@ -39,7 +42,10 @@ from foldenv.world import World
 
 POS_TOL = 0.005  # m
 ROT_TOL = math.radians(2.0)
-DENSE_STEP = 0.005  # rad between replayed states
+# Between replayed states, per joint type: a rotary joint (arm, finger, object) moves at most
+# DENSE_STEP rad, a sliding one (Baxter's fingers, a drawer) at most DENSE_STEP_PRISMATIC m.
+DENSE_STEP = 0.005  # rad
+DENSE_STEP_PRISMATIC = 0.001  # m: as fine as 0.005 rad is on the PR2's fingers (about 1 mm of pad gap)
 CONTINUITY_TOL = 1e-6
 GOAL_TOL = RESOLUTION / 2  # as the search's goal test
 
@@ -65,10 +71,12 @@ def _rot_err(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.arccos(np.clip(c, -1.0, 1.0)))
 
 
-def _dense(wps: list[np.ndarray], step: float) -> list[np.ndarray]:
+def _dense(wps: list[np.ndarray], step) -> list[np.ndarray]:
+    """The waypoints with states between them, no coordinate moving more than its `step` (one
+    value, or one per coordinate) from one state to the next."""
     out = [wps[0]]
     for a, b in zip(wps, wps[1:]):
-        n = max(1, int(np.ceil(np.abs(b - a).max() / step)))
+        n = max(1, int(np.ceil((np.abs(b - a) / step).max())))
         out += [a + (b - a) * (k / n) for k in range(1, n + 1)]
     return out
 
@@ -91,7 +99,19 @@ def _jump(a: np.ndarray, b: np.ndarray, names: list[str]) -> str:
 # robot waypoint; the fingers move with the robot between waypoints. A plan without them
 # is replayed with each gripper at its holding angle (closed on the grasp's part) while it
 # holds and fully open otherwise.
-FINGER_TOL = 0.005  # rad, about 1 mm of pad gap: a held gripper closes on its part's width
+FINGER_TOL = 0.001  # m of pad gap: a held gripper closes on its part's width (whatever its finger joint's unit)
+
+
+def dense_steps(robot: RobotModel, obj) -> np.ndarray:
+    """The dense replay's step per coordinate of a state (arm joints, one finger value per arm,
+    object joints), by joint type: DENSE_STEP for rotary joints, DENSE_STEP_PRISMATIC for sliding ones."""
+    def step(joint_type: str) -> float:
+        return DENSE_STEP_PRISMATIC if joint_type == "prismatic" else DENSE_STEP
+
+    joints = robot.urdf_joints
+    return np.array([step(joints[j].type) for j in robot.joint_names]
+                    + [step(joints[robot.arm(a).gripper.joint].type) for a in robot.arm_names]
+                    + [step(j.type) for j in obj.joints])
 
 
 def _finger_waypoints(s: dict, world: World, before: dict[str, str], after: dict[str, str]) -> np.ndarray:
@@ -135,7 +155,7 @@ def _gripper_rule(s: dict, before: dict, after: dict, fingers: np.ndarray, prev_
         if not (closes or opens) and np.abs(fingers[:, k] - first).max() > CONTINUITY_TOL:
             return f"the {arm} gripper's fingers move in a {s['kind']} step that does not grasp or release with it"
         for held, angle in ((before, first), (after, last)):
-            if arm in held and abs(angle - world.holding_angle(arm, held[arm])) > FINGER_TOL:
+            if arm in held and abs(gap(angle) - gap(world.holding_angle(arm, held[arm]))) > FINGER_TOL:
                 return (f"the {arm} gripper holds {held[arm]} with its fingers at {angle:.3f}, not closed on "
                         f"the part ({world.holding_angle(arm, held[arm]):.3f})")
     return None
@@ -171,7 +191,7 @@ def validate_plan(doc, world: World | None = None, task: Task | None = None,
         check_plan(doc, source)
     except PlanFileError as exc:
         return [Violation(exc.step, str(exc).removeprefix(f"{source}: "))]
-    task = task or task_from_dict(doc["task"], f"{source}: task")
+    task = plan_task(doc, source, task)  # with the plan's embedded grasps, when it has them
     obj = task.scene.articulated
     if doc["object_joints"] != obj.joint_names:
         return [Violation(None, f"object joints {doc['object_joints']} do not match the task's {obj.joint_names}")]
@@ -187,12 +207,16 @@ def validate_plan(doc, world: World | None = None, task: Task | None = None,
             return [Violation(i, f"arm {s.get('arm')!r} is not one of {robot.name}'s arms {list(robot.arm_names)}")]
         if "finger_waypoints" in s and any(len(f) != len(robot.arm_names) for f in s["finger_waypoints"]):
             return [Violation(i, f"finger_waypoints need one value per arm ({len(robot.arm_names)})")]
-    own = world is None
-    world = world or World(task.scene)
+    own = world is None or world.scene.grasps != task.scene.grasps  # a world of other grasps fits them, not these
+    world = World(task.scene) if own else world
     try:
         _replay(doc["steps"], task, world)
     except _Broken as broken:
-        return [broken.violation]
+        v = broken.violation
+        if "grasps" not in doc and task.scene.object.auto_grasps:
+            v = Violation(v.step, v.what + " (this plan embeds no grasp list, so its `grasps: auto` list was "
+                                           "generated again: grasp generation may have changed since it was written)")
+        return [v]
     finally:
         if own:
             world.close()
@@ -209,6 +233,7 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
     lo, hi = obj.lower, obj.upper
     prev_robot, prev_obj, prev_stance = np.array(robot_model.home_q()), np.array(task.start), {}
     prev_fingers = np.array([world.holding_angle(a, None) for a in names])  # the start: every gripper free and open
+    dense_step = dense_steps(robot_model, obj)
     for i, s in enumerate(steps):
         def fail(what: str):
             raise _Broken(i, what)
@@ -217,9 +242,11 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
         robot = [np.array(q, float) for q in s["robot_waypoints"]]
         objq = [np.array(q, float) for q in s["object_waypoints"]]
         before, after = _held(s["stance_before"]), _held(s["stance_after"])
-        for g in list(before.values()) + list(after.values()):
+        for a, g in list(before.items()) + list(after.items()):
             if g not in grasps:
                 fail(f"unknown grasp {g!r} (the task's grasps are {sorted(grasps)})")
+            if problems := world.fits[a][g].problems:  # an embedded grasp is data like any other
+                fail(f"the {a} gripper cannot hold {g}: {problems[0]}")
 
         # Continuity: where the previous step ended, or the task's start for the first.
         where = "at the task's start" if i == 0 else "where the previous step ended"
@@ -276,7 +303,7 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
         nf, nr = len(names), robot_model.dof
         states = _dense([np.concatenate([r, f, o]) for (r, o), f in
                          zip(zip(robot, objq) if len(objq) == len(robot) else ((r, objq[0]) for r in robot),
-                             fingers)], DENSE_STEP)
+                             fingers)], dense_step)
         if kind == "grasp":
             phases = [(states[:-1], before), (states[-1:], after)]
         elif kind == "release":

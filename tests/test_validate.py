@@ -20,6 +20,7 @@ import yaml
 
 from foldenv.cli import main
 from foldenv.config import DEFAULT_TASK, load_task
+from foldenv.grasps import grasp_entries
 from foldenv.plan_io import plan_document
 from foldenv.planning import plan_task
 from foldenv.robots import load_robot
@@ -348,17 +349,45 @@ def test_cut_short_with_its_embedded_goal_rewritten(doc, world, task_file):
     assert v.step == i and "the plan ends at {'rear_leg_hinge': 0.0, 'seat_hinge': 1.0}, not the goal" in v.what
 
 
-def test_task_replaces_the_embedded_grasp_file(doc, world, task_file, tmp_path):
-    """The grasps checked are the given task's: an edited grasp file in the plan is not trusted."""
+def _edited_grasp_file(doc, tmp_path, grasp: str, dx: float) -> Path:
     grasps = yaml.safe_load(Path(doc["task"]["object"]["grasps"]).read_text())
-    entry = next(g for g in grasps["grasps"] if g["id"] == "seat_right_edge_12")
-    entry["xyz"][2] += 0.01  # 1 cm along the seat's edge
+    entry = next(g for g in grasps["grasps"] if g["id"] == grasp)
+    entry["xyz"][0] += dx  # along the seat's edge
     edited = tmp_path / "grasps.yaml"
     edited.write_text(yaml.safe_dump(grasps))
-    doc["task"]["object"]["grasps"] = str(edited)
+    return edited
+
+
+def test_the_plan_is_pinned_to_its_embedded_grasps(doc, world, task_file, tmp_path):
+    """A plan carries the grasp list it was planned with: a grasp file edited after planning
+    changes nothing, and an edited embedded grasp is caught where the gripper closes."""
+    assert doc["grasps"] == grasp_entries(load_task(task_file).scene.grasps)
+    doc["task"]["object"]["grasps"] = str(_edited_grasp_file(doc, tmp_path, "seat_right_edge_12", 0.01))
+    assert validate_plan(copy.deepcopy(doc), world=world) == []
+    entry = next(g for g in doc["grasps"] if g["id"] == "seat_right_edge_12")
+    entry["xyz"][0] += 0.01  # 1 cm along the seat's edge: it still fits, but the gripper is not there
+    v = broken(doc, world)
+    assert v.step == first(doc, "grasp") and "right gripper closes away from seat_right_edge_12: 10.0 mm" in v.what
+    v = broken(doc, world, task=load_task(task_file))  # a given task does not unpin it
+    assert "closes away from seat_right_edge_12" in v.what
+
+
+def test_a_plan_without_embedded_grasps_uses_its_tasks_grasp_file(doc, world, task_file, tmp_path):
+    """Plans written before plans carried their grasps: the grasps are the task's (an edited
+    grasp file in the plan is caught; the given task's file replaces it)."""
+    del doc["grasps"]
+    doc["task"]["object"]["grasps"] = str(_edited_grasp_file(doc, tmp_path, "seat_right_edge_12", 0.01))
     v = broken(copy.deepcopy(doc), world)
     assert v.step == first(doc, "grasp") and "right gripper closes away from seat_right_edge_12: 10.0 mm" in v.what
     assert validate_plan(doc, world=world, task=load_task(task_file)) == []
+
+
+def test_an_embedded_grasp_the_gripper_cannot_hold(doc, world):
+    """Embedded grasps are checked like a grasp file's: one moved off its part is refused."""
+    entry = next(g for g in doc["grasps"] if g["id"] == "seat_right_edge_12")
+    entry["xyz"][1] -= 0.05  # 5 cm out past the seat's edge
+    v = broken(doc, world)
+    assert v.step == first(doc, "grasp") and "the right gripper cannot hold seat_right_edge_12: " in v.what, v
 
 
 def test_cli_task_flag_catches_the_rewritten_goal(doc, task_file, tmp_path, capsys):
@@ -407,6 +436,10 @@ MALFORMED = {
     "grasp without arm": (_edit(lambda d: d["steps"][1].pop("arm")),
                           "steps[1].arm must be one of ['right', 'left'] in a grasp step, got None"),
     "no kind": (_edit(lambda d: d["steps"][2].pop("kind")), "steps[2] has no 'kind'"),
+    "embedded grasp's unknown link": (_edit(lambda d: d["grasps"][3].update(link="sofa")),
+                                      "grasps[3] (id 'backrest_top_center'): link: unknown link 'sofa'"),
+    "embedded grasp short": (_edit(lambda d: d["grasps"][0].update(xyz=[0.0, 0.1])),
+                             "grasps[0].xyz: must have at least 3 item(s)"),
     "wrong arm": (_edit(lambda d: d["steps"][1].update(arm="left")),
                   "step 1: a grasp step of the left gripper must change that gripper's grasp only"),
     "all stances free": (_edit(lambda d: [s.update(stance_before={"right": None, "left": None},
