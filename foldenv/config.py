@@ -137,24 +137,32 @@ class Scene:
 
 
 def auto_grasps(scene: Scene) -> dict[str, GraspPoint]:
+    """`grasps: auto`: the grasp points `generated_grasps` gives."""
+    return {g.grasp.id: g.grasp for g in generated_grasps(scene)}
+
+
+def generated_grasps(scene: Scene, fresh: bool = False) -> list:
     """`grasps: auto`: candidates generated from the links' collision geometry for the robot's
-    gripper (with `reachable_only`, those the robot reaches from where it stands)."""
+    gripper, the list the robot's side of a symmetric object calls for, as
+    `foldenv.grasp_generation.Generated`.
+    `fresh`: generate again, not from this process's cache (to time it)."""
     spec = scene.object
-    key = (spec, repr(spec.named), scene.robot)  # spec's equality leaves out `named`
-    if key not in _AUTO_CACHE:
-        from foldenv.grasp_generation import generate_grasps, robot_gripper
-        from foldenv.grasp_validity import reached
+    base = scene.robot_base_position()
+    # The robot matters only by its side of the root link's planes (and its gripper): spec's
+    # equality leaves out `named`.
+    side = tuple(np.sign(np.round(np.linalg.solve(spec.pose_matrix(), [*base, 1.0])[:3], 9)))
+    key = (spec, repr(spec.named), scene.robot.file, side)
+    if fresh or key not in _AUTO_CACHE:
+        from foldenv.grasp_generation import generate, robot_gripper
 
         gripper = robot_gripper(scene.robot_model)
-        keep = reached(scene) if spec.generation.reachable_only else None
-        _AUTO_CACHE[key] = generate_grasps(spec.urdf_text(), gripper.geometry, spec.generation, obj=scene.articulated,
-                                           base=spec.urdf_dir, calib=gripper.calibration, keep=keep,
-                                           toward=scene.robot_base_position())
-    return dict(_AUTO_CACHE[key])
+        _AUTO_CACHE[key] = generate(spec.urdf_text(), gripper.geometry, spec.generation, obj=scene.articulated,
+                                    base=spec.urdf_dir, calib=gripper.calibration, toward=base)
+    return list(_AUTO_CACHE[key])
 
 
-# Generated lists per (object section, robot placement): the same task loaded twice in a process
-# (a suite, the tests) generates once; with `reachable_only` that saves seconds of IK.
+# Generated lists per (object section, robot file, robot's side): the same object in many tasks
+# of a process (a suite, the tests) is generated once per side.
 _AUTO_CACHE: dict = {}
 
 

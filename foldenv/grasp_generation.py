@@ -14,8 +14,11 @@ stands (IK and collision checks at planning time filter the rest, as for hand-li
 grasps): each candidate must pass `foldenv.gripper.fit_grasp` (pads flat on the part, the
 part between them over half their area, centred, not too wide), and the hand behind the
 pads (the palm and wrist corridor) must be clear of the object and the floor in at least
-one of the object's named configurations. Near-duplicates are dropped. Deterministic: no
-randomness but the mesh surface samples, drawn from a seed fixed per shape.
+one of the object's named configurations. Near-duplicates are dropped, and at most
+`max_per_link` per link stay, the most different ones. The one thing it asks of the robot is
+which side of a mirror-symmetric object it stands on (`toward`): the chair from its left
+gets the mirror image of the list its right side gets. Deterministic: no randomness but the
+mesh surface samples, drawn from a seed fixed per shape.
 """
 
 from __future__ import annotations
@@ -24,7 +27,6 @@ import hashlib
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
@@ -146,11 +148,6 @@ class GenerationSettings:
     # position and turn): every grasp multiplies the stance graph's branching. 0: no cap.
     max_per_link: NonNegativeInt = 12
     turn_weight: NonNegativeFloat = 0.1  # m per rad of turn when comparing two grasps of a link
-    # Keep only the candidates an arm of the task's robot holds from where it stands (IK, then no
-    # collision: the planner's own checks) in a named configuration of the object or half-way
-    # between them, before the cap: the search then spends its checks on grasps it can use.
-    # The list then depends on the robot's placement; the checks cost a few seconds per task.
-    reachable_only: Bool = False
 
 
 @dataclass(frozen=True)
@@ -378,21 +375,16 @@ def _clear(cands: list[_Candidate], gripper: GripperGeometry, obj: ArticulatedOb
 
 def generate(urdf_text: str, gripper: GripperGeometry, settings: GenerationSettings = GenerationSettings(),
              obj: ArticulatedObject | None = None, base: Path | None = None,
-             calib=None, keep: Callable[[list[GraspPoint]], list[float]] | None = None,
-             toward=None) -> list[Generated]:
+             calib=None, toward=None) -> list[Generated]:
     """Grasp points (each with how it was made and its width) for every link of the URDF that
     the gripper can hold and approach. Ids are `<link>_<nn>`, numbered in generation order.
 
     `obj` gives the configurations the hand's corridor is checked in (its named ones, else its
-    joints at zero within their limits). `keep`, a check plugged in from outside (generation
-    knows nothing of the robot), scores the candidates before the per-link cap: 0 drops one,
-    and the cap takes the higher scores first (e.g. in how many configurations the robot
-    reaches it, `foldenv.grasp_validity.reached`). `toward` (a world point, where the robot
-    stands) picks which mirror image of a mirror-symmetric object's list the cap keeps: the
+    joints at zero within their limits). `toward` (a world point, where the robot stands)
+    picks which mirror image of a mirror-symmetric object's list the per-link cap keeps: the
     chair from its left side gets the mirror image of what its right side gets. Raises
-    NoGraspError when no
-    grasp is left (its message starts `grasps: auto:`, for the caller to put after the file and
-    section).
+    NoGraspError when no grasp fits (its message starts `grasps: auto:`, for the caller to put
+    after the file and section).
     """
     from foldenv.gripper import fit_grasp
 
@@ -412,24 +404,18 @@ def generate(urdf_text: str, gripper: GripperGeometry, settings: GenerationSetti
     ok = _clear(held, gripper, obj, shapes, configs) if held else np.zeros(0, dtype=bool)
     kept = [c for c, good in zip(held, ok) if good]
     kept = _dedupe(kept, settings)
-    deduped = len(kept)
-    score = [1.0] * len(kept)
-    if keep is not None and kept:
-        score = keep([GraspPoint(f"candidate_{i}", c.link, tuple(c.pose[:3, 3]), rpy_of(c.pose[:3, :3]))
-                      for i, c in enumerate(kept)])
-        kept, score = [c for c, v in zip(kept, score) if v > 0], [v for v in score if v > 0]
     if settings.max_per_link:
         picked = []
         for link in sorted({c.link for c in kept}):
             mine = [i for i, c in enumerate(kept) if c.link == link]
-            picked += [mine[j] for j in _most_different([kept[i] for i in mine], settings, [score[i] for i in mine])]
+            picked += [mine[j] for j in _most_different([kept[i] for i in mine], settings)]
         if toward is not None and len(picked) < len(kept):  # the cap chose
             # Farthest-point sampling from the first candidate is not mirror-symmetric: where the
             # object is (the chair about its middle), a robot on a plane's positive side gets the
             # mirror image of the list a robot at the mirrored point gets (distances are
             # mirror-invariant, so the mirrored list's picks are these picks' images).
             where = np.linalg.inv(obj.link_poses(configs[0])[obj.base_link]) @ np.append(np.asarray(toward, float), 1.0)
-            for k, match in _mirrors(kept, settings, gripper, obj, configs[0], score):
+            for k, match in _mirrors(kept, settings, gripper, obj, configs[0]):
                 if where[k] > 1e-9:
                     picked = [int(match[i]) for i in picked]
         kept = [kept[i] for i in sorted(picked)]
@@ -441,11 +427,9 @@ def generate(urdf_text: str, gripper: GripperGeometry, settings: GenerationSetti
         elif not held:
             why = (f"no part fits between the pads ({proposed} pairs proposed): {opening}, and the "
                    f"thinnest part is {min_part(shapes) * 1000:.0f} mm across")
-        elif not deduped:
+        else:
             why = (f"{len(held)} fit the gripper, but the hand behind the pads hits the object or the "
                    "floor in every named configuration")
-        else:
-            why = f"of {deduped} candidates, the robot reaches none from where it stands"
         raise NoGraspError(f"grasps: auto: no grasp generated: {why}")
     out: list[Generated] = []
     count: dict[str, int] = {}
@@ -460,10 +444,9 @@ def generate(urdf_text: str, gripper: GripperGeometry, settings: GenerationSetti
 
 def generate_grasps(urdf_text: str, gripper: GripperGeometry, settings: GenerationSettings = GenerationSettings(),
                     obj: ArticulatedObject | None = None, base: Path | None = None,
-                    calib=None, keep=None, toward=None) -> dict[str, GraspPoint]:
+                    calib=None, toward=None) -> dict[str, GraspPoint]:
     """Grasp points (id -> GraspPoint) for every link that the gripper can hold and approach (see `generate`)."""
-    return {g.grasp.id: g.grasp for g in generate(urdf_text, gripper, settings, obj, base, calib, keep, toward)}
-
+    return {g.grasp.id: g.grasp for g in generate(urdf_text, gripper, settings, obj, base, calib, toward)}
 
 
 def min_part(shapes: dict[str, list[Shape]]) -> float:
@@ -477,10 +460,10 @@ def min_part(shapes: dict[str, list[Shape]]) -> float:
 
 
 def _mirrors(cands: list[_Candidate], s: GenerationSettings, gripper: GripperGeometry, obj: ArticulatedObject,
-             q, score) -> list[tuple[int, np.ndarray]]:
+             q) -> list[tuple[int, np.ndarray]]:
     """The object's mirror symmetries as its candidates show them: for each plane through the
     root link's origin square to its axis k that maps every candidate (with the object at q)
-    onto another of the same link and score (within the dedupe distance and angle), (k, the
+    onto another of the same link (within the dedupe distance and angle), (k, the
     index of each candidate's mirror image).
 
     A mirrored tool frame keeps its approach and closing axes reflected and turns its third
@@ -495,7 +478,6 @@ def _mirrors(cands: list[_Candidate], s: GenerationSettings, gripper: GripperGeo
     F = np.eye(3) - 2 * np.outer(Z, Z)  # the tool's third axis reversed
     turns = [np.eye(3)] + ([2 * np.outer(A, A) - np.eye(3)] if gripper.flip_equivalent else [])
     links = np.array([c.link for c in cands])
-    score = np.asarray(score)
     out = []
     for k in range(3):
         S = np.eye(3)
@@ -504,8 +486,7 @@ def _mirrors(cands: list[_Candidate], s: GenerationSettings, gripper: GripperGeo
         RM = np.einsum("ij,njk,kl->nil", S, R, F)
         match = np.full(len(cands), -1)
         for i in range(len(cands)):
-            near = np.nonzero((np.linalg.norm(P - PM[i], axis=1) <= s.dedupe_distance) & (links == links[i])
-                              & (score == score[i]))[0]
+            near = np.nonzero((np.linalg.norm(P - PM[i], axis=1) <= s.dedupe_distance) & (links == links[i]))[0]
             for j in near:
                 if any(math.acos(max(-1.0, min(1.0, (np.trace(R[j].T @ RM[i] @ H) - 1) / 2))) < s.dedupe_angle
                        for H in turns):
@@ -518,32 +499,26 @@ def _mirrors(cands: list[_Candidate], s: GenerationSettings, gripper: GripperGeo
     return out
 
 
-def _most_different(cands: list[_Candidate], s: GenerationSettings, score: list[float]) -> list[int]:
+def _most_different(cands: list[_Candidate], s: GenerationSettings) -> list[int]:
     """Which of a link's candidates to keep, at most `s.max_per_link`: farthest-point sampling
     from the first, each pick the candidate furthest (position, plus turn weighted by
-    `turn_weight`) from all picked so far. Ties go to the earlier candidate. The
-    highest-scored candidates are picked first (farthest-point among them), then the next."""
+    `turn_weight`) from all picked so far. Ties go to the earlier candidate."""
     n = s.max_per_link
     if len(cands) <= n:
         return list(range(len(cands)))
     P = np.array([c.pose[:3, 3] for c in cands])
     R = np.array([c.pose[:3, :3] for c in cands])
-    rank = np.asarray(score, float)
 
     def distance(i: int) -> np.ndarray:
         cos = (np.einsum("kij,ij->k", R, R[i]) - 1) / 2
         return np.linalg.norm(P - P[i], axis=1) + s.turn_weight * np.arccos(np.clip(cos, -1, 1))
 
-    picked = [int(np.argmax(rank))]
-    nearest = distance(picked[0])
-    nearest[picked] = -np.inf
+    picked = [0]
+    nearest = distance(0)
     while len(picked) < n:
-        top = nearest > -np.inf
-        top &= rank == rank[top].max()
-        i = int(np.argmax(np.where(top, nearest, -np.inf)))
+        i = int(np.argmax(nearest))
         picked.append(i)
         nearest = np.minimum(nearest, distance(i))
-        nearest[picked] = -np.inf
     return picked
 
 

@@ -19,7 +19,7 @@ from foldenv.reachability import Reachability
 from foldenv.stance import Configuration, Stance, WorldState
 from planners.search import Failure
 
-__all__ = ["Verdict", "check_grasps", "reach_configurations", "reached", "scene_with_grasps", "validity_figure"]
+__all__ = ["Verdict", "check_grasps", "scene_with_grasps", "validity_figure"]
 
 GREEN = (0.1, 0.75, 0.2, 1.0)
 RED = (0.85, 0.1, 0.1, 1.0)
@@ -59,34 +59,6 @@ def scene_with_grasps(scene, grasps: dict[str, GraspPoint]):
     out = Scene(scene.object, scene.robot)
     out.__dict__["grasps"] = grasps  # the cached property, set: not loaded or generated again
     return out
-
-
-def reach_configurations(obj) -> list[tuple[float, ...]]:
-    """Where `reached` checks: the object's named configurations and half-way between them all."""
-    named = [np.asarray(q, float) for q in obj.named.values()] or [np.clip(0.0, obj.lower, obj.upper)]
-    out = [tuple(q) for q in named]
-    if len(named) > 1:
-        out.append(tuple(np.mean(named, axis=0)))
-    return out
-
-
-def reached(scene, seed: int = 0) -> Callable[[list[GraspPoint]], list[int]]:
-    """A `keep` check for grasp generation: per candidate, in how many of `reach_configurations`
-    an arm of the scene's robot holds it (IK, then no collision) from where it stands. A grasp
-    held across more of them can carry a link further through a fold."""
-    from foldenv.world import World
-
-    def keep(candidates: list[GraspPoint]) -> list[int]:
-        grasps = {g.id: g for g in candidates}
-        count = dict.fromkeys(grasps, 0)
-        with World(scene_with_grasps(scene, grasps)) as world:
-            reach = Reachability(world, seed=seed)
-            for q in reach_configurations(world.obj):
-                for gid, v in check_grasps(reach, q, list(grasps), seed).items():
-                    count[gid] += v.arm is not None
-        return [count[g.id] for g in candidates]
-
-    return keep
 
 
 def _glyph(client, gripper, width: float, rgba) -> int:

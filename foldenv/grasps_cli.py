@@ -33,8 +33,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from foldenv.config import load_task
-    from foldenv.grasp_generation import Generated, generate, robot_gripper
+    from foldenv.config import generated_grasps, load_task
+    from foldenv.grasp_generation import Generated, robot_gripper
     from foldenv.grasps import write_grasps
     from foldenv.gripper import fit_grasps
 
@@ -48,10 +48,9 @@ def run(args: argparse.Namespace) -> int:
         generated = [Generated(g, "", fits[gid].width) for gid, g in grasps.items()]
         print(f"the task's {len(generated)} grasps ({spec.grasps_file or 'generated'})")
     else:
-        geometry, calib = gripper.geometry, gripper.calibration  # measured once per process, not generation
+        gripper.geometry, gripper.calibration  # measured once per process, not part of generation
         t0 = time.perf_counter()
-        generated = generate(spec.urdf_text(), geometry, spec.generation, obj=task.scene.articulated,
-                             base=spec.urdf_dir, calib=calib)
+        generated = generated_grasps(task.scene, fresh=True)  # the task's own list (its robot's side, its settings)
         gen_s = time.perf_counter() - t0
         links = sorted({g.grasp.link for g in generated})
         per_link = ", ".join(f"{link} {sum(g.grasp.link == link for g in generated)}" for link in links)

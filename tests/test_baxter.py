@@ -18,7 +18,7 @@ from foldenv.plan_io import plan_document
 from foldenv.planning import plan_task
 from foldenv.reachability import Reachability
 from foldenv.robots import RobotModel, load_robot
-from foldenv.validate import validate_plan
+from foldenv.validate import DENSE_STEP, DENSE_STEP_PRISMATIC, dense_steps, validate_plan
 from foldenv.world import World
 
 BAXTER_FILE = REPO_ROOT / "configs" / "robots" / "baxter.yaml"
@@ -126,3 +126,13 @@ def test_baxter_folds_the_seat_part_way_and_the_plan_validates(tmp_path):
     assert doc["robot_joints"][0] == "right_s0"
     violations = validate_plan(doc)
     assert not violations, violations
+    # Sliding fingers are checked in metres: replayed every 1 mm, and closed on the part within
+    # 1 mm of pad gap (3 mm of finger travel short, 6 mm of gap, passed a 0.005 "rad" tolerance).
+    task = load_task(path)
+    steps = dense_steps(task.scene.robot_model, task.scene.articulated)
+    assert list(steps[14:16]) == [DENSE_STEP_PRISMATIC] * 2 and set(steps[:14]) | set(steps[16:]) == {DENSE_STEP}
+    i = kinds.index("grasp")
+    k = task.scene.robot_model.arm_names.index(doc["steps"][i]["arm"])
+    doc["steps"][i]["finger_waypoints"][-1][k] += 0.003
+    v = validate_plan(doc)
+    assert v and v[0].step == i and "not closed on the part" in v[0].what, v

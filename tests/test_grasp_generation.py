@@ -231,3 +231,31 @@ def test_generated_grasps_plan_and_validate(tmp_path):
     assert doc["task"]["object"]["grasps"] == "auto"
     assert any(s["kind"] == "fold" for s in doc["steps"])
     assert validate_plan(doc) == []
+
+
+def _mirrored(g):
+    """A grasp's mirror image across the chair's middle plane (y = 0), as a rotation: approach
+    and closing axes reflected, the third axis turned round."""
+    T = g.pose()
+    S, F = np.diag([1.0, -1.0, 1.0]), np.diag([1.0, 1.0, -1.0])
+    return S @ T[:3, 3], S @ T[:3, :3] @ F
+
+
+def test_the_chair_from_its_left_gets_the_mirror_image_of_its_right_sides_grasps(gripper, task):
+    """The chair is symmetric about its middle: a robot at its left gets exactly the mirror
+    images of the grasps a robot at its right gets (farthest-point selection alone is not
+    symmetric: the left side lacked the low back-tube grasp the full fold needs), and the right
+    side's list is the one generated with no robot in mind."""
+    urdf, obj = task.scene.object.urdf_text(), task.scene.articulated
+    plain = generate(urdf, gripper, obj=obj)
+    right = generate(urdf, gripper, obj=obj, toward=(-0.1, -0.72, 0.0))
+    left = generate(urdf, gripper, obj=obj, toward=(-0.1, 0.72, 0.0))
+    assert right == plain and len(left) == len(right) == 36
+    half_turn = np.diag([1.0, -1.0, -1.0])  # the PR2's jaw: a half-turn about the approach is the same grasp
+    for g in right:
+        p, R = _mirrored(g.grasp)
+        assert any(h.grasp.link == g.grasp.link and np.linalg.norm(h.grasp.pose()[:3, 3] - p) < 1e-4
+                   and min(np.abs(h.grasp.pose()[:3, :3] - R).max(), np.abs(h.grasp.pose()[:3, :3] - R @ half_turn).max())
+                   < 1e-4 for h in left), f"{g.grasp.id} ({g.note}) has no mirror image on the left"
+    assert {g.grasp.xyz for g in left} != {g.grasp.xyz for g in right}, "the two sides' lists differ"
+

@@ -4,9 +4,11 @@
 name: chest_of_drawers
 object:
   urdf: configs/objects/chest_of_drawers/chest_of_drawers.urdf
-  # A hand list: `grasps: auto` generates 30 candidates (18 on the drawers), and BFS over the
-  # eight transitions this task needs does not finish within 60 s with them.
-  grasps: configs/objects/chest_of_drawers/grasps.yaml
+  # Generated from the collision geometry: 30 candidates, 18 on the drawers (their pulls and
+  # the top drawer's front and sides); the carcass's are never used (hold: child). The hand
+  # list, configs/objects/chest_of_drawers/grasps.yaml (each pull pinched from the front),
+  # still loads as `object.grasps:` and plans in a fifth of the checks.
+  grasps: auto
   pose: {x: 0.0, y: 0.0, z: 0.0, yaw: 0.0}
   hold: {top_drawer_slide: child, middle_drawer_slide: child, bottom_drawer_slide: child}
   named:
@@ -19,4 +21,4 @@ start: closed
 goal: open
 planner:
   seed: 0
-  time_limit: 60
+  time_limit: 120   # 3064 checks, about 34 s of one core with grasps: auto

@@ -1,8 +1,12 @@
 # The default chair folded from its left side: the PR2 stands where it stands in
-# fold_chair.yaml, mirrored across the chair's middle plane.
+# fold_chair.yaml, mirrored across the chair's middle plane, and grasps where the chair's
+# collision geometry offers the gripper a hold (`grasps: auto`). The chair is symmetric about
+# that plane, so the generated list is the mirror image of fold_chair_auto.yaml's (the robot's
+# side picks it: foldenv.grasp_generation.generate's `toward`). The mirrored hand list,
+# configs/grasps/folding_chair_left.yaml, still loads as `object.grasps:`.
 name: fold_chair_left
 object:
-  grasps: configs/grasps/folding_chair_left.yaml
+  grasps: auto
   dims: {}
 robot:
   base: {x: -0.1, y: 0.72, yaw: -1.5708}   # base_footprint in the chair frame (m, rad)
@@ -11,6 +15,5 @@ start: unfolded
 goal: folded
 planner:
   seed: 0
-  time_limit: 120
+  time_limit: 300   # as fold_chair_auto.yaml: the full fold with generated grasps, about 10,900 checks
   max_expansions: 5000
-  fold_step: 1.0   # as in fold_chair.yaml
