@@ -415,9 +415,8 @@ def generate(urdf_text: str, gripper: GripperGeometry, settings: GenerationSetti
             # mirror image of the list a robot at the mirrored point gets (distances are
             # mirror-invariant, so the mirrored list's picks are these picks' images).
             where = np.linalg.inv(obj.link_poses(configs[0])[obj.base_link]) @ np.append(np.asarray(toward, float), 1.0)
-            for k, match in _mirrors(kept, settings, gripper, obj, configs[0]):
-                if where[k] > 1e-9:
-                    picked = [int(match[i]) for i in picked]
+            for match in _mirrors(kept, settings, gripper, obj, configs[0], [k for k in range(3) if where[k] > 1e-9]):
+                picked = [int(match[i]) for i in picked]
         kept = [kept[i] for i in sorted(picked)]
     if not kept:
         opening = (f"the gripper opens {gripper.max_opening * 1000:.0f} mm and keeps "
@@ -460,11 +459,11 @@ def min_part(shapes: dict[str, list[Shape]]) -> float:
 
 
 def _mirrors(cands: list[_Candidate], s: GenerationSettings, gripper: GripperGeometry, obj: ArticulatedObject,
-             q) -> list[tuple[int, np.ndarray]]:
+             q, axes) -> list[np.ndarray]:
     """The object's mirror symmetries as its candidates show them: for each plane through the
-    root link's origin square to its axis k that maps every candidate (with the object at q)
-    onto another of the same link (within the dedupe distance and angle), (k, the
-    index of each candidate's mirror image).
+    root link's origin square to one of its `axes` that maps every candidate (with the object
+    at q) onto another of the same link (within the dedupe distance and angle), the index of
+    each candidate's mirror image.
 
     A mirrored tool frame keeps its approach and closing axes reflected and turns its third
     axis round (so it stays a rotation); a gripper whose half-turn about the approach is the
@@ -479,7 +478,7 @@ def _mirrors(cands: list[_Candidate], s: GenerationSettings, gripper: GripperGeo
     turns = [np.eye(3)] + ([2 * np.outer(A, A) - np.eye(3)] if gripper.flip_equivalent else [])
     links = np.array([c.link for c in cands])
     out = []
-    for k in range(3):
+    for k in axes:
         S = np.eye(3)
         S[k, k] = -1.0
         PM = P @ S
@@ -495,7 +494,7 @@ def _mirrors(cands: list[_Candidate], s: GenerationSettings, gripper: GripperGeo
             if match[i] < 0:
                 break
         if (match >= 0).all():
-            out.append((k, match))
+            out.append(match)
     return out
 
 

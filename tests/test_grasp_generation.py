@@ -231,6 +231,13 @@ def test_generated_grasps_plan_and_validate(tmp_path):
     assert doc["task"]["object"]["grasps"] == "auto"
     assert any(s["kind"] == "fold" for s in doc["steps"])
     assert validate_plan(doc) == []
+    # Pinned to the list it was planned with: other settings would generate other grasps (ids
+    # then name other poses), but the embedded list is what the plan is replayed against.
+    doc["task"]["object"]["grasp_generation"].update(tilts=[0.0], max_per_link=3)
+    assert validate_plan(doc) == []
+    del doc["grasps"]  # as a plan written before plans carried their grasps
+    v = validate_plan(doc)
+    assert v and "this plan embeds no grasp list, so its `grasps: auto` list was generated again" in v[0].what, v
 
 
 def _mirrored(g):
