@@ -135,6 +135,13 @@ class Scene:
             return auto_grasps(self)
         return load_grasps(self.object.grasps_file, self.articulated.link_names)
 
+    def with_grasps(self, grasps: dict[str, GraspPoint]) -> "Scene":
+        """This scene with these grasps instead of its own list (a plan's embedded list,
+        candidates to check and draw): not loaded or generated again."""
+        out = Scene(self.object, self.robot)
+        out.__dict__["grasps"] = dict(grasps)  # the cached property, set
+        return out
+
 
 def auto_grasps(scene: Scene) -> dict[str, GraspPoint]:
     """`grasps: auto`: the grasp points `generated_grasps` gives."""

@@ -19,7 +19,7 @@ from foldenv.reachability import Reachability
 from foldenv.stance import Configuration, Stance, WorldState
 from planners.search import Failure
 
-__all__ = ["Verdict", "check_grasps", "scene_with_grasps", "validity_figure"]
+__all__ = ["Verdict", "check_grasps", "validity_figure"]
 
 GREEN = (0.1, 0.75, 0.2, 1.0)
 RED = (0.85, 0.1, 0.1, 1.0)
@@ -49,15 +49,6 @@ def check_grasps(reach: Reachability, object_q, grasp_ids: list[str], seed: int 
         out[gid] = Verdict(gid, arm_ok, "" if arm_ok else "; ".join(reasons))
         if on_check:
             on_check()
-    return out
-
-
-def scene_with_grasps(scene, grasps: dict[str, GraspPoint]):
-    """The scene (object and robot placement) with these grasps instead of its own list."""
-    from foldenv.config import Scene
-
-    out = Scene(scene.object, scene.robot)
-    out.__dict__["grasps"] = grasps  # the cached property, set: not loaded or generated again
     return out
 
 

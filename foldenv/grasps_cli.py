@@ -87,13 +87,13 @@ def _image(task, generated, configs, path: Path, seed: int) -> None:
     from tqdm import tqdm
 
     from foldenv.grasp_generation import robot_gripper
-    from foldenv.grasp_validity import check_grasps, scene_with_grasps, validity_figure
+    from foldenv.grasp_validity import check_grasps, validity_figure
     from foldenv.reachability import Reachability
     from foldenv.world import World
 
     grasps = {g.grasp.id: g.grasp for g in generated}
     # The world of the task with the generated grasps (whatever grasp list the task names).
-    with World(scene_with_grasps(task.scene, grasps)) as world:
+    with World(task.scene.with_grasps(grasps)) as world:  # the generated grasps, whatever the task lists
         reach = Reachability(world, seed=seed)
         bar = tqdm(total=len(grasps) * len(configs), desc="IK and collision checks", unit="grasp", dynamic_ncols=True)
         panels = []

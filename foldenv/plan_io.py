@@ -76,7 +76,7 @@ def plan_document(result: PlanResult) -> dict:
     }
 
 
-def plan_task(doc: dict, where: str = "plan", task: Task | None = None) -> Task:
+def task_of_plan(doc: dict, where: str = "plan", task: Task | None = None) -> Task:
     """The task a plan is checked against: its embedded task (or `task`), with the plan's
     embedded grasps when it has them (older plans have none: their task's own grasps).
     Raises ConfigError naming `where` and the field."""
@@ -88,9 +88,7 @@ def plan_task(doc: dict, where: str = "plan", task: Task | None = None) -> Task:
 
     if task is None:
         return task_from_dict(doc["task"], f"{where}: task", grasp_list=embedded)
-    from foldenv.grasp_validity import scene_with_grasps
-
-    return replace(task, scene=scene_with_grasps(task.scene, embedded(task.scene.articulated.link_names)))
+    return replace(task, scene=task.scene.with_grasps(embedded(task.scene.articulated.link_names)))
 
 
 def write_plan(result: PlanResult, path: Path) -> dict:

@@ -34,7 +34,7 @@ import numpy as np
 
 from foldenv.bullet import pybullet as p
 from foldenv.config import Task
-from foldenv.plan_io import PlanFileError, check_plan, plan_task
+from foldenv.plan_io import PlanFileError, check_plan, task_of_plan
 from foldenv.robots import RobotModel
 from foldenv.rules import hold_needs, may_move
 from foldenv.stance import RESOLUTION, Stance
@@ -191,7 +191,7 @@ def validate_plan(doc, world: World | None = None, task: Task | None = None,
         check_plan(doc, source)
     except PlanFileError as exc:
         return [Violation(exc.step, str(exc).removeprefix(f"{source}: "))]
-    task = plan_task(doc, source, task)  # with the plan's embedded grasps, when it has them
+    task = task_of_plan(doc, source, task)  # with the plan's embedded grasps, when it has them
     obj = task.scene.articulated
     if doc["object_joints"] != obj.joint_names:
         return [Violation(None, f"object joints {doc['object_joints']} do not match the task's {obj.joint_names}")]

@@ -21,4 +21,4 @@ start: closed
 goal: open
 planner:
   seed: 0
-  time_limit: 120   # 3064 checks, about 34 s of one core with grasps: auto
+  time_limit: 300   # 3064 checks: about 34 s of CPU (a shared machine took 284 s of wall)
