@@ -48,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
         generated = [Generated(g, "", fits[gid].width) for gid, g in grasps.items()]
         print(f"the task's {len(generated)} grasps ({spec.grasps_file or 'generated'})")
     else:
-        gripper.geometry, gripper.calibration  # measured once per process, not part of generation
+        gripper.geometry  # measured on the meshes once per process (cached): not generation's time
         t0 = time.perf_counter()
         generated = generated_grasps(task.scene, fresh=True)  # the task's own list (its robot's side, its settings)
         gen_s = time.perf_counter() - t0
