@@ -65,10 +65,10 @@ def test_a_child_hold_rule_needs_one_grasp_per_drawer():
         h = HandHeuristic(StanceGraph(task, Reachability(world, seed=0)))
         assert parts(h.remaining(state(task.start))) == (6.0, 3, 0)
         # Two drawers held by their pulls (generated grasps), the third still needs an arm: one release.
-        held = {"right": "top_drawer_09", "left": "middle_drawer_00"}
+        held = {"right": "top_drawer_03", "left": "middle_drawer_00"}
         assert parts(h.remaining(state(task.start, **held))) == (6.0, 1, 1)
         # The top drawer open: its grasp helps nothing left, so it costs a release.
-        assert parts(h.remaining(state((0.0, 0.0, 0.2), right="top_drawer_09"))) == (4.0, 2, 1)
+        assert parts(h.remaining(state((0.0, 0.0, 0.2), right="top_drawer_03"))) == (4.0, 2, 1)
         assert h(state(task.goal, **held)) == 0
 
 

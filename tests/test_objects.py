@@ -291,7 +291,7 @@ def test_no_shipped_object_part_is_named_in_the_code():
         root = ET.fromstring(spec.urdf_text() if spec.urdf_file is None else spec.urdf_file.read_text())
         names |= {e.get("name") for e in root.iter() if e.tag in ("link", "joint")}
         names |= set(task.scene.grasps)
-    assert {"seat_hinge", "top_drawer", "leaf_hinge", "top_drawer_09"} <= names
+    assert {"seat_hinge", "top_drawer", "leaf_hinge", "top_drawer_03"} <= names
     # perception.py places the chair's markers by link (owned by the execute work, issue 10 notes it).
     allowed = {REPO_ROOT / "foldenv" / "chair.py", REPO_ROOT / "foldenv" / "perception.py"}
     patterns = [re.compile(rf"\b{re.escape(n)}\b" if "_" in n else rf"[\"']{re.escape(n)}[\"']") for n in sorted(names)]

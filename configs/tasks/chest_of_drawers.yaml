@@ -4,11 +4,13 @@
 name: chest_of_drawers
 object:
   urdf: configs/objects/chest_of_drawers/chest_of_drawers.urdf
-  # Generated from the collision geometry: 30 candidates, 18 on the drawers (their pulls and
-  # the top drawer's front and sides); the carcass's are never used (hold: child). The hand
-  # list, configs/objects/chest_of_drawers/grasps.yaml (each pull pinched from the front),
-  # still loads as `object.grasps:` and plans in a fifth of the checks.
+  # Generated from the collision geometry, at most 4 per link: 14, 10 on the drawers (the top
+  # drawer's pull, front and side; 3 on each other pull); the carcass's are never used (hold:
+  # child). With the default 12 per link (30, 18 on the drawers) BFS needs 3064 checks, with 4
+  # 1157. The hand list, configs/objects/chest_of_drawers/grasps.yaml (each pull pinched from
+  # the front), still loads as `object.grasps:` (566 checks).
   grasps: auto
+  grasp_generation: {max_per_link: 4}
   pose: {x: 0.0, y: 0.0, z: 0.0, yaw: 0.0}
   hold: {top_drawer_slide: child, middle_drawer_slide: child, bottom_drawer_slide: child}
   named:
@@ -21,4 +23,4 @@ start: closed
 goal: open
 planner:
   seed: 0
-  time_limit: 300   # 3064 checks: about 34 s of CPU (a shared machine took 284 s of wall)
+  time_limit: 120   # 1157 checks: about 13 s of CPU (a shared machine took 69 s of wall)
