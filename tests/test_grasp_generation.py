@@ -265,4 +265,6 @@ def test_the_chair_from_its_left_gets_the_mirror_image_of_its_right_sides_grasps
                    and min(np.abs(h.grasp.pose()[:3, :3] - R).max(), np.abs(h.grasp.pose()[:3, :3] - R @ half_turn).max())
                    < 1e-4 for h in left), f"{g.grasp.id} ({g.note}) has no mirror image on the left"
     assert {g.grasp.xyz for g in left} != {g.grasp.xyz for g in right}, "the two sides' lists differ"
+    # The shipped task at the chair's left plans with the left side's list.
+    assert load_task("configs/tasks/fold_chair_left.yaml").scene.grasps == {g.grasp.id: g.grasp for g in left}
 
