@@ -33,8 +33,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from foldenv.config import load_task
-    from foldenv.grasp_generation import Generated, generate, robot_gripper
+    from foldenv.config import generated_grasps, load_task
+    from foldenv.grasp_generation import Generated, robot_gripper
     from foldenv.grasps import write_grasps
     from foldenv.gripper import fit_grasps
 
@@ -48,10 +48,9 @@ def run(args: argparse.Namespace) -> int:
         generated = [Generated(g, "", fits[gid].width) for gid, g in grasps.items()]
         print(f"the task's {len(generated)} grasps ({spec.grasps_file or 'generated'})")
     else:
-        geometry, calib = gripper.geometry, gripper.calibration  # measured once per process, not generation
+        gripper.geometry  # measured on the meshes once per process (cached): not generation's time
         t0 = time.perf_counter()
-        generated = generate(spec.urdf_text(), geometry, spec.generation, obj=task.scene.articulated,
-                             base=spec.urdf_dir, calib=calib)
+        generated = generated_grasps(task.scene, fresh=True)  # the task's own list (its robot's side, its settings)
         gen_s = time.perf_counter() - t0
         links = sorted({g.grasp.link for g in generated})
         per_link = ", ".join(f"{link} {sum(g.grasp.link == link for g in generated)}" for link in links)
@@ -87,7 +86,6 @@ def _configurations(task, at: str) -> list[tuple[str, tuple[float, ...]]]:
 def _image(task, generated, configs, path: Path, seed: int) -> None:
     from tqdm import tqdm
 
-    from foldenv.config import Scene
     from foldenv.grasp_generation import robot_gripper
     from foldenv.grasp_validity import check_grasps, validity_figure
     from foldenv.reachability import Reachability
@@ -95,9 +93,7 @@ def _image(task, generated, configs, path: Path, seed: int) -> None:
 
     grasps = {g.grasp.id: g.grasp for g in generated}
     # The world of the task with the generated grasps (whatever grasp list the task names).
-    scene = Scene(task.scene.object, task.scene.robot)
-    scene.__dict__["grasps"] = grasps  # the cached property, set: the same grasps, not generated again
-    with World(scene) as world:
+    with World(task.scene.with_grasps(grasps)) as world:  # the generated grasps, whatever the task lists
         reach = Reachability(world, seed=seed)
         bar = tqdm(total=len(grasps) * len(configs), desc="IK and collision checks", unit="grasp", dynamic_ncols=True)
         panels = []
