@@ -92,23 +92,27 @@ class ExecSettings:
     finger_speed: float = 0.5  # rad/s of finger angle
     replan: bool = True
     position_gain: float = 0.1  # pybullet's default; 0.5 let a wrist run away after a release
-    # s per replanning planner: only an outer guard. Replans are bounded by reachability checks
-    # and sampling caps (replan_planners), so a trial's replans are the same on a loaded machine
-    # (the task's 120 s cut one short at load 9).
-    plan_time_limit: float = 120.0
-    # Replans are bounded by work, not time: (planner, reachability checks, sampling cap) each.
+    # s per replanning planner: only an outer guard against a hung check. Replans are bounded by
+    # reachability checks and sampling caps (replan_planners), so a trial's replans are the same
+    # on a loaded machine: at load 11, 120 s cut off searches that needed 14-30 s of CPU.
+    plan_time_limit: float = 600.0
+    # Replans are bounded by work, not time: (planner, reachability checks, sampling cap, fold step
+    # as a share of the task's) each.
     # - repair: the plan's own remaining actions checked again in the estimated world, each grasp's
     #   IK seeded where the plan took it (a chair a few centimetres off usually takes the same
     #   arm solutions); where an action no longer works, the hand planner searches on from the
     #   last state replayed (within the same checks);
     # - hand: A* from where the robot is (about 900-1000 checks on the full-fold chair 2 cm / 3 deg
-    #   off, where the learned planner found none in 500 on two of four). Complete up to its cap:
-    #   one placement in 10 exhausted the whole stance graph at cap 4 (BFS after it too: at one cap
-    #   both are complete, so they agree), so it may relax to 16 IK samples per grasp.
+    #   off, where the learned planner found none in 500 on two of four);
+    # - hand on a lattice of half the task's fold step: in 4 of 16 placements the rear legs' first
+    #   fold stopped near 0.6 rad, short of the 1 rad stop, and the whole stance graph was exhausted
+    #   at cap 4 (BFS after it too: at one cap both are complete); with 0.5 rad stops A* found a
+    #   plan (694 checks on one of them). Not first: a finer lattice offers more candidates.
     # The caps are bounded: uncapped, a replayed grasp that is out of reach doubled its cap until
     # one check sampled for minutes (a fixed-base replan of the full-fold plan spent 180 s and
     # 15,000 IK solves on one grasp).
-    replan_planners: tuple[tuple[str, int, int], ...] = (("repair", 200, 4), ("hand", 4000, 16))
+    replan_planners: tuple[tuple[str, int, int, float], ...] = (
+        ("repair", 200, 4, 1.0), ("hand", 2000, 4, 1.0), ("hand", 4000, 4, 0.5))
     # With nothing held, a chair base seen off the plan's is met by driving the (holonomic) base
     # to the plan's placement relative to the chair as seen, and the plan goes on; False: the
     # base stays and the planner replans for where it stands (the robot as a fixed manipulator).
@@ -784,18 +788,22 @@ def plan_from_here(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator
                 return None, f"recovery failed: {fail}"
             start = None  # HOME, nothing held: the task's own start
         whys = []
-        for planner, checks, cap in s.replan_planners:
+        for planner, checks, cap, step in s.replan_planners:
             bounds = dict(time_limit=s.plan_time_limit, world=world, max_checks=checks, start=start,
                           grasp_seeds=seeds, max_cap=cap)
+            b = task_est.budget  # a joint's own fold step in the object's facts is kept
+            task_p = task_est if step == 1.0 else replace(task_est, budget=replace(
+                b, fold_step=b.fold_step * step, prismatic_fold_step=b.prismatic_fold_step * step))
             if planner == "repair":
-                result = repair_plan(task_est, actions, **bounds)
+                result = repair_plan(task_p, actions, **bounds)
             else:
-                result = plan_task(task_est, planner=planner, **bounds)
+                result = plan_task(task_p, planner=planner, **bounds)
             if result.solved:
-                whys.append(f"{result.planner}: {result.search.reason} ({result.search.stats.reachability_checks} checks)")
+                whys.append(f"{result.planner}{'' if step == 1.0 else f' (fold step x{step:g})'}: {result.search.reason} "
+                            f"({result.search.stats.reachability_checks} checks)")
                 ex.replan_notes.append("; ".join(whys))
                 return result, None
-            whys.append(f"{planner}: {result.search.reason}")
+            whys.append(f"{planner}{'' if step == 1.0 else f' (fold step x{step:g})'}: {result.search.reason}")
     return None, f"replanning failed: {'; '.join(whys)}"
 
 
