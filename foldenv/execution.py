@@ -107,7 +107,8 @@ class ExecSettings:
     # - hand on a lattice of half the task's fold step: in 4 of 16 placements the rear legs' first
     #   fold stopped near 0.6 rad, short of the 1 rad stop, and the whole stance graph was exhausted
     #   at cap 4 (BFS after it too: at one cap both are complete); with 0.5 rad stops A* found a
-    #   plan (694 checks on one of them). Not first: a finer lattice offers more candidates.
+    #   plan (694 checks on one of them; unseeded, see plan_from_here). Not first: a finer lattice
+    #   offers more candidates.
     # The caps are bounded: uncapped, a replayed grasp that is out of reach doubled its cap until
     # one check sampled for minutes (a fixed-base replan of the full-fold plan spent 180 s and
     # 15,000 IK solves on one grasp).
@@ -789,8 +790,10 @@ def plan_from_here(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator
             start = None  # HOME, nothing held: the task's own start
         whys = []
         for planner, checks, cap, step in s.replan_planners:
+            # A finer lattice is a search for another plan: the old plan's arm solutions would pull its
+            # grasps back to the branch that failed (seeded, 4000 checks found nothing where 694 did).
             bounds = dict(time_limit=s.plan_time_limit, world=world, max_checks=checks, start=start,
-                          grasp_seeds=seeds, max_cap=cap)
+                          grasp_seeds=seeds if step == 1.0 else None, max_cap=cap)
             b = task_est.budget  # a joint's own fold step in the object's facts is kept
             task_p = task_est if step == 1.0 else replace(task_est, budget=replace(
                 b, fold_step=b.fold_step * step, prismatic_fold_step=b.prismatic_fold_step * step))
