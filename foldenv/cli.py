@@ -201,11 +201,20 @@ def _suite_args(p: argparse.ArgumentParser) -> None:
                         "(default: %(default)s)")
     p.add_argument("--out", type=flags.output_file, default="runs/suite.yaml",
                    help="suite file to write (YAML; default: %(default)s)")
+    p.add_argument("--spec", default=None, metavar="FILE",
+                   help="instead: write the evaluation suites this spec file describes (configs/eval/suites.yaml); "
+                        "--n, --seed, --objects and --out are then the spec's")
+    p.add_argument("--only", default=None, help="with --spec: comma-separated suite names to write (default: all)")
 
 
 def cmd_suite(args) -> int:
-    from training.suite import write_drawn_suite
+    from training.suite import write_drawn_suite, write_spec_suites
 
+    if args.spec:
+        write_spec_suites(args.spec, [n.strip() for n in args.only.split(",")] if args.only else None)
+        return 0
+    if args.only:
+        raise ConfigError("--only picks suites of a --spec file: give --spec")
     path = write_drawn_suite(args.n, args.seed, [f.strip() for f in args.objects.split(",")], args.out)
     print(f"wrote {path}: {args.n} tasks")
     return 0

@@ -13,6 +13,7 @@ object is the generated chair.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Annotated
 
@@ -23,7 +24,7 @@ from pydantic import AfterValidator
 from foldenv.assets import REPO_ROOT
 from foldenv.chair import TRAINING_PROBLEMS
 from foldenv.config import JointValues, Task, load_task
-from foldenv.loader import FORBID, Float
+from foldenv.loader import FORBID, Bool, Float
 
 
 def _ordered(r: tuple[float, float]) -> tuple[float, float]:
@@ -48,6 +49,7 @@ class TaskRanges:
     base_dy: Range = (-0.03, 0.03)
     base_dyaw: Range = (-0.06, 0.06)
     torso: Range = (0.13, 0.17)  # the robot file's torso joint, about the task's own (shifted by the range's middle)
+    torso_over_limits: Bool = False  # instead: the torso drawn uniformly over its joint's URDF limits
     # (start, goal) pairs: a named configuration, or {joint: value} (others 0), clipped to limits.
     # Empty: the object's own (the chair's TRAINING_PROBLEMS), else `default_problems`.
     problems: tuple[tuple[JointValues, JointValues], ...] = ()
@@ -93,11 +95,16 @@ def draw_task(base: Task, ranges: TaskRanges, rng: np.random.Generator, name: st
     r = base.scene.robot
     robot = replace(r, x=round(r.x + u(ranges.base_dx), 4), y=round(r.y + u(ranges.base_dy), 4),
                     yaw=round(r.yaw + u(ranges.base_dyaw), 4))
-    shift = u(ranges.torso) - sum(ranges.torso) / 2  # drawn whether or not the robot has one: the same draws follow
     model = base.scene.robot_model
-    if model.torso_joint is not None:
-        own = model.locked_values(r)[model.torso_joint]
-        robot = robot.with_joints(**{model.torso_joint: round(own + shift, 4)})
+    # One draw whether or not the robot has a torso, so the same draws follow.
+    if ranges.torso_over_limits and model.torso_joint is not None:
+        limits = model.urdf_joints[model.torso_joint]
+        torso = u((limits.lower, limits.upper))
+    else:
+        shift = u(ranges.torso) - sum(ranges.torso) / 2
+        torso = model.locked_values(r)[model.torso_joint] + shift if model.torso_joint is not None else None
+    if torso is not None:
+        robot = robot.with_joints(**{model.torso_joint: round(torso, 4)})
     scene = replace(base.scene, object=spec, robot=robot)
     task = replace(base, scene=scene, name=name)
     problems = problems_for(base, ranges)
@@ -121,6 +128,12 @@ def task_document(task: Task) -> dict:
         if p and Path(p).is_absolute() and REPO_ROOT in Path(p).parents:
             d[section][key] = str(Path(p).relative_to(REPO_ROOT))
     return d
+
+
+def family(task: Task) -> str:
+    """The task's object family: its URDF's robot name (the generated chair's is folding_chair,
+    whatever its dimensions or the side the robot stands at)."""
+    return ET.fromstring(task.scene.object.urdf_text()).get("name") or "unnamed"
 
 
 def write_suite(tasks: list[Task], path: Path, comment: str = "") -> None:

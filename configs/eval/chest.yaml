@@ -1,0 +1,8 @@
+# Issue 11's evaluation on the chest suite (configs/eval/chest_tasks.yaml, drawn by
+# `foldenv suite --spec configs/eval/suites.yaml --only chest`): BFS, the hand-written heuristic and the learned frontier.
+# A later run with --planners learned --resume runs/eval/chest adds the learned rows beside the baselines'.
+tasks: configs/eval/chest_tasks.yaml
+planners: [bfs, hand, learned]
+model: null           # the shipped model
+time_limit: 60       # s of wall time per plan (the machine shared: BFS's longest plan here, times 2 or more)
+out: runs/eval/chest

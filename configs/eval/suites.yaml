@@ -1,0 +1,43 @@
+# The evaluation suites of issue 11 and how they are drawn: `foldenv suite --spec configs/eval/suites.yaml`
+# (re)writes each suite's task file (configs/eval/*_tasks.yaml) from its seed; configs/eval/<suite>.yaml
+# runs it (`foldenv eval --config configs/eval/table.yaml`). The split is by object family: training
+# draws from the chair (both sides) and the chest of drawers with seed 0; the drop-leaf table is held out.
+# Seeds here are none that training or the older suites (heldout 1000, smoke 2000) draw with.
+# A drawn task that is no fair test (start at its goal, robot in collision at the start) is dropped
+# by training.suite.invalid_task and the next draw taken; the suite file's header lists the drops.
+suites:
+  table:
+    about: "Held-out family: the drop-leaf table (revolute leaf, prismatic drawer, grasps auto), placements and start/goal pairs varied."
+    seed: 3000
+    n: 10
+    objects: [configs/tasks/drop_leaf_table.yaml]
+    tasks: configs/eval/table_tasks.yaml
+    ranges:
+      base_dx: [-0.05, 0.05]
+      base_dy: [-0.05, 0.05]
+      base_dyaw: [-0.1, 0.1]
+      problems:   # (start, goal): a named configuration or {joint: value} (others 0)
+      - [folded, {leaf_hinge: 0.0, drawer_slide: 0.2}]         # the task's own: raise the leaf, open the drawer
+      - [unfolded, {leaf_hinge: 0.0, drawer_slide: 0.2}]       # the drawer alone, the leaf up
+      - [{leaf_hinge: 0.0, drawer_slide: 0.2}, folded]         # close the drawer, lower the leaf
+      - [folded, {leaf_hinge: 0.7854}]                         # the leaf half way
+      - [{leaf_hinge: 1.5708, drawer_slide: 0.2}, unfolded]    # the drawer open under the hanging leaf: raise it, close
+  chairs:
+    about: "Chairs from both sides (fold_chair, fold_chair_left): chair dimensions, placements and the chair's start/goal pairs as training varies them, other draws."
+    seed: 3100
+    n: 8
+    objects: [configs/tasks/fold_chair.yaml, configs/tasks/fold_chair_left.yaml]
+    tasks: configs/eval/chairs_tasks.yaml
+  chairs_wide:
+    about: "Wide chair placements, both sides: base +-10 cm, +-0.2 rad about each task's own, the torso over its joint's range."
+    seed: 3200
+    n: 8
+    objects: [configs/tasks/fold_chair.yaml, configs/tasks/fold_chair_left.yaml]
+    tasks: configs/eval/chairs_wide_tasks.yaml
+    ranges: {base_dx: [-0.1, 0.1], base_dy: [-0.1, 0.1], base_dyaw: [-0.2, 0.2], torso_over_limits: true}
+  chest:
+    about: "A training family, for in-distribution figures: the chest of drawers (three prismatic drawers, hold: child), other draws."
+    seed: 3300
+    n: 8
+    objects: [configs/tasks/chest_of_drawers.yaml]
+    tasks: configs/eval/chest_tasks.yaml
