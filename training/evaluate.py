@@ -5,7 +5,8 @@ a Ray task with more (or on a cluster). A job plans with a cold reachability cac
 per plan) and validates its plan with `foldenv.validate` before reporting it: only a plan that
 validates counts as solved. Rows stream to results.csv as jobs finish (a resumed run skips the
 rows already there); at the end results.csv is rewritten in task order, and summary.md (medians
-and each planner/BFS ratio) and a plot are written. eval.yaml beside them records the settings.
+and each planner/BFS ratio, then one table per object family with ratios to BFS and to the
+hand heuristic) and a plot are written. eval.yaml beside them records the settings.
 """
 
 from __future__ import annotations
@@ -23,9 +24,12 @@ from pydantic import Field
 from foldenv.config import load_tasks
 from foldenv.loader import FORBID, ConfigError, Name, PositiveFloat, PositiveInt, load
 
-COLUMNS = ["task", "planner", "solved", "found", "valid", "steps", "reachability_checks", "ik_solves",
+COLUMNS = ["task", "family", "planner", "solved", "found", "valid", "steps", "reachability_checks", "ik_solves",
            "collision_checks", "wall_s", "status", "reason"]
 METRICS = ["reachability_checks", "ik_solves", "collision_checks", "wall_s"]
+# results.csv as eval wrote it before the family column: still read (a resumed run fills the
+# family in from the suite's tasks and rewrites the file with it).
+OLD_COLUMNS = [c for c in COLUMNS if c != "family"]
 ERROR = "error"  # the status of a job that failed on every attempt (its worker died, or it raised)
 
 
@@ -73,21 +77,22 @@ def plan_and_validate(job: PlanJob) -> dict:
     from foldenv.plan_io import plan_document
     from foldenv.planning import plan_task
     from foldenv.validate import validate_plan
+    from training.tasks import family
 
     task = task_from_dict(job.task, f"task {job.task.get('name')}")
     r = plan_task(task, job.planner, model=job.model, time_limit=job.time_limit)
     s = r.stats()
     violations = validate_plan(plan_document(r)) if r.solved else []
     valid = r.solved and not violations
-    return {"task": task.name, "planner": job.planner, "solved": int(valid), "found": int(r.solved),
+    return {"task": task.name, "family": family(task), "planner": job.planner, "solved": int(valid), "found": int(r.solved),
             "valid": int(valid) if r.solved else None, "steps": s["steps"],
             **{m: s[m] for m in METRICS},
             "status": "solved" if valid else "invalid" if r.solved else s["status"],
             "reason": str(violations[0]) if violations else s["reason"]}
 
 
-def error_row(task: str, planner: str, reason: str) -> dict:
-    return {**{c: None for c in COLUMNS}, "task": task, "planner": planner, "solved": 0, "found": 0,
+def error_row(task: str, planner: str, reason: str, family: str | None = None) -> dict:
+    return {**{c: None for c in COLUMNS}, "task": task, "family": family, "planner": planner, "solved": 0, "found": 0,
             "status": ERROR, "reason": reason}
 
 
@@ -98,7 +103,7 @@ def _typed(row: dict) -> dict:
         v = row.get(c)
         if v in (None, ""):
             out[c] = None
-        elif c in ("task", "planner", "status", "reason"):
+        elif c in ("task", "family", "planner", "status", "reason"):
             out[c] = v
         else:
             out[c] = float(v) if c == "wall_s" else int(v)
@@ -110,7 +115,7 @@ def read_results(path: Path) -> list[dict]:
         return []
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
-        if reader.fieldnames != COLUMNS:
+        if reader.fieldnames not in (COLUMNS, OLD_COLUMNS):
             raise ConfigError(f"{path}: columns {reader.fieldnames} are not foldenv eval's {COLUMNS}")
         return [_typed(r) for r in reader]
 
@@ -141,7 +146,7 @@ def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None =
     from tqdm import tqdm
 
     from training.sweep import JobFailure, run_jobs
-    from training.tasks import task_document
+    from training.tasks import family, task_document
 
     if not isinstance(cfg.workers, int) or isinstance(cfg.workers, bool) or cfg.workers < 1:
         raise ConfigError(f"workers must be an integer >= 1, got {cfg.workers!r}")
@@ -175,6 +180,8 @@ def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None =
         (out_dir / stale).unlink(missing_ok=True)
     # Rows of jobs that failed on every attempt are not results: a resumed run tries them again.
     recorded = [r for r in read_results(results) if r["status"] != ERROR] if resume else []
+    families = {t.name: family(t) for t in tasks}
+    recorded = [{**r, "family": r["family"] or families.get(r["task"])} for r in recorded]
     _write_rows(results, recorded)
     done = {(r["task"], r["planner"]) for r in recorded}
     keys = [(t.name, p) for t in tasks for p in planners]
@@ -190,7 +197,7 @@ def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None =
 
         def finished(i: int, outcome) -> None:
             t, p = todo[i]
-            row = error_row(t.name, p, outcome.reason) if isinstance(outcome, JobFailure) else outcome
+            row = error_row(t.name, p, outcome.reason, families[t.name]) if isinstance(outcome, JobFailure) else outcome
             writer.writerow(row)
             f.flush()  # an interrupted sweep keeps every finished plan
             rows.append(row)
@@ -200,12 +207,18 @@ def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None =
         run_jobs(plan_and_validate, jobs, workers=cfg.workers, address=address, on_done=finished)
     bar.close()
     by_key = {(r["task"], r["planner"]): r for r in rows}
-    ordered = [by_key[k] for k in keys]
-    wanted = set(keys)
-    _write_rows(results, ordered + [r for r in rows if (r["task"], r["planner"]) not in wanted])
-    summary = summarize(ordered, planners)
+    # The summary shows every planner recorded on every task of the suite, so a resumed run that
+    # adds one planner (--planners learned) is compared with the baselines already there.
+    from foldenv.planning import PLANNERS
+
+    complete = {p for p in (r["planner"] for r in rows) if all((n, p) in by_key for n in names)}
+    shown = tuple(sorted(set(planners) | complete, key=lambda p: (PLANNERS.index(p) if p in PLANNERS else 99, p)))
+    wanted = [(n, p) for n in names for p in shown]
+    ordered = [by_key[k] for k in wanted]
+    _write_rows(results, ordered + [r for r in rows if (r["task"], r["planner"]) not in set(wanted)])
+    summary = summarize(ordered, shown)
     (out_dir / "summary.md").write_text(summary["markdown"])
-    plot(ordered, planners, out_dir / "checks.png")
+    plot(ordered, shown, out_dir / "checks.png")
     log(summary["markdown"])
     log(f"wrote {results}, {out_dir / 'summary.md'}, {out_dir / 'checks.png'}")
     return summary
@@ -257,7 +270,64 @@ def summarize(rows: list[dict], planners) -> dict:
     failed = [f"{r['planner']} on {r['task']}: {r['reason']}" for r in rows if r["status"] == ERROR]
     if failed:
         lines.append("Jobs that failed on every attempt: " + "; ".join(failed) + ".")
-    out["markdown"] = "\n".join(lines) + "\n"
+    families = family_tables(rows, planners)
+    out["families"] = families
+    out["markdown"] = "\n".join(lines) + "\n" + "".join(f["markdown"] for f in families.values())
+    return out
+
+
+def _median(values) -> float:
+    return float(np.median(values)) if len(values) else float("nan")
+
+
+def family_tables(rows: list[dict], planners) -> dict:
+    """Per object family, for every planner: solved, median reachability checks, wall time and
+    plan length, and against each reference planner (bfs, hand) on the tasks both solve: the
+    ratio of medians of checks and of wall time, the median and the largest per-task ratio of
+    plan length, and the tasks the reference solves that the planner misses (issue 11's targets
+    are read from these). Medians of checks and wall are over the plans that ran (errors aside),
+    plan length over solved plans only."""
+    out = {}
+    names = list(dict.fromkeys(r["family"] or "unknown" for r in rows))
+    for fam in names:
+        rs = [r for r in rows if (r["family"] or "unknown") == fam]
+        n = len(dict.fromkeys(r["task"] for r in rs))
+        by = {p: {r["task"]: r for r in rs if r["planner"] == p} for p in planners}
+        solved = {p: {t for t, r in by[p].items() if r["solved"]} for p in planners}
+        refs = [q for q in ("bfs", "hand") if q in planners]
+        head = "| planner | solved | median checks | median wall s | median steps |"
+        rule = "|---|---|---|---|---|"
+        for q in refs:
+            head += f" /{q} checks | /{q} wall | /{q} steps (median, max) | {q} solves, it misses |"
+            rule += "---|---|---|---|"
+        lines = [f"\n### {fam} ({n} tasks)\n", head, rule]
+        fam_out = {}
+        for p in planners:
+            ran = [r for r in by[p].values() if r["status"] != ERROR]
+            row = {"solved": len(solved[p]),
+                   "checks": _median([r["reachability_checks"] for r in ran]),
+                   "wall_s": _median([r["wall_s"] for r in ran]),
+                   "steps": _median([by[p][t]["steps"] for t in solved[p]])}
+            cells = [f"{row['solved']}/{n}", f"{row['checks']:.4g}", f"{row['wall_s']:.3g}", f"{row['steps']:.3g}"]
+            for q in refs:
+                both = sorted(solved[p] & solved[q])
+                ratio = {m: _median([by[p][t][m] for t in both]) / max(1e-9, _median([by[q][t][m] for t in both]))
+                         if both else float("nan") for m in ("reachability_checks", "wall_s")}
+                steps = [by[p][t]["steps"] / max(1, by[q][t]["steps"]) for t in both]
+                missed = sorted(solved[q] - solved[p])
+                row[q] = {"both": len(both), "checks": ratio["reachability_checks"], "wall_s": ratio["wall_s"],
+                          "steps_median": _median(steps), "steps_max": max(steps) if steps else float("nan"),
+                          "missed": missed}
+                cells += ["", "", "", ""] if p == q else [
+                    f"{ratio['reachability_checks']:.3f}", f"{ratio['wall_s']:.3f}",
+                    f"{row[q]['steps_median']:.2f}, {row[q]['steps_max']:.2f}",
+                    ", ".join(missed) if missed else "none"]
+            fam_out[p] = row
+            lines.append(f"| {p} | " + " | ".join(cells) + " |")
+        lines.append("")
+        lines.append("Ratios: medians over the tasks both planners solve (" + "; ".join(
+            f"{p} & {q}: {fam_out[p][q]['both']}" for p in planners for q in refs if p != q) + ").")
+        out[fam] = {"n": n, "planners": fam_out, "markdown": "\n".join(lines) + "\n"}
     return out
 
 
