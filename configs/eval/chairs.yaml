@@ -4,5 +4,5 @@
 tasks: configs/eval/chairs_tasks.yaml
 planners: [bfs, hand, learned]
 model: null           # the shipped model
-time_limit: 180       # s of wall time per plan (the machine shared: BFS's longest plan here, times 2 or more)
+time_limit: 240      # s of wall time per plan: BFS folds the chair fully in 24-43 s idle, past 180 s with the machine shared
 out: runs/eval/chairs

@@ -1,7 +1,7 @@
-# Chairs from both sides (fold_chair, fold_chair_left): chair dimensions, placements and the chair's start/goal pairs as training varies them, other draws.
+# Chairs from both sides (fold_chair, fold_chair_left): chair dimensions and placements as training varies them, other draws; full and partial folds.
 # Written by `foldenv suite --spec configs/eval/suites.yaml --only chairs` (training/suite.py): the first 8
 # valid tasks of training/tasks.py's draw with seed 3100 (training draws with seed 0)
-# over configs/tasks/fold_chair.yaml, configs/tasks/fold_chair_left.yaml, in turn; ranges: the defaults.
+# over configs/tasks/fold_chair.yaml, configs/tasks/fold_chair_left.yaml, in turn; ranges: problems 4 (start, goal) pairs of the spec.
 # Families: folding_chair 8. Dropped by training.suite.invalid_task (0): none
 tasks:
 - name: chairs_3100_000
@@ -31,10 +31,10 @@ tasks:
       torso_lift_joint: 0.1503
   start:
     rear_leg_hinge: 0.0
-    seat_hinge: 0.5
+    seat_hinge: 0.0
   goal:
-    rear_leg_hinge: 2.3211
-    seat_hinge: 1.8308
+    rear_leg_hinge: 0.0
+    seat_hinge: 1.0
   planner:
     time_limit: 120.0
     max_expansions: 5000
@@ -108,11 +108,11 @@ tasks:
     joints:
       torso_lift_joint: 0.1602
   start:
-    rear_leg_hinge: 2.29914
-    seat_hinge: 1.8308
-  goal:
     rear_leg_hinge: 0.0
     seat_hinge: 0.0
+  goal:
+    rear_leg_hinge: 0.0
+    seat_hinge: 1.0
   planner:
     time_limit: 120.0
     max_expansions: 5000
@@ -228,8 +228,8 @@ tasks:
     rear_leg_hinge: 0.0
     seat_hinge: 0.0
   goal:
-    rear_leg_hinge: 0.0
-    seat_hinge: 1.0
+    rear_leg_hinge: 1.0
+    seat_hinge: 0.0
   planner:
     time_limit: 120.0
     max_expansions: 5000
@@ -303,11 +303,11 @@ tasks:
     joints:
       torso_lift_joint: 0.1463
   start:
-    rear_leg_hinge: 2.3016
-    seat_hinge: 1.8308
-  goal:
     rear_leg_hinge: 0.0
     seat_hinge: 0.0
+  goal:
+    rear_leg_hinge: 0.0
+    seat_hinge: 1.0
   planner:
     time_limit: 120.0
     max_expansions: 5000

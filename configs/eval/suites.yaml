@@ -23,18 +23,27 @@ suites:
       - [folded, {leaf_hinge: 0.7854}]                         # the leaf half way
       - [{leaf_hinge: 1.5708, drawer_slide: 0.2}, unfolded]    # the drawer open under the hanging leaf: raise it, close
   chairs:
-    about: "Chairs from both sides (fold_chair, fold_chair_left): chair dimensions, placements and the chair's start/goal pairs as training varies them, other draws."
+    about: "Chairs from both sides (fold_chair, fold_chair_left): chair dimensions and placements as training varies them, other draws; full and partial folds."
     seed: 3100
     n: 8
     objects: [configs/tasks/fold_chair.yaml, configs/tasks/fold_chair_left.yaml]
     tasks: configs/eval/chairs_tasks.yaml
+    # One full fold in four: a full fold costs BFS 1500-2400 checks at the nominal placements
+    # (24-43 s idle, past 180 s with the machine shared), the partial folds a few hundred.
+    ranges:
+      problems: &chair_problems
+      - [unfolded, folded]
+      - [unfolded, {seat_hinge: 1.0}]
+      - [unfolded, {rear_leg_hinge: 1.0}]
+      - [{rear_leg_hinge: 1.0}, {seat_hinge: 1.0, rear_leg_hinge: 1.0}]
   chairs_wide:
-    about: "Wide chair placements, both sides: base +-10 cm, +-0.2 rad about each task's own, the torso over its joint's range."
+    about: "Wide chair placements, both sides: base +-10 cm, +-0.2 rad about each task's own, the torso over its joint's range; full and partial folds."
     seed: 3200
     n: 8
     objects: [configs/tasks/fold_chair.yaml, configs/tasks/fold_chair_left.yaml]
     tasks: configs/eval/chairs_wide_tasks.yaml
-    ranges: {base_dx: [-0.1, 0.1], base_dy: [-0.1, 0.1], base_dyaw: [-0.2, 0.2], torso_over_limits: true}
+    ranges: {base_dx: [-0.1, 0.1], base_dy: [-0.1, 0.1], base_dyaw: [-0.2, 0.2], torso_over_limits: true,
+             problems: *chair_problems}   # as in chairs
   chest:
     about: "A training family, for in-distribution figures: the chest of drawers (three prismatic drawers, hold: child), other draws."
     seed: 3300
