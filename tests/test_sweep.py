@@ -10,7 +10,7 @@ import yaml
 
 from foldenv.cli import main
 from foldenv.config import load_tasks
-from training.evaluate import COLUMNS, ERROR, EvalConfig, evaluate
+from training.evaluate import COLUMNS, ERROR, OLD_COLUMNS, EvalConfig, evaluate
 from training.sweep import JobFailure, run_jobs
 
 SMOKE = "configs/eval/smoke.yaml"
@@ -116,18 +116,23 @@ def test_resume_skips_recorded_plans_and_retries_failed_jobs(tmp_path):
     assert len(rows) == 1 and rows[0]["planner"] == "bfs"
     # Mark the recorded row (a resumed run must keep it, not plan it again), and record the
     # learned plan as a job that failed on every attempt (a resumed run must try it again).
+    # The file is written as eval wrote it before its family column: a resumed run still reads it.
+    assert rows[0]["family"] == "folding_chair"
     rows[0]["wall_s"] = "999.0"
     rows.append({**{c: "" for c in COLUMNS}, "task": rows[0]["task"], "planner": "learned", "solved": "0",
                  "found": "0", "status": ERROR, "reason": "WorkerCrashedError: killed"})
     with open(out / "results.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w = csv.DictWriter(f, fieldnames=OLD_COLUMNS, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
-    assert main(["eval", "--resume", str(out), "--planners", "bfs,learned"]) == 0
+    # Resumed with the learned planner only: it adds its row beside the BFS row already there.
+    assert main(["eval", "--resume", str(out), "--planners", "learned"]) == 0
     after = list(csv.DictReader(open(out / "results.csv")))
-    assert [(r["planner"], r["wall_s"]) for r in after][0] == ("bfs", "999.0")
+    assert [(r["planner"], r["wall_s"], r["family"]) for r in after][0] == ("bfs", "999.0", "folding_chair")
     assert after[1]["planner"] == "learned" and after[1]["status"] != ERROR and int(after[1]["reachability_checks"]) > 0
-    assert len(after) == 2
+    assert after[1]["family"] == "folding_chair" and len(after) == 2
+    summary = (out / "summary.md").read_text()  # both planners compared, per family too
+    assert "| learned/bfs |" in summary and "### folding_chair (1 tasks)" in summary
 
 
 def test_eval_flags_are_checked(tmp_path, capsys):
