@@ -326,7 +326,8 @@ def family_tables(rows: list[dict], planners) -> dict:
             lines.append(f"| {p} | " + " | ".join(cells) + " |")
         lines.append("")
         lines.append("Ratios: medians over the tasks both planners solve (" + "; ".join(
-            f"{p} & {q}: {fam_out[p][q]['both']}" for p in planners for q in refs if p != q) + ").")
+            f"{p} & {q}: {fam_out[p][q]['both']}" for p in planners for q in refs
+            if p != q and not (p in refs and refs.index(p) < refs.index(q))) + ").")
         out[fam] = {"n": n, "planners": fam_out, "markdown": "\n".join(lines) + "\n"}
     return out
 
