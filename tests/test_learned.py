@@ -120,7 +120,7 @@ def test_one_task_evaluation(tiny_model, tmp_path):
     code = main(["eval", "--tasks", "configs/eval/smoke.yaml", "--model", str(tiny_model), "--out", str(tmp_path)])
     rows = list(csv.DictReader(open(tmp_path / "results.csv")))
     assert [r["planner"] for r in rows] == ["bfs", "hand", "learned"]  # the default config's
-    assert list(rows[0]) == ["task", "planner", "solved", "found", "valid", "steps", "reachability_checks",
+    assert list(rows[0]) == ["task", "family", "planner", "solved", "found", "valid", "steps", "reachability_checks",
                              "ik_solves", "collision_checks", "wall_s", "status", "reason"]
     # Every planner solves the smoke task (the guided searches are complete) with plans that
     # validate, so eval exits 0.
