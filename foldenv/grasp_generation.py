@@ -14,8 +14,11 @@ stands (IK and collision checks at planning time filter the rest, as for hand-li
 grasps): each candidate must pass `foldenv.gripper.fit_grasp` (pads flat on the part, the
 part between them over half their area, centred, not too wide), and the hand behind the
 pads (the palm and wrist corridor) must be clear of the object and the floor in at least
-one of the object's named configurations. Near-duplicates are dropped. Deterministic: no
-randomness but the mesh surface samples, drawn from a seed fixed per shape.
+one of the object's named configurations. Near-duplicates are dropped, and at most
+`max_per_link` per link stay, the most different ones. The one thing it asks of the robot is
+which side of a mirror-symmetric object it stands on (`toward`): the chair from its left
+gets the mirror image of the list its right side gets. Deterministic: no randomness but the
+mesh surface samples, drawn from a seed fixed per shape.
 """
 
 from __future__ import annotations
@@ -372,13 +375,16 @@ def _clear(cands: list[_Candidate], gripper: GripperGeometry, obj: ArticulatedOb
 
 def generate(urdf_text: str, gripper: GripperGeometry, settings: GenerationSettings = GenerationSettings(),
              obj: ArticulatedObject | None = None, base: Path | None = None,
-             calib=None) -> list[Generated]:
+             calib=None, toward=None) -> list[Generated]:
     """Grasp points (each with how it was made and its width) for every link of the URDF that
     the gripper can hold and approach. Ids are `<link>_<nn>`, numbered in generation order.
 
     `obj` gives the configurations the hand's corridor is checked in (its named ones, else its
-    joints at zero within their limits). Raises NoGraspError when no grasp fits (its message
-    starts `grasps: auto:`, for the caller to put after the file and section).
+    joints at zero within their limits). `toward` (a world point, where the robot stands)
+    picks which mirror image of a mirror-symmetric object's list the per-link cap keeps: the
+    chair from its left side gets the mirror image of what its right side gets. Raises
+    NoGraspError when no grasp fits (its message starts `grasps: auto:`, for the caller to put
+    after the file and section).
     """
     from foldenv.gripper import fit_grasp
 
@@ -399,8 +405,19 @@ def generate(urdf_text: str, gripper: GripperGeometry, settings: GenerationSetti
     kept = [c for c, good in zip(held, ok) if good]
     kept = _dedupe(kept, settings)
     if settings.max_per_link:
-        kept = [c for link in sorted({c.link for c in kept})
-                for c in _most_different([c for c in kept if c.link == link], settings)]
+        picked = []
+        for link in sorted({c.link for c in kept}):
+            mine = [i for i, c in enumerate(kept) if c.link == link]
+            picked += [mine[j] for j in _most_different([kept[i] for i in mine], settings)]
+        if toward is not None and len(picked) < len(kept):  # the cap chose
+            # Farthest-point sampling from the first candidate is not mirror-symmetric: where the
+            # object is (the chair about its middle), a robot on a plane's positive side gets the
+            # mirror image of the list a robot at the mirrored point gets (distances are
+            # mirror-invariant, so the mirrored list's picks are these picks' images).
+            where = np.linalg.inv(obj.link_poses(configs[0])[obj.base_link]) @ np.append(np.asarray(toward, float), 1.0)
+            for match in _mirrors(kept, settings, gripper, obj, configs[0], [k for k in range(3) if where[k] > 1e-9]):
+                picked = [int(match[i]) for i in picked]
+        kept = [kept[i] for i in sorted(picked)]
     if not kept:
         opening = (f"the gripper opens {gripper.max_opening * 1000:.0f} mm and keeps "
                    f"{gripper.clearance * 1000:.0f} mm clearance each side")
@@ -426,9 +443,9 @@ def generate(urdf_text: str, gripper: GripperGeometry, settings: GenerationSetti
 
 def generate_grasps(urdf_text: str, gripper: GripperGeometry, settings: GenerationSettings = GenerationSettings(),
                     obj: ArticulatedObject | None = None, base: Path | None = None,
-                    calib=None) -> dict[str, GraspPoint]:
+                    calib=None, toward=None) -> dict[str, GraspPoint]:
     """Grasp points (id -> GraspPoint) for every link that the gripper can hold and approach (see `generate`)."""
-    return {g.grasp.id: g.grasp for g in generate(urdf_text, gripper, settings, obj, base, calib)}
+    return {g.grasp.id: g.grasp for g in generate(urdf_text, gripper, settings, obj, base, calib, toward)}
 
 
 def min_part(shapes: dict[str, list[Shape]]) -> float:
@@ -441,13 +458,53 @@ def min_part(shapes: dict[str, list[Shape]]) -> float:
     return best
 
 
-def _most_different(cands: list[_Candidate], s: GenerationSettings) -> list[_Candidate]:
-    """At most `s.max_per_link` of a link's candidates, in generation order: farthest-point
-    sampling from the first, each pick the candidate furthest (position, plus turn weighted
-    by `turn_weight`) from all picked so far. Ties go to the earlier candidate."""
+def _mirrors(cands: list[_Candidate], s: GenerationSettings, gripper: GripperGeometry, obj: ArticulatedObject,
+             q, axes) -> list[np.ndarray]:
+    """The object's mirror symmetries as its candidates show them: for each plane through the
+    root link's origin square to one of its `axes` that maps every candidate (with the object
+    at q) onto another of the same link (within the dedupe distance and angle), the index of
+    each candidate's mirror image.
+
+    A mirrored tool frame keeps its approach and closing axes reflected and turns its third
+    axis round (so it stays a rotation); a gripper whose half-turn about the approach is the
+    same grasp matches either finger order."""
+    poses = obj.link_poses(q)
+    root = np.linalg.inv(poses[obj.base_link])
+    W = np.array([root @ poses[c.link] @ c.pose for c in cands])  # in the root link's frame
+    P, R = W[:, :3, 3], W[:, :3, :3]
+    A, C = np.array(gripper.approach_axis, float), np.array(gripper.closing_axis, float)
+    Z = np.cross(A, C)
+    F = np.eye(3) - 2 * np.outer(Z, Z)  # the tool's third axis reversed
+    turns = [np.eye(3)] + ([2 * np.outer(A, A) - np.eye(3)] if gripper.flip_equivalent else [])
+    links = np.array([c.link for c in cands])
+    out = []
+    for k in axes:
+        S = np.eye(3)
+        S[k, k] = -1.0
+        PM = P @ S
+        RM = np.einsum("ij,njk,kl->nil", S, R, F)
+        match = np.full(len(cands), -1)
+        for i in range(len(cands)):
+            near = np.nonzero((np.linalg.norm(P - PM[i], axis=1) <= s.dedupe_distance) & (links == links[i]))[0]
+            for j in near:
+                if any(math.acos(max(-1.0, min(1.0, (np.trace(R[j].T @ RM[i] @ H) - 1) / 2))) < s.dedupe_angle
+                       for H in turns):
+                    match[i] = j
+                    break
+            if match[i] < 0:
+                break
+        if (match >= 0).all():
+            out.append(match)
+    return out
+
+
+def _most_different(cands: list[_Candidate], s: GenerationSettings) -> list[int]:
+    """Which of a link's candidates to keep, at most `s.max_per_link`: farthest-point sampling
+    from the first, each pick the candidate furthest (position, plus turn weighted by
+    `turn_weight`) from all picked so far. Ties go to the earlier candidate."""
     n = s.max_per_link
     if len(cands) <= n:
-        return cands
+        return list(range(len(cands)))
     P = np.array([c.pose[:3, 3] for c in cands])
     R = np.array([c.pose[:3, :3] for c in cands])
 
@@ -461,7 +518,7 @@ def _most_different(cands: list[_Candidate], s: GenerationSettings) -> list[_Can
         i = int(np.argmax(nearest))
         picked.append(i)
         nearest = np.minimum(nearest, distance(i))
-    return [cands[i] for i in sorted(picked)]
+    return picked
 
 
 def _dedupe(cands: list[_Candidate], s: GenerationSettings) -> list[_Candidate]:
