@@ -1,7 +1,7 @@
 # Chairs from both sides (fold_chair, fold_chair_left): chair dimensions and placements as training varies them, other draws; full and partial folds.
 # Written by `foldenv suite --spec configs/eval/suites.yaml --only chairs` (training/suite.py): the first 8
 # valid tasks of training/tasks.py's draw with seed 3100 (training draws with seed 0)
-# over configs/tasks/fold_chair.yaml, configs/tasks/fold_chair_left.yaml, in turn; ranges: problems 4 (start, goal) pairs of the spec.
+# over configs/tasks/fold_chair.yaml, configs/eval/bases/fold_chair_left.yaml, in turn; ranges: problems 4 (start, goal) pairs of the spec.
 # Families: folding_chair 8. Dropped by training.suite.invalid_task (0): none
 tasks:
 - name: chairs_3100_000

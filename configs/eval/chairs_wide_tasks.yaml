@@ -1,7 +1,7 @@
 # Wide chair placements, both sides: base +-10 cm, +-0.2 rad about each task's own, the torso over its joint's range; full and partial folds.
 # Written by `foldenv suite --spec configs/eval/suites.yaml --only chairs_wide` (training/suite.py): the first 8
 # valid tasks of training/tasks.py's draw with seed 3200 (training draws with seed 0)
-# over configs/tasks/fold_chair.yaml, configs/tasks/fold_chair_left.yaml, in turn; ranges: base_dx [-0.1, 0.1], base_dy [-0.1, 0.1], base_dyaw [-0.2, 0.2], torso_over_limits True, problems 4 (start, goal) pairs of the spec.
+# over configs/tasks/fold_chair.yaml, configs/eval/bases/fold_chair_left.yaml, in turn; ranges: base_dx [-0.1, 0.1], base_dy [-0.1, 0.1], base_dyaw [-0.2, 0.2], torso_over_limits True, problems 4 (start, goal) pairs of the spec.
 # Families: folding_chair 8. Dropped by training.suite.invalid_task (0): none
 tasks:
 - name: chairs_wide_3200_000

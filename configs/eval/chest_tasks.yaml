@@ -1,7 +1,7 @@
 # A training family, for in-distribution figures: the chest of drawers (three prismatic drawers, hold: child), other draws.
 # Written by `foldenv suite --spec configs/eval/suites.yaml --only chest` (training/suite.py): the first 8
 # valid tasks of training/tasks.py's draw with seed 3300 (training draws with seed 0)
-# over configs/tasks/chest_of_drawers.yaml, in turn; ranges: the defaults.
+# over configs/eval/bases/chest_of_drawers.yaml, in turn; ranges: the defaults.
 # Families: chest_of_drawers 8. Dropped by training.suite.invalid_task (0): none
 tasks:
 - name: chest_3300_000

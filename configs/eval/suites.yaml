@@ -2,6 +2,8 @@
 # (re)writes each suite's task file (configs/eval/*_tasks.yaml) from its seed; configs/eval/<suite>.yaml
 # runs it (`foldenv eval --config configs/eval/table.yaml`). The split is by object family: training
 # draws from the chair (both sides) and the chest of drawers with seed 0; the drop-leaf table is held out.
+# The left chair and the chest are drawn from configs/eval/bases/ (their task files with hand grasp
+# lists, as when these suites were drawn), so the spec redraws the committed files.
 # Seeds here are none that training or the older suites (heldout 1000, smoke 2000) draw with.
 # A drawn task that is no fair test (start at its goal, robot in collision at the start) is dropped
 # by training.suite.invalid_task and the next draw taken; the suite file's header lists the drops.
@@ -26,7 +28,7 @@ suites:
     about: "Chairs from both sides (fold_chair, fold_chair_left): chair dimensions and placements as training varies them, other draws; full and partial folds."
     seed: 3100
     n: 8
-    objects: [configs/tasks/fold_chair.yaml, configs/tasks/fold_chair_left.yaml]
+    objects: [configs/tasks/fold_chair.yaml, configs/eval/bases/fold_chair_left.yaml]
     tasks: configs/eval/chairs_tasks.yaml
     # One full fold in four: a full fold costs BFS 1500-2400 checks at the nominal placements
     # (24-43 s idle, past 180 s with the machine shared), the partial folds a few hundred.
@@ -40,7 +42,7 @@ suites:
     about: "Wide chair placements, both sides: base +-10 cm, +-0.2 rad about each task's own, the torso over its joint's range; full and partial folds."
     seed: 3200
     n: 8
-    objects: [configs/tasks/fold_chair.yaml, configs/tasks/fold_chair_left.yaml]
+    objects: [configs/tasks/fold_chair.yaml, configs/eval/bases/fold_chair_left.yaml]
     tasks: configs/eval/chairs_wide_tasks.yaml
     ranges: {base_dx: [-0.1, 0.1], base_dy: [-0.1, 0.1], base_dyaw: [-0.2, 0.2], torso_over_limits: true,
              problems: *chair_problems}   # as in chairs
@@ -48,5 +50,5 @@ suites:
     about: "A training family, for in-distribution figures: the chest of drawers (three prismatic drawers, hold: child), other draws."
     seed: 3300
     n: 8
-    objects: [configs/tasks/chest_of_drawers.yaml]
+    objects: [configs/eval/bases/chest_of_drawers.yaml]
     tasks: configs/eval/chest_tasks.yaml
