@@ -10,3 +10,9 @@ _register(
     max_episode_steps=60,
     kwargs={"tasks": "fold_chair"},
 )
+_register(
+    id="foldenv/FoldCandidates-v0",
+    entry_point="foldenv.envs.fold_candidates:FoldCandidatesEnv",
+    max_episode_steps=40,
+    kwargs={"tasks": "fold_chair"},
+)

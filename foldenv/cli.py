@@ -137,7 +137,7 @@ def _train_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", default="configs/train/default.yaml", help="training config (default: %(default)s)")
     p.add_argument("--resume", default=None, help="a checkpoint (.zip) to continue PPO from")
     p.add_argument("--out", type=flags.output_dir, default=None, help="output folder (default: the config's)")
-    _sweep_args(p, "expert solutions", "1")
+    _sweep_args(p, "expert solutions", "the config's expert.workers")
 
 
 def cmd_train(args) -> int:
@@ -147,7 +147,7 @@ def cmd_train(args) -> int:
     cfg = load_train_config(args.config)
     if args.out:
         cfg = replace(cfg, out=args.out)
-    train(cfg, resume=args.resume, workers=args.workers or 1, address=args.address)
+    train(cfg, resume=args.resume, workers=args.workers or cfg.expert.workers, address=args.address)
     return 0
 
 

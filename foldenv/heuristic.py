@@ -1,8 +1,12 @@
 """A trained Stable-Baselines3 policy as the planner's frontier heuristic.
 
-The policy was trained on `foldenv/FoldChair-v0`; here it scores stance-graph actions in
-any world state of a task, through the environment's own observation encoding and action
-indexing (one definition of both).
+- `CandidateHeuristic` (the shipped model, trained on `foldenv/FoldCandidates-v0`): the
+  candidate-set network (`foldenv.set_policy`) scores each candidate transition of a state
+  by its features (`foldenv.candidates`), so it applies to any object, grasp list and robot;
+- `PolicyHeuristic` (older models, trained on `foldenv/FoldChair-v0`): scores actions by their
+  index in one task's action space, through that environment's encoding.
+
+`heuristic_for(graph, model)` picks the one the model was trained for.
 """
 
 from __future__ import annotations
@@ -16,7 +20,7 @@ from foldenv.assets import REPO_ROOT
 from foldenv.config import Task
 from foldenv.grasps import ConfigError
 
-DEFAULT_MODEL = REPO_ROOT / "models" / "fold_chair_policy.zip"
+DEFAULT_MODEL = REPO_ROOT / "models" / "candidate_policy.zip"
 
 
 @lru_cache(maxsize=4)
@@ -27,25 +31,94 @@ def _load(path: str, mtime: float):
     return MaskablePPO.load(path, device="cpu")
 
 
+def load_model(model_path: str | Path | None = None):
+    """The MaskablePPO model at the path (default: the shipped one), or a one-line ConfigError."""
+    path = Path(model_path or DEFAULT_MODEL)
+    if not path.is_file():
+        raise ConfigError(f"model not found: {path} (train one with `foldenv train`, or pass --model)")
+    import torch
+
+    torch.set_num_threads(1)  # small network, many tiny batches: threads only add overhead
+    try:
+        return _load(str(path.resolve()), path.stat().st_mtime)
+    except Exception as exc:  # a zip that is not an SB3 model, or one saved by other code
+        raise ConfigError(f"{path}: not a MaskablePPO model this code can load ({type(exc).__name__}: "
+                          f"{str(exc).splitlines()[0] if str(exc) else ''})") from None
+
+
+def heuristic_for(graph, model_path: str | Path | None = None):
+    """The heuristic the model was trained for, on the planner's stance graph."""
+    from foldenv.set_policy import SetPolicy
+
+    model = load_model(model_path)
+    if isinstance(model.policy, SetPolicy):
+        return CandidateHeuristic(graph, model, model_path or DEFAULT_MODEL)
+    return PolicyHeuristic(graph.task, model_path, model)
+
+
+class CandidateHeuristic:
+    """log pi(candidate | state, depth) from the candidate-set network, over the state's candidates."""
+
+    def __init__(self, graph, model, path: str | Path = ""):
+        from foldenv.candidates import N_FEATURES, CandidateFeatures, as_rows
+
+        shape = model.observation_space.shape
+        if len(shape) != 2 or shape[1] != 1 + N_FEATURES:
+            raise ConfigError(f"{path}: the model reads {shape[-1] - 1} features per candidate, this code "
+                              f"describes {N_FEATURES}: retrain it with `foldenv train`")
+        self.model = model
+        self.scorer = model.policy.mlp_extractor
+        self.features = CandidateFeatures(graph)
+        self._rows = as_rows
+        self.key = graph.key
+        self._cache: dict = {}
+        self.evaluations = 0
+        self.feature_s = 0.0  # time spent describing candidates (for the per-candidate cost)
+        self.candidates = 0
+
+    def distribution(self, state, depth: int = 0) -> dict:
+        """action -> log-probability among the candidates of `state` at `depth`."""
+        k = (state.key(), depth)
+        out = self._cache.get(k)
+        if out is None:
+            import time
+
+            import torch
+
+            t0 = time.perf_counter()
+            cands, feats = self.features.describe(state, depth)
+            self.feature_s += time.perf_counter() - t0
+            self.candidates += len(cands)
+            with torch.no_grad():
+                s = self.scorer.scores(torch.as_tensor(self._rows(feats)[None]))[0].numpy().astype(float)
+            lp = s - np.logaddexp.reduce(s) if len(s) else s
+            out = {a: float(v) for (a, _), v in zip(cands, lp)}
+            self._cache[k] = out
+            self.evaluations += 1
+        return out
+
+    def log_prob(self, state, action, depth: int = 0) -> float:
+        return self.distribution(state, depth).get(action, -np.inf)
+
+    def close(self) -> None:
+        pass
+
+
 class PolicyHeuristic:
     """log pi(action | state) from a MaskablePPO policy, over the actions the stance allows."""
 
-    def __init__(self, task: Task, model_path: str | Path | None = None):
-        path = Path(model_path or DEFAULT_MODEL)
-        if not path.is_file():
-            raise ConfigError(f"model not found: {path} (train one with `foldenv train`, or pass --model)")
-        import torch
-
+    def __init__(self, task: Task, model_path: str | Path | None = None, model=None):
         from foldenv.envs.fold_chair import FoldChairEnv
 
-        torch.set_num_threads(1)  # small network, many tiny batches: threads only add overhead
-        self.model = _load(str(path.resolve()), path.stat().st_mtime)
+        path = Path(model_path or DEFAULT_MODEL)
+        self.model = model if model is not None else load_model(path)
         self.env = FoldChairEnv(task, mask="legal", cache=False)
         self.env.reset(options={"task": task})
-        if self.model.observation_space.shape != self.env.observation_space.shape or \
+        if not hasattr(self.model.action_space, "n") or \
+                self.model.observation_space.shape != self.env.observation_space.shape or \
                 self.model.action_space.n != self.env.action_space.n:
             raise ConfigError(f"{path}: the model's spaces {self.model.observation_space.shape}/"
-                              f"{self.model.action_space.n} do not fit this task's "
+                              f"{getattr(self.model.action_space, 'n', '?')} do not fit this task's "
                               f"{self.env.observation_space.shape}/{self.env.action_space.n}")
         self._cache: dict = {}
         self.evaluations = 0

@@ -71,10 +71,10 @@ def make_frontier(planner: str, graph: StanceGraph, model: str | None = None,
         g_weight, h_weight = hand_weights
         return heuristic_frontier(HandHeuristic(graph), h_weight=h_weight, g_weight=g_weight)
     if planner == "learned":
-        from foldenv.heuristic import PolicyHeuristic
+        from foldenv.heuristic import heuristic_for
         from planners.learned import policy_frontier
 
-        heuristic = PolicyHeuristic(graph.task, model)
+        heuristic = heuristic_for(graph, model)
         return policy_frontier(heuristic.log_prob, graph.key)
     raise ValueError(f"unknown planner {planner!r}; choose one of {PLANNERS}")
 

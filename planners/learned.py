@@ -6,11 +6,13 @@ far fewer expensive reachability checks are made when the policy is good. Every 
 still pushed and eventually popped, so the search stays complete: given the budget it
 finds a plan whenever breadth-first search does.
 
-Knows nothing of the simulator or of the network: `log_prob(state, action)` is plugged in.
+Knows nothing of the simulator or of the network: `log_prob(state, action, depth)` is
+plugged in (depth: the transitions from the start to `state`).
 """
 
 from __future__ import annotations
 
+import inspect
 from typing import Any, Callable, Hashable
 
 from planners.search import PriorityFrontier
@@ -18,20 +20,24 @@ from planners.search import PriorityFrontier
 MIN_LOG_PROB = -30.0  # an impossible-looking action still gets a finite cost
 
 
-def policy_frontier(log_prob: Callable[[Any, Any], float], key: Callable[[Any], Hashable],
+def policy_frontier(log_prob: Callable[..., float], key: Callable[[Any], Hashable],
                     depth_cost: float = 0.0) -> PriorityFrontier:
     """A PriorityFrontier ordering edges by path cost under the policy.
 
-    `depth_cost` adds a constant per step (0: pure policy likelihood; larger: more breadth-first).
+    `log_prob(state, action[, depth])`; `depth_cost` adds a constant per step (0: pure policy
+    likelihood; larger: more breadth-first).
     """
-    # Path cost of each reached state: the score of the edge that reached it, keyed by the
-    # state actually reached (a fold that stops short reaches another key than it aimed at).
+    # Path cost of each reached state, keyed by the state actually reached. A fold that stops
+    # short reaches a state the policy did not choose: it keeps its parent's cost, so the
+    # policy's price for a target never reached is not charged to the path through it.
     cost: dict[Hashable, float] = {}
+    takes_depth = len(inspect.signature(log_prob).parameters) >= 3
 
     def score(parent, action, nxt, depth: int) -> float:
-        return cost.get(key(parent), 0.0) - max(MIN_LOG_PROB, float(log_prob(parent, action))) + depth_cost
+        lp = log_prob(parent, action, depth - 1) if takes_depth else log_prob(parent, action)
+        return cost.get(key(parent), 0.0) - max(MIN_LOG_PROB, float(lp)) + depth_cost
 
-    def reached(state, c: float) -> None:
-        cost[key(state)] = c
+    def reached(edge, state, c: float) -> None:
+        cost[key(state)] = c if key(state) == key(edge.nxt) else cost.get(key(edge.parent), 0.0)
 
     return PriorityFrontier(score, reached)

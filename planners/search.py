@@ -134,12 +134,13 @@ class FifoFrontier:
 class PriorityFrontier:
     """Lowest ``score(parent, action, nxt, depth)`` first; ties by insertion.
 
-    ``on_reached(state, score)`` hears the score of the edge that reached each state
-    (a path-cost score keeps it as the cost of the state's children's parent).
+    ``on_reached(edge, state, score)`` hears each edge that passed its check, the state it
+    reached (not always ``edge.nxt``: a fold may stop short) and the edge's score (a path-cost
+    score keeps the cost of the state's children's parent from it).
     """
 
     def __init__(self, score: Callable[[Any, Any, Any, int], float],
-                 on_reached: Callable[[Any, float], None] | None = None) -> None:
+                 on_reached: Callable[[Edge, Any, float], None] | None = None) -> None:
         self._score = score
         self._on_reached = on_reached
         self._heap: list[tuple[float, int, Edge]] = []
@@ -157,7 +158,7 @@ class PriorityFrontier:
 
     def reached(self, edge: Edge, state: Any) -> None:
         if self._on_reached is not None and self._popped is not None and self._popped[0] is edge:
-            self._on_reached(state, self._popped[1])
+            self._on_reached(edge, state, self._popped[1])
 
     def __len__(self) -> int:
         return len(self._heap)

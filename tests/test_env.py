@@ -585,3 +585,69 @@ def test_play_records_a_gif(tmp_path):
     assert run(_play_args(actions=seq, record=str(gif)), out=out) == 0
     assert gif.is_file() and len(imageio.mimread(gif)) == 3
     assert "wrote" in out.getvalue()
+
+
+# foldenv/FoldCandidates-v0: the candidate set as the observation --------------------------
+CANDIDATES_ID = "foldenv/FoldCandidates-v0"
+
+
+def test_candidate_env_passes_the_checkers_on_two_families():
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check
+
+    env = gym.make(CANDIDATES_ID, tasks=["chest_of_drawers", "drop_leaf_table"], max_episode_steps=6)
+    with warnings.catch_warnings(record=True) as record:
+        warnings.simplefilter("always")
+        check_env(env.unwrapped, skip_render_check=True)
+        sb3_check(env, warn=True)
+    # SB3 flags a 2-D observation for its MLP policies; the candidate set is read by SetPolicy.
+    assert [w for w in _checker_warnings(record) if "unconventional shape" not in w] == []
+    assert gym.spec(CANDIDATES_ID).max_episode_steps == 40
+    env.close()
+
+
+def test_candidate_env_offers_the_searchs_candidates_and_steps_one_check_each():
+    env = gym.make(CANDIDATES_ID, tasks="chest_of_drawers")
+    obs, info = env.reset(seed=0)
+    u = env.unwrapped
+    graph, _ = u.context(u.task)
+    n = len(list(graph.candidates(u.state)))
+    mask = u.action_masks()
+    assert info["candidates"] == n == mask.sum() and mask[:n].all()
+    assert (obs[:n, 0] == 1).all() and (obs[n:] == 0).all()  # flagged rows, then zero padding
+    # An empty slot leaves the state where it was, penalised, and costs no check.
+    before = u.state
+    obs2, r, term, trunc, info = env.step(n + 3)
+    assert u.state == before and r == -2.0 and "empty" in info["failure"] and u.work == {}
+    # Grasping the first pull with the right gripper: one check, then the drawer's fold is offered.
+    obs3, r, term, trunc, info = env.step(0)
+    assert info["failure"] is None and info["transition"] == "grasp" and u.work == {"reachability_checks": 1}
+    assert any(a.kind == "fold" for a, _ in graph.candidates(u.state))
+    with pytest.raises(ValueError, match="slot"):
+        env.step(128)
+    env.close()
+
+
+def test_candidate_env_same_seed_same_rollout():
+    def rollout(seed):
+        env = gym.make(CANDIDATES_ID, tasks=["chest_of_drawers", "fold_chair"], max_episode_steps=5)
+        obs, info = env.reset(seed=seed)
+        rng = np.random.default_rng(seed)
+        out = [info["task"]]
+        for _ in range(4):
+            obs, r, term, trunc, info = env.step(int(rng.choice(np.flatnonzero(env.unwrapped.action_masks()))))
+            out.append((r, info["stance"], info["object_q"], obs.tobytes()))
+        env.close()
+        return out
+
+    assert rollout(3) == rollout(3)
+
+
+def test_candidate_env_too_many_candidates_names_the_task():
+    from foldenv.envs.fold_candidates import FoldCandidatesEnv
+    from foldenv.loader import ConfigError
+
+    env = FoldCandidatesEnv("fold_chair", max_candidates=8)  # the chair's start offers 32
+    with pytest.raises(ConfigError, match="fold_chair.*32 candidate transitions.*max_candidates=8"):
+        env.reset(seed=0)
+    env.close()

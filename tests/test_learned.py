@@ -55,6 +55,48 @@ def test_adversarial_policy_still_complete():
     assert bad.solved and len(bad.plan) == 4
 
 
+class StopShort:
+    """S -a-> aims at X but stops short at Y (as a fold that cannot get all the way);
+    S -b-> B. Both Y and B lead to G; the policy likes a, then b, then B's step, then Y's."""
+
+    LOG_P = {"a": -1.0, "b": -2.0, "y": -3.0, "bg": -1.5}
+
+    def __init__(self):
+        self.log = []
+
+    def start(self):
+        return "S"
+
+    def is_goal(self, s):
+        return s == "G"
+
+    def key(self, s):
+        return s
+
+    def candidates(self, s):
+        return {"S": [("a", "X"), ("b", "B")], "Y": [("y", "G")], "B": [("bg", "G")]}.get(s, [])
+
+    def reachable(self, s, a, n):
+        self.log.append((s, n))
+        return Success(path=(s, n), state="Y" if n == "X" else None)
+
+
+def test_a_state_reached_short_of_its_target_keeps_its_parents_path_cost():
+    problem = StopShort()
+    result = search(problem, policy_frontier(lambda s, a: StopShort.LOG_P[a], problem.key))
+    # Y, reached short of X, keeps S's cost 0: Y -> G costs 3 < B -> G's 2 + 1.5, so the goal
+    # comes through Y. (Charged a's 1 as if X had been reached, Y -> G would cost 4 and B win.)
+    assert [s.state_after for s in result.plan] == ["Y", "G"]
+    assert problem.log == [("S", "X"), ("S", "B"), ("Y", "G")]
+
+
+def test_policy_frontier_passes_the_parents_depth():
+    p = Chain()
+    seen = []
+    search(p, policy_frontier(lambda s, a, depth: seen.append((s, depth)) or -1.0, p.key))
+    assert all(depth == s[0] for s, depth in seen) and max(d for _, d in seen) == 3
+
+
 def test_train_config_errors_name_the_field(tmp_path):
     f = tmp_path / "t.yaml"
     f.write_text("bc: {epochz: 3}\n")
@@ -170,3 +212,131 @@ def test_policy_heuristic_cache_key_is_what_the_network_sees(tmp_path):
     assert h.evaluations == 2 and not (a == b).all()  # the network sees the arms: two answers
     assert (h.distribution(start) == a).all() and h.evaluations == 2  # cached
     h.close()
+
+
+# The candidate-set heuristic (issue 11) ----------------------------------------------------
+def _features(task_name):
+    from foldenv.envs.fold_candidates import FoldCandidatesEnv
+
+    env = FoldCandidatesEnv(task_name)
+    env.reset(seed=0)
+    graph, feats = env.context(env.task)
+    return env, graph, feats
+
+
+def _col(name):
+    from foldenv.candidates import FEATURES
+
+    return FEATURES.index(name)
+
+
+def test_candidates_are_the_searchs_and_their_features_say_what_they_do():
+    env, graph, feats = _features("chest_of_drawers")
+    start = graph.start()
+    cands, f = feats.describe(start, 0)
+    assert [a for a, _ in cands] == [a for a, _ in graph.candidates(start)]  # the set the search pushes
+    assert f.shape == (len(cands), len(__import__("foldenv.candidates", fromlist=["FEATURES"]).FEATURES))
+    for (a, _), row in zip(cands, f):
+        assert row[_col(a.kind)] == 1 and row[[_col(k) for k in ("grasp", "release", "fold")]].sum() == 1
+        # A drawer moves while its pull is held (hold: child): grasping it lets one of three drawers move.
+        assert row[_col("link_child")] == pytest.approx(1 / 3) and row[_col("movable_after")] == pytest.approx(1 / 3)
+        # The arm's side comes from the robot model: the PR2's right shoulder is at y < 0 in its base frame.
+        assert row[_col("arm_side")] == (-1.0 if a.arm == "right" else 1.0)
+    # The grasp pose relative to the shoulder is in the robot's base frame: the chest is ahead (+x).
+    assert (f[:, _col("shoulder_dx")] > 0.3).all()
+    # After grasping a pull, the fold of that drawer toward its goal is a candidate heading there.
+    right = next(a for a, _ in cands if a.arm == "right")
+    ok = graph.reachable(start, right, graph.target(start, right))
+    assert not isinstance(ok, Failure), ok.reason
+    cands2, f2 = feats.describe(ok.state, 1)
+    folds = [i for i, (a, _) in enumerate(cands2) if a.kind == "fold"]
+    assert len(folds) == 1 and f2[folds[0], _col("toward_goal")] == 1 and f2[folds[0], _col("prismatic")] == 1
+    assert f2[folds[0], _col("steps_left")] > 0 and f2[:, _col("depth")].max() == pytest.approx(1 / 20)
+    release = next(i for i, (a, _) in enumerate(cands2) if a.kind == "release")
+    assert f2[release, _col("link_needed")] == 1 and f2[release, _col("movable_after")] == 0
+    env.close()
+
+
+def test_features_need_no_pybullet():
+    env, graph, feats = _features("drop_leaf_table")  # the held-out family, grasps auto
+    feats.describe(graph.start(), 0)
+    assert env._world is None  # no world was built: FK on pinocchio models only
+    env.close()
+
+
+def _scorer(n_features, seed=0):
+    import torch
+
+    from foldenv.set_policy import SetScorer
+
+    torch.manual_seed(seed)
+    return SetScorer(8, n_features, (16, 16))
+
+
+def test_set_scorer_is_permutation_invariant_and_ignores_padding():
+    import numpy as np
+    import torch
+
+    from foldenv.candidates import as_rows
+
+    env, graph, feats = _features("fold_chair")
+    _, f = feats.describe(graph.start(), 0)
+    env.close()
+    net = _scorer(f.shape[1])
+    rows = torch.as_tensor(as_rows(f))
+    with torch.no_grad():
+        s = net.scores(rows[None])[0]
+        perm = torch.as_tensor(np.random.default_rng(0).permutation(len(rows)))
+        assert torch.allclose(net.scores(rows[perm][None])[0], s[perm], atol=1e-5)  # scores follow their candidates
+        padded = torch.cat([rows, torch.zeros(40, rows.shape[1])])
+        padded[len(rows):, 1:] = torch.randn(40, rows.shape[1] - 1)  # garbage in the padding rows
+        p = net.scores(padded[None])[0]
+        assert torch.allclose(p[:len(rows)], s, atol=1e-5) and (p[len(rows):] == 0).all()
+        assert torch.allclose(net.forward_critic(padded[None]), net.forward_critic(rows[None]), atol=1e-5)
+        assert s.std() > 0  # candidates are told apart
+
+
+def test_candidate_heuristic_log_probs_normalise_over_the_candidates(tiny_model):
+    import numpy as np
+
+    from foldenv.heuristic import CandidateHeuristic, heuristic_for
+
+    env, graph, feats = _features("drop_leaf_table")  # a family the tiny model never saw
+    h = heuristic_for(graph, tiny_model)
+    assert isinstance(h, CandidateHeuristic)
+    start = graph.start()
+    d = h.distribution(start, 0)
+    assert list(d) == [a for a, _ in graph.candidates(start)]
+    assert np.logaddexp.reduce(list(d.values())) == pytest.approx(0.0, abs=1e-6)
+    assert h.distribution(start, 0) is d and h.evaluations == 1  # cached per state and depth
+    env.close()
+
+
+def test_a_model_that_does_not_fit_is_a_one_line_error(tmp_path, capsys):
+    # The old index-based model scores the chair's action indices: it cannot guide the chest.
+    code = main(["plan", "--planner", "learned", "--task", "configs/tasks/chest_of_drawers.yaml",
+                 "--model", "models/fold_chair_policy.zip",
+                 "--no-render"])
+    err = capsys.readouterr().err  # (a progress bar shares stderr)
+    assert code == 2 and "do not fit" in err and "Traceback" not in err
+    bad = tmp_path / "bad.zip"
+    bad.write_bytes(b"not a zip")
+    assert main(["plan", "--planner", "learned", "--model", str(bad), "--no-render"]) == 2
+    err = capsys.readouterr().err
+    assert "not a MaskablePPO model" in err and "Traceback" not in err
+
+
+def test_train_config_lists_tasks_from_several_bases(tmp_path):
+    from training.train import training_tasks
+
+    cfg = load_train_config("configs/train/default.yaml")
+    tasks = training_tasks(cfg)
+    families = {t.scene.object.urdf_file.name if t.scene.object.urdf_file else "chair" for t in tasks}
+    assert families == {"chair", "chest_of_drawers.urdf"}  # the drop-leaf table is held out
+    assert len(tasks) == sum(s.n for s in cfg.task_specs)
+    old = load_train_config("configs/train/tiny.yaml")  # the older single-spec form still loads
+    assert len(training_tasks(old)) == 2 and training_tasks(old)[0].name == "train_1_000"
+    f = tmp_path / "t.yaml"
+    f.write_text("tasks: [{base: configs/tasks/nope.yaml, n: 2}]\n")
+    with pytest.raises(ConfigError, match="nope.yaml"):
+        training_tasks(load_train_config(f))

@@ -406,43 +406,6 @@ def test_check_budget():
     assert result.stats.reachability_checks == 5
 
 
-class StopShort:
-    """S -a-> aims at X but stops short at Y (as a fold that cannot get all the way);
-    S -b-> B. Both Y and B lead to G; the policy likes a, then b, then Y's and B's steps."""
-
-    LOG_P = {"a": -1.0, "b": -2.0, "y": -3.0, "bg": -1.5}
-
-    def __init__(self):
-        self.log = []
-
-    def start(self):
-        return "S"
-
-    def is_goal(self, s):
-        return s == "G"
-
-    def key(self, s):
-        return s
-
-    def candidates(self, s):
-        return {"S": [("a", "X"), ("b", "B")], "Y": [("y", "G")], "B": [("bg", "G")]}.get(s, [])
-
-    def reachable(self, s, a, n):
-        self.log.append((s, n))
-        return Success(path=(s, n), state="Y" if n == "X" else None)
-
-
-def test_learned_frontier_keeps_the_path_cost_of_a_state_reached_short_of_its_target():
-    from planners.learned import policy_frontier
-
-    problem = StopShort()
-    result = search(problem, policy_frontier(lambda s, a: StopShort.LOG_P[a], problem.key))
-    # Y costs 1 (a) + 3 (y) = 4 to G, B costs 2 + 1.5 = 3.5: the goal comes through B.
-    # (Y's children scored from cost 0 would cost 3 and win.)
-    assert [s.state_after for s in result.plan] == ["B", "G"]
-    assert problem.log == [("S", "X"), ("S", "B"), ("B", "G")]
-
-
 # On the chair ------------------------------------------------------------------------
 def test_infeasible_placement_says_why():
     from dataclasses import replace

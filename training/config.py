@@ -15,9 +15,12 @@ from training.tasks import TaskRanges
 
 @dataclass(frozen=True)
 class TaskSpec:
+    """`n` training tasks drawn from `ranges` about a base task file (default: the chair)."""
+
     __pydantic_config__ = FORBID
     n: PositiveInt = 40  # training tasks drawn from the ranges
     ranges: TaskRanges = TaskRanges()
+    base: Name | None = None  # a task file; None: configs/tasks/fold_chair.yaml
 
 
 @dataclass(frozen=True)
@@ -33,6 +36,7 @@ class ExpertSpec:
     max_checks: PositiveInt = 4000  # reachability checks per BFS plan
     max_expansions: PositiveInt = 5000
     time_limit: PositiveFloat = 900.0  # s per BFS plan: a guard, not the budget
+    workers: PositiveInt = 1  # plans at once (Ray tasks when more than 1); `foldenv train --workers` overrides
 
 
 @dataclass(frozen=True)
@@ -48,7 +52,7 @@ class BCSpec:
 
 @dataclass(frozen=True)
 class PPOSpec:
-    """MaskablePPO fine-tuning on foldenv/FoldChair-v0 after cloning (timesteps 0: none)."""
+    """MaskablePPO fine-tuning on foldenv/FoldCandidates-v0 after cloning (timesteps 0: none)."""
 
     __pydantic_config__ = FORBID
     timesteps: NonNegativeInt = 0
@@ -66,13 +70,19 @@ class PPOSpec:
 class TrainConfig:
     __pydantic_config__ = FORBID
     seed: Seed = 0
-    net_arch: Annotated[tuple[PositiveInt, ...], Field(min_length=1)] = (64, 64)
-    tasks: TaskSpec = TaskSpec()
+    net_arch: Annotated[tuple[PositiveInt, ...], Field(min_length=1)] = (64, 64)  # the set scorer's hidden sizes
+    # One spec (the older form) or a list of them, one per base task: several object families.
+    tasks: TaskSpec | Annotated[tuple[TaskSpec, ...], Field(min_length=1)] = TaskSpec()
+    max_candidates: PositiveInt = 128  # the candidate env's slots (foldenv/FoldCandidates-v0)
     expert: ExpertSpec = ExpertSpec()
     bc: BCSpec = BCSpec()
     ppo: PPOSpec = PPOSpec()
     checkpoint_every: PositiveInt = 1000  # PPO timesteps between checkpoints
     out: Name = "runs/train/default"
+
+    @property
+    def task_specs(self) -> tuple[TaskSpec, ...]:
+        return self.tasks if isinstance(self.tasks, tuple) else (self.tasks,)
 
     def to_dict(self) -> dict:
         def conv(x):

@@ -1,10 +1,12 @@
 """Train the learned frontier heuristic with Stable-Baselines3.
 
 Planner experience as supervision, in the spirit of Hauser, Bretl and Latombe's learned
-search guidance: BFS solves the training tasks, and the solutions' (state, action) pairs
-are cloned into a MaskablePPO policy on `foldenv/FoldChair-v0` (its policy network and
-value head, trained through SB3's own `evaluate_actions`). MaskablePPO can then fine-tune
-the clone on the environment (`ppo.timesteps`). The config says how much of each.
+search guidance: BFS solves the training tasks (drawn about several base tasks: object
+families), and each solution step becomes a (candidate set, chosen slot) pair on
+`foldenv/FoldCandidates-v0`, cloned into a MaskablePPO policy whose network is the shared
+candidate scorer (`foldenv.set_policy.SetPolicy`; policy and value head trained through SB3's
+own `evaluate_actions`). MaskablePPO can then fine-tune the clone on the environment
+(`ppo.timesteps`). The config says how much of each.
 """
 
 from __future__ import annotations
@@ -17,40 +19,39 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from foldenv.config import Task
-from foldenv.stance import Configuration, WorldState
+from foldenv.config import Task, load_task
 from training.config import TrainConfig
 from training.tasks import draw_tasks
 
 STEP_COST, GOAL_BONUS = 1.0, 50.0  # the environment's rewards, for the value head's targets
 
 
-def expert_pairs(env, result) -> list[tuple[np.ndarray, int, np.ndarray]]:
-    """(observation, action index, legal mask) along a BFS plan, in the env's encoding.
+def training_tasks(cfg: TrainConfig) -> list[Task]:
+    """The config's training tasks: each spec's n draws about its base task, seeded per spec."""
+    out: list[Task] = []
+    for k, spec in enumerate(cfg.task_specs):
+        base = load_task(spec.base) if spec.base else None
+        prefix = "train" if len(cfg.task_specs) == 1 else f"train{k}"
+        out += draw_tasks(spec.n, cfg.seed + k, spec.ranges, base=base, prefix=prefix)
+    return out
 
-    A fold from v to v' is one env action per lattice step; the intermediate states take
-    the robot joints the fold's own path had there.
+
+def expert_pairs(env, task: Task, result) -> list[tuple[np.ndarray, int, np.ndarray]]:
+    """(observation, chosen slot, mask of real candidates) along a BFS plan, in the env's encoding.
+
+    The search's own candidate order, so the chosen slot is where the plan's action sits among
+    the candidates of the state it was taken from; the depth is the step's index in the plan.
     """
-    graph = env.unwrapped.graph
     out = []
-    depth = 0  # the heuristic scores states, not paths: the step count is not shown to the policy
-    for step in result.plan:
-        state, action = step.state_before, step.action
-        if action.kind != "fold":
-            out.append((env.observation_of(state, depth), env.action_index(state, action), env.legal_mask_of(state)))
-            continue
-        j = graph.obj.joint_names.index(action.joint)
-        seg = step.path.segments[0]
-        objects = np.array(seg.object)
-        v, end = state.object_q[j], step.state_after.object_q[j]
-        d = 1 if end > v else -1
-        s = state
-        while abs(v - end) > graph.resolution / 2:
-            out.append((env.observation_of(s, depth), env.action_index(s, replace(action, target=end)),
-                        env.legal_mask_of(s)))
-            v = graph.step_value(j, v, d)
-            k = int(np.argmin(np.abs(objects[:, j] - v)))
-            s = WorldState(Configuration(state.stance, tuple(objects[k])), tuple(seg.robot[k]))
+    for depth, step in enumerate(result.plan):
+        cands, obs = env.observation_of(task, step.state_before, depth)
+        slot = next((i for i, (a, _) in enumerate(cands) if a == step.action), None)
+        if slot is None:
+            raise RuntimeError(f"{task.name}: the plan's step {depth} ({step.action.label()}) is not a candidate "
+                               "of its state: the candidates differ from the search's")
+        mask = np.zeros(env.max_candidates, bool)
+        mask[:len(cands)] = True
+        out.append((obs, slot, mask))
     return out
 
 
@@ -72,7 +73,7 @@ def expert_plan(job: tuple[dict, float, int]):
 def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print, workers: int = 1, address: str | None = None):
     from tqdm import tqdm
 
-    from foldenv.envs.fold_chair import FoldChairEnv
+    from foldenv.envs.fold_candidates import FoldCandidatesEnv
     from training.sweep import JobFailure, run_jobs
     from training.tasks import task_document
 
@@ -81,7 +82,7 @@ def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print, workers: int 
                                        for t in tasks],
                        workers=workers, address=address, on_done=lambda i, r: bar.update(1))
     bar.close()
-    env = FoldChairEnv(tasks, mask="legal", cache=False)
+    env = FoldCandidatesEnv(tasks, max_candidates=cfg.max_candidates)
     obs, acts, masks, rets = [], [], [], []
     summary = []
     for task, result in zip(tasks, results):  # in task order, however the jobs finished
@@ -93,8 +94,7 @@ def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print, workers: int 
                         "wall_s": s["wall_s"]})
         if not result.solved:
             continue
-        env.reset(options={"task": task})
-        pairs = expert_pairs(env, result)
+        pairs = expert_pairs(env, task, result)
         n = len(pairs)
         for i, (o, a, m) in enumerate(pairs):
             remaining = n - i  # steps to the goal from here, the last one earning the bonus
@@ -116,11 +116,11 @@ def make_vec_env(cfg: TrainConfig, tasks: list[Task]):
     from stable_baselines3.common.monitor import Monitor
     from stable_baselines3.common.vec_env import DummyVecEnv
 
-    from foldenv.envs.fold_chair import FoldChairEnv
+    from foldenv.envs.fold_candidates import FoldCandidatesEnv
 
     def make(i):
         def thunk():
-            env = FoldChairEnv(tasks, mask="legal", horizon=cfg.ppo.max_episode_steps)
+            env = FoldCandidatesEnv(tasks, max_candidates=cfg.max_candidates)
             return Monitor(TimeLimit(env, cfg.ppo.max_episode_steps))
         return thunk
 
@@ -141,6 +141,7 @@ def behaviour_clone(model, data, cfg: TrainConfig, writer=None) -> float:
     opt = torch.optim.Adam(policy.parameters(), lr=cfg.bc.learning_rate)
     rng = np.random.default_rng(cfg.seed)
     obs_t, acts_t, rets_t = torch.as_tensor(obs), torch.as_tensor(acts), torch.as_tensor(rets)
+    policy.set_training_mode(True)
     loss = float("nan")
     bar = tqdm(range(cfg.bc.epochs), desc="behaviour cloning", unit="epoch")
     for epoch in bar:
@@ -204,7 +205,9 @@ def train(cfg: TrainConfig, resume: str | None = None, log=print, workers: int =
     out = Path(cfg.out)
     (out / "checkpoints").mkdir(parents=True, exist_ok=True)
     (out / "config.yaml").write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
-    tasks = draw_tasks(cfg.tasks.n, cfg.seed, cfg.tasks.ranges, prefix="train")
+    from foldenv.set_policy import SetPolicy
+
+    tasks = training_tasks(cfg)
     venv = make_vec_env(cfg, tasks)
     ppo_kw = dict(n_steps=cfg.ppo.n_steps, batch_size=cfg.ppo.batch_size, n_epochs=cfg.ppo.n_epochs,
                   learning_rate=cfg.ppo.learning_rate, gamma=cfg.ppo.gamma, ent_coef=cfg.ppo.ent_coef)
@@ -214,7 +217,7 @@ def train(cfg: TrainConfig, resume: str | None = None, log=print, workers: int =
         model = MaskablePPO.load(resume, env=venv, device="cpu", tensorboard_log=str(out / "tb"))
         log(f"resumed from {resume} at {model.num_timesteps} timesteps")
     else:
-        model = MaskablePPO("MlpPolicy", venv, seed=cfg.seed, device="cpu", verbose=0,
+        model = MaskablePPO(SetPolicy, venv, seed=cfg.seed, device="cpu", verbose=0,
                             policy_kwargs=dict(net_arch=list(cfg.net_arch)),
                             tensorboard_log=str(out / "tb"), **ppo_kw)
         data, summary = collect_expert(cfg, tasks, log, workers, address)

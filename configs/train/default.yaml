@@ -1,30 +1,40 @@
-# The shipped model (models/fold_chair_policy.zip): BFS solutions of 40 training tasks
-# (chair variants, robot placements, start/goal pairs from training/tasks.py, seed 0)
-# cloned into a MaskablePPO policy on foldenv/FoldChair-v0. ppo.timesteps > 0 would
-# fine-tune the clone with MaskablePPO on the environment afterwards.
+# The shipped model (models/candidate_policy.zip): BFS solutions of training tasks drawn about
+# three base tasks (the chair from its right and its left, the chest of drawers; the drop-leaf
+# table is the held-out family and appears nowhere here), each solution step a (candidate set,
+# chosen slot) pair cloned into the candidate-set network (foldenv.set_policy) on
+# foldenv/FoldCandidates-v0; then ppo.timesteps of MaskablePPO fine-tuning on the same tasks.
 seed: 0
-net_arch: [64, 64]
-tasks:
-  n: 40
-  ranges: {}          # training/tasks.py TaskRanges defaults
+net_arch: [64, 64]    # the shared candidate scorer's hidden sizes
+max_candidates: 128
+tasks:                # per base task: n draws from ranges (training/tasks.py TaskRanges), seed + its index
+  - base: configs/tasks/fold_chair.yaml
+    n: 12
+    ranges: {base_dx: [-0.06, 0.06], base_dy: [-0.05, 0.05], base_dyaw: [-0.12, 0.12], torso: [0.05, 0.25]}
+  - base: configs/tasks/fold_chair_left.yaml
+    n: 8
+    ranges: {base_dx: [-0.06, 0.06], base_dy: [-0.05, 0.05], base_dyaw: [-0.12, 0.12], torso: [0.05, 0.25]}
+  - base: configs/tasks/chest_of_drawers.yaml
+    n: 8
+    ranges: {base_dx: [-0.05, 0.05], base_dy: [-0.05, 0.05], base_dyaw: [-0.1, 0.1], torso: [0.05, 0.25]}
 expert:               # each BFS plan is bounded by work, so any machine trains the same model
   max_checks: 4000    # reachability checks per plan
   max_expansions: 5000
   time_limit: 900     # s per plan: only a guard, far above what the work budget takes
+  workers: 2          # plans at once, as Ray tasks
 bc:
   epochs: 300
   batch_size: 256
   learning_rate: 0.001
   vf_coef: 0.5
 ppo:
-  timesteps: 0
+  timesteps: 1536
   n_envs: 1
-  n_steps: 64
+  n_steps: 256
   batch_size: 64
   n_epochs: 4
-  learning_rate: 0.0003
+  learning_rate: 0.0001
   gamma: 0.99
   ent_coef: 0.0
   max_episode_steps: 40
-checkpoint_every: 1000
+checkpoint_every: 512
 out: runs/train/default

@@ -227,8 +227,32 @@ class _TaskContext:
     stance_obs: dict = field(default_factory=dict)  # stance -> its part of the observation
 
 
+class WorldOwner:
+    """One pybullet World at a time, rebuilt when the scene changes, and a Reachability per seed
+    on it: what an environment over stance graphs needs to check transitions."""
+
+    _world: "World | None" = None
+    _reaches: dict
+    render_mode: str | None = None
+
+    def _reachability(self, task: Task) -> Reachability:
+        """The real Reachability for the task's scene; builds the World when the scene changes."""
+        if self._world is None or self._world.scene != task.scene:
+            self._close_world()
+            self._world = World(task.scene, gui=self.render_mode == "human")
+        seed = int(task.budget.seed)
+        if seed not in self._reaches:
+            self._reaches[seed] = Reachability(self._world, seed=seed)
+        return self._reaches[seed]
+
+    def _close_world(self) -> None:
+        if self._world is not None:
+            self._world.close()
+        self._world, self._reaches = None, {}
+
+
 # The environment ---------------------------------------------------------------------
-class FoldChairEnv(gym.Env):
+class FoldChairEnv(gym.Env, WorldOwner):
     """
     ## Description
 
@@ -470,21 +494,6 @@ class FoldChairEnv(gym.Env):
         if task not in self._identities:
             self._identities[task] = reach_identity(task)
         return self._identities[task]
-
-    def _reachability(self, task: Task) -> Reachability:
-        """The real Reachability for the task's scene; builds the World when the scene changes."""
-        if self._world is None or self._world.scene != task.scene:
-            self._close_world()
-            self._world = World(task.scene, gui=self.render_mode == "human")
-        seed = int(task.budget.seed)
-        if seed not in self._reaches:
-            self._reaches[seed] = Reachability(self._world, seed=seed)
-        return self._reaches[seed]
-
-    def _close_world(self) -> None:
-        if self._world is not None:
-            self._world.close()
-        self._world, self._reaches = None, {}
 
     def _context(self, task: Task) -> _TaskContext:
         ctx = self._contexts.get(task)
