@@ -22,7 +22,9 @@ def _plan_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--planner", default="bfs", choices=PLANNERS,
                    help="frontier order: breadth-first, the hand-written heuristic (A*) or the learned policy "
                         "(default: bfs)")
-    p.add_argument("--model", default=None, help="learned planner's model (default: the shipped models/fold_chair_policy.zip)")
+    p.add_argument("--model", default=None,
+                   help="learned planner's model (default: the shipped models/candidate_policy.zip; an older "
+                        "index-based model such as models/fold_chair_policy.zip still guides its own task)")
     p.add_argument("--seed", type=flags.seed, default=None, help="seed (default: the task file's)")
     p.add_argument("--time-limit", type=flags.seconds, default=None,
                    help="search time budget in s (default: the task file's)")

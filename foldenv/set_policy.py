@@ -51,15 +51,19 @@ class SetScorer(nn.Module):
         mx = torch.where(present.any(1), mx, torch.zeros_like(mx))
         return e, torch.cat([mean, mx], dim=-1)
 
-    def scores(self, features: torch.Tensor) -> torch.Tensor:
-        """One score per slot (any number of slots); padded slots score 0."""
-        x = features.reshape(features.shape[0], -1, 1 + self.n_features)
-        e, ctx = self._embed(x)
+    def _scores(self, x: torch.Tensor, e: torch.Tensor, ctx: torch.Tensor) -> torch.Tensor:
         s = self.score(torch.cat([e, ctx[:, None, :].expand(-1, e.shape[1], -1)], dim=-1))[..., 0]
         return torch.where(x[..., 0] > 0.5, s, torch.zeros_like(s))
 
+    def scores(self, features: torch.Tensor) -> torch.Tensor:
+        """One score per slot (any number of slots); padded slots score 0."""
+        x = features.reshape(features.shape[0], -1, 1 + self.n_features)
+        return self._scores(x, *self._embed(x))
+
     def forward(self, features: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        return self.forward_actor(features), self.forward_critic(features)
+        x = features.reshape(features.shape[0], -1, 1 + self.n_features)
+        e, ctx = self._embed(x)  # once for both heads
+        return self._scores(x, e, ctx), ctx
 
     def forward_actor(self, features: torch.Tensor) -> torch.Tensor:
         return self.scores(features)

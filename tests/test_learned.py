@@ -185,8 +185,9 @@ def test_shipped_model_needs_fewer_checks_on_the_default_task(default_plan):
     bfs = default_plan
     learned = plan_task(default_plan.task, "learned")
     assert bfs.solved and learned.solved
-    # The model retrained for the full fold: 122 learned vs 1465 BFS checks when it was shipped.
-    assert learned.stats()["reachability_checks"] * 3 <= bfs.stats()["reachability_checks"]
+    # The candidate-set model, trained across families (not on this task alone): 511 learned vs
+    # 1465 BFS checks when it was shipped (the older index-based model of this one task: 122).
+    assert learned.stats()["reachability_checks"] * 2 <= bfs.stats()["reachability_checks"]
 
 
 def test_missing_model_is_a_clear_error(capsys):

@@ -140,6 +140,10 @@ def behaviour_clone(model, data, cfg: TrainConfig, writer=None) -> float:
     policy = model.policy
     opt = torch.optim.Adam(policy.parameters(), lr=cfg.bc.learning_rate)
     rng = np.random.default_rng(cfg.seed)
+    # The slots past the largest candidate set are padding in every pair: the shared scorer
+    # reads any number of slots, so cloning on the used ones alone gives the same gradients.
+    width = int(np.flatnonzero(masks.any(0)).max()) + 1
+    obs, masks = obs[:, :width], masks[:, :width]
     obs_t, acts_t, rets_t = torch.as_tensor(obs), torch.as_tensor(acts), torch.as_tensor(rets)
     policy.set_training_mode(True)
     loss = float("nan")
@@ -201,7 +205,7 @@ def train(cfg: TrainConfig, resume: str | None = None, log=print, workers: int =
 
     t0 = time.monotonic()
     torch.manual_seed(cfg.seed)
-    torch.set_num_threads(2)
+    torch.set_num_threads(1)  # small batches on a shared 2-core machine: a second thread only contends
     out = Path(cfg.out)
     (out / "checkpoints").mkdir(parents=True, exist_ok=True)
     (out / "config.yaml").write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
