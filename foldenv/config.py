@@ -11,7 +11,7 @@ import math
 from dataclasses import asdict, dataclass, field, fields, replace
 from functools import cached_property
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Callable, Literal
 
 import numpy as np
 from pydantic import BaseModel, Field, PlainValidator, Strict, create_model
@@ -135,15 +135,42 @@ class Scene:
             return auto_grasps(self)
         return load_grasps(self.object.grasps_file, self.articulated.link_names)
 
+    def with_grasps(self, grasps: dict[str, GraspPoint]) -> "Scene":
+        """This scene with these grasps instead of its own list (a plan's embedded list,
+        candidates to check and draw): not loaded or generated again."""
+        out = Scene(self.object, self.robot)
+        out.__dict__["grasps"] = dict(grasps)  # the cached property, set
+        return out
+
 
 def auto_grasps(scene: Scene) -> dict[str, GraspPoint]:
-    """`grasps: auto`: candidates generated from the links' collision geometry for the robot's gripper."""
-    from foldenv.grasp_generation import generate_grasps, robot_gripper
+    """`grasps: auto`: the grasp points `generated_grasps` gives."""
+    return {g.grasp.id: g.grasp for g in generated_grasps(scene)}
 
+
+def generated_grasps(scene: Scene, fresh: bool = False) -> list:
+    """`grasps: auto`: candidates generated from the links' collision geometry for the robot's
+    gripper, the list the robot's side of a symmetric object calls for, as
+    `foldenv.grasp_generation.Generated`.
+    `fresh`: generate again, not from this process's cache (to time it)."""
     spec = scene.object
-    gripper = robot_gripper(scene.robot_model)
-    return generate_grasps(spec.urdf_text(), gripper.geometry, spec.generation, obj=scene.articulated,
-                           base=spec.urdf_dir, calib=gripper.calibration)
+    base = scene.robot_base_position()
+    # The robot matters only by its side of the root link's planes (and its gripper): spec's
+    # equality leaves out `named`.
+    side = tuple(np.sign(np.round(np.linalg.solve(spec.pose_matrix(), [*base, 1.0])[:3], 9)))
+    key = (spec, repr(spec.named), scene.robot.file, side)
+    if fresh or key not in _AUTO_CACHE:
+        from foldenv.grasp_generation import generate, robot_gripper
+
+        gripper = robot_gripper(scene.robot_model)
+        _AUTO_CACHE[key] = generate(spec.urdf_text(), gripper.geometry, spec.generation, obj=scene.articulated,
+                                    base=spec.urdf_dir, calib=gripper.calibration, toward=base)
+    return list(_AUTO_CACHE[key])
+
+
+# Generated lists per (object section, robot file, robot's side): the same object in many tasks
+# of a process (a suite, the tests) is generated once per side.
+_AUTO_CACHE: dict = {}
 
 
 @dataclass(frozen=True)
@@ -313,8 +340,13 @@ def _resolve(path: str, base: Path) -> Path:
     return REPO_ROOT / p
 
 
-def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc: tuple = ()) -> Task:
-    """A Task from a task file's contents; ConfigError names `where` and the field."""
+def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc: tuple = (),
+                   grasp_list: Callable[[frozenset[str]], dict[str, GraspPoint]] | None = None) -> Task:
+    """A Task from a task file's contents; ConfigError names `where` and the field.
+
+    `grasp_list`: given the object's link names, the grasp list to use instead of the task's own
+    (a plan's embedded list, checked against those links: the grasps it was planned with, not
+    generated or read again)."""
     f = validate(_TaskFile, data, where, loc)
     at = f"{where}: {field_path(loc)}" if loc else where
     o = f.object
@@ -343,6 +375,8 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc
     except ObjectError as exc:
         what = f"urdf ({urdf})" if exc.field == "urdf" and urdf is not None else exc.field
         raise ConfigError(f"{at}: object.{what}: {exc.message}") from None
+    if grasp_list is not None:
+        scene.__dict__["grasps"] = grasp_list(obj.link_names)  # the cached property, set: not loaded or generated
     try:
         scene.grasps  # validate (or generate) now, not mid-search
     except NoGraspError as exc:

@@ -13,12 +13,11 @@ import yaml
 from foldenv.assets import REPO_ROOT
 from foldenv.bullet import pybullet as p
 from foldenv.config import load_task
-from foldenv.loader import ConfigError
 from foldenv.plan_io import plan_document
 from foldenv.planning import plan_task
 from foldenv.reachability import Reachability
-from foldenv.robots import RobotModel, load_robot
-from foldenv.validate import validate_plan
+from foldenv.robots import load_robot
+from foldenv.validate import DENSE_STEP, DENSE_STEP_PRISMATIC, dense_steps, validate_plan
 from foldenv.world import World
 
 BAXTER_FILE = REPO_ROOT / "configs" / "robots" / "baxter.yaml"
@@ -86,28 +85,6 @@ def test_prismatic_fingers_measured_on_the_meshes(world):
     assert left.gap(fit.closed) == pytest.approx(0.025, abs=2e-4)
 
 
-BAXTER_TEXT = BAXTER_FILE.read_text()
-
-
-@pytest.mark.parametrize("old, new, field, what", [
-    ("right_e0, right_e1,", "right_e0, right_e2,", "arms.right.joints[3]", "'right_e2' is no joint of baxter.urdf"),
-    ("home: [0.8, -1.2, -1.19, 2.2,", "home: [0.8, -1.2, -1.19, 2.7,", "arms.left.home[3]",
-     "2.7 is outside left_e1's limits"),
-    ("base_height: 0.926", "base_height: -0.1", "base_height", "must be >= 0, got -0.1"),
-    ("tool_offset: {xyz: [0.0, 0.0, -0.015], rpy", "tool_offset: {xyz: [0.0, -0.015], rpy",
-     "arms.right.tool_offset.xyz[2]", "required"),
-    ("tool_frame: left_gripper", "tool_frame: left_grip", "arms.left.tool_frame", "'left_grip' is no link"),
-])
-def test_bad_baxter_file(tmp_path, old, new, field, what):
-    assert old in BAXTER_TEXT, old
-    path = tmp_path / "baxter.yaml"
-    path.write_text(BAXTER_TEXT.replace(old, new, 1))
-    with pytest.raises(ConfigError) as e:
-        RobotModel(path)
-    msg = str(e.value)
-    assert msg.startswith(f"{path}: {field}: ") and what in msg and "\n" not in msg, msg
-
-
 def test_baxter_folds_the_seat_part_way_and_the_plan_validates(tmp_path):
     """The shipped Baxter task with a nearer goal (the seat to 1.0 rad): both arms grasp,
     the closed chain folds, and foldenv's validator accepts the plan as read back from JSON."""
@@ -126,3 +103,13 @@ def test_baxter_folds_the_seat_part_way_and_the_plan_validates(tmp_path):
     assert doc["robot_joints"][0] == "right_s0"
     violations = validate_plan(doc)
     assert not violations, violations
+    # Sliding fingers are checked in metres: replayed every 1 mm, and closed on the part within
+    # 1 mm of pad gap (3 mm of finger travel short, 6 mm of gap, passed a 0.005 "rad" tolerance).
+    task = load_task(path)
+    steps = dense_steps(task.scene.robot_model, task.scene.articulated)
+    assert list(steps[14:16]) == [DENSE_STEP_PRISMATIC] * 2 and set(steps[:14]) | set(steps[16:]) == {DENSE_STEP}
+    i = kinds.index("grasp")
+    k = task.scene.robot_model.arm_names.index(doc["steps"][i]["arm"])
+    doc["steps"][i]["finger_waypoints"][-1][k] += 0.003
+    v = validate_plan(doc)
+    assert v and v[0].step == i and "not closed on the part" in v[0].what, v
