@@ -341,3 +341,32 @@ def test_train_config_lists_tasks_from_several_bases(tmp_path):
     f.write_text("tasks: [{base: configs/tasks/nope.yaml, n: 2}]\n")
     with pytest.raises(ConfigError, match="nope.yaml"):
         training_tasks(load_train_config(f))
+
+
+def test_cloning_on_the_used_slots_gives_sb3s_log_probs_and_values():
+    import gymnasium as gym
+    import numpy as np
+    import torch
+    from gymnasium import spaces
+    from sb3_contrib import MaskablePPO
+
+    from foldenv.set_policy import SetPolicy
+    from training.train import cloned_log_probs
+
+    class Sets(gym.Env):  # spaces only: MaskablePPO builds its policy from an env's
+        observation_space = spaces.Box(-10, 10, (128, 9), np.float32)
+        action_space = spaces.Discrete(128)
+
+    policy = MaskablePPO(SetPolicy, Sets(), seed=0, policy_kwargs={"net_arch": [16]}).policy
+    rng = np.random.default_rng(0)
+    obs = np.zeros((5, 128, 9), np.float32)
+    masks = np.zeros((5, 128), bool)
+    for b, n in enumerate([3, 7, 1, 12, 5]):
+        obs[b, :n, 0], obs[b, :n, 1:] = 1, rng.normal(size=(n, 8))
+        masks[b, :n] = True
+    acts = torch.as_tensor([2, 6, 0, 11, 4])
+    with torch.no_grad():
+        v, lp, _ = policy.evaluate_actions(torch.as_tensor(obs), acts, action_masks=masks)
+        v12, lp12 = cloned_log_probs(policy, torch.as_tensor(obs[:, :12]), acts, masks[:, :12])
+    assert torch.allclose(lp, lp12, atol=1e-5) and torch.allclose(v, v12, atol=1e-5)
+    assert lp[2] == pytest.approx(0.0, abs=1e-6) and (lp < 0).sum() == 4  # one candidate: certain

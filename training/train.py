@@ -4,8 +4,8 @@ Planner experience as supervision, in the spirit of Hauser, Bretl and Latombe's 
 search guidance: BFS solves the training tasks (drawn about several base tasks: object
 families), and each solution step becomes a (candidate set, chosen slot) pair on
 `foldenv/FoldCandidates-v0`, cloned into a MaskablePPO policy whose network is the shared
-candidate scorer (`foldenv.set_policy.SetPolicy`; policy and value head trained through SB3's
-own `evaluate_actions`). MaskablePPO can then fine-tune the clone on the environment
+candidate scorer (`foldenv.set_policy.SetPolicy`; its policy and value head trained on the
+used slots, `cloned_log_probs`). MaskablePPO can then fine-tune the clone on the environment
 (`ppo.timesteps`). The config says how much of each.
 """
 
@@ -129,6 +129,20 @@ def make_vec_env(cfg: TrainConfig, tasks: list[Task]):
     return venv
 
 
+def cloned_log_probs(policy, obs, acts, masks):
+    """(values, log pi(act | obs)) from the SetPolicy's own modules, on any number of slots.
+
+    SB3's `evaluate_actions` reads all `max_candidates` slots; past the largest candidate set
+    every slot is padding, and the shared scorer gives the same answer without them.
+    """
+    import torch
+
+    scores, context = policy.mlp_extractor(policy.extract_features(obs))
+    logits = torch.where(torch.as_tensor(masks), scores, torch.full_like(scores, -1e8))
+    log_prob = torch.log_softmax(logits, -1).gather(1, acts[:, None])[:, 0]
+    return policy.value_net(context), log_prob
+
+
 def behaviour_clone(model, data, cfg: TrainConfig, writer=None) -> float:
     import torch
     import torch.nn.functional as F
@@ -140,8 +154,6 @@ def behaviour_clone(model, data, cfg: TrainConfig, writer=None) -> float:
     policy = model.policy
     opt = torch.optim.Adam(policy.parameters(), lr=cfg.bc.learning_rate)
     rng = np.random.default_rng(cfg.seed)
-    # The slots past the largest candidate set are padding in every pair: the shared scorer
-    # reads any number of slots, so cloning on the used ones alone gives the same gradients.
     width = int(np.flatnonzero(masks.any(0)).max()) + 1
     obs, masks = obs[:, :width], masks[:, :width]
     obs_t, acts_t, rets_t = torch.as_tensor(obs), torch.as_tensor(acts), torch.as_tensor(rets)
@@ -152,7 +164,7 @@ def behaviour_clone(model, data, cfg: TrainConfig, writer=None) -> float:
         order = rng.permutation(len(acts))
         for b in range(0, len(order), cfg.bc.batch_size):
             idx = order[b:b + cfg.bc.batch_size]
-            values, log_prob, _ = policy.evaluate_actions(obs_t[idx], acts_t[idx], action_masks=masks[idx])
+            values, log_prob = cloned_log_probs(policy, obs_t[idx], acts_t[idx], masks[idx])
             l_pi = -log_prob.mean()
             l_v = F.mse_loss(values.flatten(), rets_t[idx])
             total = l_pi + cfg.bc.vf_coef * l_v
@@ -161,7 +173,7 @@ def behaviour_clone(model, data, cfg: TrainConfig, writer=None) -> float:
             opt.step()
             loss = l_pi.item()
         with torch.no_grad():
-            _, lp, _ = policy.evaluate_actions(obs_t, acts_t, action_masks=masks)
+            _, lp = cloned_log_probs(policy, obs_t, acts_t, masks)
             acc = float((lp > np.log(0.5)).float().mean())
         bar.set_postfix(nll=f"{loss:.3f}", p_gt_half=f"{acc:.2f}")
         if writer is not None:
