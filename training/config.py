@@ -9,7 +9,7 @@ from typing import Annotated
 from pydantic import Field
 
 from foldenv.loader import (FORBID, Fraction, Name, NonNegativeFloat, NonNegativeInt, PositiveFloat, PositiveInt,
-                            Seed, load)
+                            Seed, read_yaml, validate)
 from training.tasks import TaskRanges
 
 
@@ -71,8 +71,7 @@ class TrainConfig:
     __pydantic_config__ = FORBID
     seed: Seed = 0
     net_arch: Annotated[tuple[PositiveInt, ...], Field(min_length=1)] = (64, 64)  # the set scorer's hidden sizes
-    # One spec (the older form) or a list of them, one per base task: several object families.
-    tasks: TaskSpec | Annotated[tuple[TaskSpec, ...], Field(min_length=1)] = TaskSpec()
+    tasks: TaskSpec = TaskSpec()  # one base task (the older form); TrainConfigList: a list
     max_candidates: PositiveInt = 128  # the candidate env's slots (foldenv/FoldCandidates-v0)
     expert: ExpertSpec = ExpertSpec()
     bc: BCSpec = BCSpec()
@@ -94,5 +93,16 @@ class TrainConfig:
         return conv(self)
 
 
+@dataclass(frozen=True)
+class TrainConfigList(TrainConfig):
+    """A TrainConfig whose `tasks:` is a list of specs, one per base task (several object families)."""
+
+    __pydantic_config__ = FORBID
+    tasks: Annotated[tuple[TaskSpec, ...], Field(min_length=1)] = (TaskSpec(),)
+
+
 def load_train_config(path: str | Path) -> TrainConfig:
-    return load(path, TrainConfig)
+    """The config; `tasks:` a mapping (one base task) or a list of them (errors name tasks[i].field)."""
+    data = read_yaml(path)
+    listed = isinstance(data, dict) and isinstance(data.get("tasks"), list)
+    return validate(TrainConfigList if listed else TrainConfig, {} if data is None else data, str(path))
