@@ -3,6 +3,8 @@
 # table is the held-out family and appears nowhere here), each solution step a (candidate set,
 # chosen slot) pair cloned into the candidate-set network (foldenv.set_policy) on
 # foldenv/FoldCandidates-v0; then ppo.timesteps of MaskablePPO fine-tuning on the same tasks.
+# The shipped model was trained before the left chair's and the chest's task files took
+# `grasps: auto`: on their hand grasp lists (the network reads any list; not retrained since).
 seed: 0
 net_arch: [64, 64]    # the shared candidate scorer's hidden sizes
 max_candidates: 128
