@@ -22,7 +22,9 @@ def _plan_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--planner", default="bfs", choices=PLANNERS,
                    help="frontier order: breadth-first, the hand-written heuristic (A*) or the learned policy "
                         "(default: bfs)")
-    p.add_argument("--model", default=None, help="learned planner's model (default: the shipped models/fold_chair_policy.zip)")
+    p.add_argument("--model", default=None,
+                   help="learned planner's model (default: the shipped models/candidate_policy.zip; an older "
+                        "index-based model such as models/fold_chair_policy.zip still guides its own task)")
     p.add_argument("--seed", type=flags.seed, default=None, help="seed (default: the task file's)")
     p.add_argument("--time-limit", type=flags.seconds, default=None,
                    help="search time budget in s (default: the task file's)")
@@ -137,7 +139,7 @@ def _train_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", default="configs/train/default.yaml", help="training config (default: %(default)s)")
     p.add_argument("--resume", default=None, help="a checkpoint (.zip) to continue PPO from")
     p.add_argument("--out", type=flags.output_dir, default=None, help="output folder (default: the config's)")
-    _sweep_args(p, "expert solutions", "1")
+    _sweep_args(p, "expert solutions", "the config's expert.workers")
 
 
 def cmd_train(args) -> int:
@@ -147,7 +149,7 @@ def cmd_train(args) -> int:
     cfg = load_train_config(args.config)
     if args.out:
         cfg = replace(cfg, out=args.out)
-    train(cfg, resume=args.resume, workers=args.workers or 1, address=args.address)
+    train(cfg, resume=args.resume, workers=args.workers or cfg.expert.workers, address=args.address)
     return 0
 
 
