@@ -22,7 +22,9 @@ def _plan_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--planner", default="bfs", choices=PLANNERS,
                    help="frontier order: breadth-first, the hand-written heuristic (A*) or the learned policy "
                         "(default: bfs)")
-    p.add_argument("--model", default=None, help="learned planner's model (default: the shipped models/fold_chair_policy.zip)")
+    p.add_argument("--model", default=None,
+                   help="learned planner's model (default: the shipped models/candidate_policy.zip; an older "
+                        "index-based model such as models/fold_chair_policy.zip still guides its own task)")
     p.add_argument("--seed", type=flags.seed, default=None, help="seed (default: the task file's)")
     p.add_argument("--time-limit", type=flags.seconds, default=None,
                    help="search time budget in s (default: the task file's)")
@@ -137,7 +139,7 @@ def _train_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", default="configs/train/default.yaml", help="training config (default: %(default)s)")
     p.add_argument("--resume", default=None, help="a checkpoint (.zip) to continue PPO from")
     p.add_argument("--out", type=flags.output_dir, default=None, help="output folder (default: the config's)")
-    _sweep_args(p, "expert solutions", "1")
+    _sweep_args(p, "expert solutions", "the config's expert.workers")
 
 
 def cmd_train(args) -> int:
@@ -147,7 +149,7 @@ def cmd_train(args) -> int:
     cfg = load_train_config(args.config)
     if args.out:
         cfg = replace(cfg, out=args.out)
-    train(cfg, resume=args.resume, workers=args.workers or 1, address=args.address)
+    train(cfg, resume=args.resume, workers=args.workers or cfg.expert.workers, address=args.address)
     return 0
 
 
@@ -201,11 +203,20 @@ def _suite_args(p: argparse.ArgumentParser) -> None:
                         "(default: %(default)s)")
     p.add_argument("--out", type=flags.output_file, default="runs/suite.yaml",
                    help="suite file to write (YAML; default: %(default)s)")
+    p.add_argument("--spec", default=None, metavar="FILE",
+                   help="instead: write the evaluation suites this spec file describes (configs/eval/suites.yaml); "
+                        "--n, --seed, --objects and --out are then the spec's")
+    p.add_argument("--only", default=None, help="with --spec: comma-separated suite names to write (default: all)")
 
 
 def cmd_suite(args) -> int:
-    from training.suite import write_drawn_suite
+    from training.suite import write_drawn_suite, write_spec_suites
 
+    if args.spec:
+        write_spec_suites(args.spec, [n.strip() for n in args.only.split(",")] if args.only else None)
+        return 0
+    if args.only:
+        raise ConfigError("--only picks suites of a --spec file: give --spec")
     path = write_drawn_suite(args.n, args.seed, [f.strip() for f in args.objects.split(",")], args.out)
     print(f"wrote {path}: {args.n} tasks")
     return 0
