@@ -21,8 +21,10 @@ marker model, on the links' true poses in this simulation) and compared with the
 tolerance, or when a step fails (a grasp that cannot close at its pose, an arm that cannot track),
 the executor replans (`run_trial`): with nothing held, a chair base seen elsewhere is met by
 driving the base to the plan's placement relative to it; otherwise `plan_from_here` plans from
-the robot's current stance and joints in the estimated world (the plan's remaining actions
-first, then a search), releasing nothing unless that state is not a valid start there.
+the robot's current stance and joints in the estimated world (the plan repaired first: its
+remaining actions re-solved with each grasp's IK seeded where the plan took it, a search on from
+where that stops; then searches), releasing nothing unless that state is not a valid start there.
+Prismatic joints (drawers) are perceived and judged in mm, revolute ones in degrees.
 """
 
 from __future__ import annotations
@@ -69,11 +71,16 @@ class ExecSettings:
     # its error is 0.25 deg mean, p95 0.63, max 0.85 (`benchmarks/perception.py --frames 30`), so
     # 1.5 deg is a real difference, not noise (one frame alone: mean 1.3, p95 3.1).
     replan_tol_deg: float = 1.5
+    # A prismatic joint (a drawer) the same way: from 30 frames at 2 deg / 2 mm its travel is off
+    # by 1.1-2.5 mm mean, p95 2.6-5.7, max 7.2 (the chest's drawers, the table's; the cabinet
+    # marker's tilt noise at the drawer's lever arm), so 8 mm.
+    replan_tol_mm: float = 8.0
     base_tol: float = 0.005  # m: chair base estimate vs plan (one observation: p95 1.6 mm, 0.39 deg)
     base_yaw_tol_deg: float = 1.5
     # True final joints vs the goal: the replan tolerance plus the largest observation error
     # (0.85), rounded up: a smaller miss may be seen as within the replan tolerance, and stays.
     goal_tol_deg: float = 2.5
+    goal_tol_mm: float = 16.0  # the same rule for a prismatic joint: 8 + 7.2, rounded up
     contact_force: float = 20.0  # N: an unintended contact above this fails the trial
     frames: int = 30  # marker frames averaged per observation (a camera sees many between steps)
     # Frames of the chair watched before the first step (10 s of a 30 Hz camera, ~1 s of work): the
@@ -85,17 +92,28 @@ class ExecSettings:
     finger_speed: float = 0.5  # rad/s of finger angle
     replan: bool = True
     position_gain: float = 0.1  # pybullet's default; 0.5 let a wrist run away after a release
-    # s per replanning planner: only an outer guard. Replans are bounded by reachability checks
-    # (replan_planners), so a trial's replans are the same on a loaded machine (the task's 120 s
-    # cut one short at load 9); but one check at a high sampling cap can take minutes (a
-    # fixed-base replan of the full-fold plan ran over 10 minutes), and then the guard says so.
-    plan_time_limit: float = 180.0
-    # Replans are bounded by work (reachability checks), not time. First the plan's own remaining
-    # actions are checked again in the estimated world (plan repair: a chair a few centimetres
-    # off usually takes the same grasps), then the learned planner (2-6 s and 90-170 checks on
-    # the perturbed default chair, against BFS's 8-33 s and 600-2400), then BFS, which is
-    # complete, should the policy lead it astray.
-    replan_planners: tuple[tuple[str, int], ...] = (("replay", 300), ("learned", 500), ("bfs", 4000))
+    # s per replanning planner: only an outer guard against a hung check. Replans are bounded by
+    # reachability checks and sampling caps (replan_planners), so a trial's replans are the same
+    # on a loaded machine: at load 11, 120 s cut off searches that needed 14-30 s of CPU.
+    plan_time_limit: float = 600.0
+    # Replans are bounded by work, not time: (planner, reachability checks, sampling cap, fold step
+    # as a share of the task's) each.
+    # - repair: the plan's own remaining actions checked again in the estimated world, each grasp's
+    #   IK seeded where the plan took it (a chair a few centimetres off usually takes the same
+    #   arm solutions); where an action no longer works, the hand planner searches on from the
+    #   last state replayed (within the same checks);
+    # - hand: A* from where the robot is (about 900-1000 checks on the full-fold chair 2 cm / 3 deg
+    #   off, where the learned planner found none in 500 on two of four);
+    # - hand on a lattice of half the task's fold step: in 4 of 16 placements the rear legs' first
+    #   fold stopped near 0.6 rad, short of the 1 rad stop, and the whole stance graph was exhausted
+    #   at cap 4 (BFS after it too: at one cap both are complete); with 0.5 rad stops A* found a
+    #   plan (694 checks on one of them; unseeded, see plan_from_here). Not first: a finer lattice
+    #   offers more candidates.
+    # The caps are bounded: uncapped, a replayed grasp that is out of reach doubled its cap until
+    # one check sampled for minutes (a fixed-base replan of the full-fold plan spent 180 s and
+    # 15,000 IK solves on one grasp).
+    replan_planners: tuple[tuple[str, int, int, float], ...] = (
+        ("repair", 200, 4, 1.0), ("hand", 2000, 4, 1.0), ("hand", 4000, 4, 0.5))
     # With nothing held, a chair base seen off the plan's is met by driving the (holonomic) base
     # to the plan's placement relative to the chair as seen, and the plan goes on; False: the
     # base stays and the planner replans for where it stands (the robot as a fixed manipulator).
@@ -171,16 +189,19 @@ class TrialResult:
     cpu_s: float  # this process's CPU time: the trial's cost whatever else shares the cores
     sim_s: float  # simulated time
     plan_s: float  # the original plan's own (time-parameterised) duration
-    final_error_deg: float
-    track_error_deg: float  # max |true chair joint - plan| while executing, deg
+    final_error_deg: float  # revolute joints (0 with none)
+    track_error_deg: float  # max |true chair joint - plan| while executing, deg (revolute joints)
     max_contact_n: float
     replan_log: list[str] = field(default_factory=list)
     frames: list = field(default_factory=list, repr=False)
+    final_error_mm: float = 0.0  # prismatic joints (0 with none)
+    track_error_mm: float = 0.0
 
     def row(self) -> dict:
         return {"trial": self.trial, "seed": self.seed, "success": int(self.success), "replans": self.replans,
                 "wall_s": round(self.wall_s, 2), "cpu_s": round(self.cpu_s, 2), "sim_s": round(self.sim_s, 2), "plan_s": round(self.plan_s, 2),
                 "final_error_deg": round(self.final_error_deg, 3), "track_error_deg": round(self.track_error_deg, 3),
+                "final_error_mm": round(self.final_error_mm, 2), "track_error_mm": round(self.track_error_mm, 2),
                 "max_contact_n": round(self.max_contact_n, 1), "reason": self.reason,
                 "replan_reasons": " | ".join(self.replan_log)}
 
@@ -537,10 +558,10 @@ class PhysicsExecutor(BulletClient):
         self._pads_released = []
 
     def follow(self, phases: list[Phase], on_phase=None) -> tuple[StepOutcome, float]:
-        """Track timed phases; returns the outcome and the largest |chair - plan| (rad) seen."""
+        """Track timed phases; returns the outcome and the largest |chair - plan| seen per chair joint."""
         s = self.settings
         t0 = self.t
-        worst_chair = 0.0
+        worst_chair = np.zeros(len(self.chair_joints))
         for k, ph in enumerate(phases):
             if on_phase is not None and (why := on_phase(k, ph)):
                 return StepOutcome(why, duration=self.t - t0), worst_chair
@@ -557,7 +578,7 @@ class PhysicsExecutor(BulletClient):
                         name = self.model.joint_names[j]
                         return StepOutcome(f"the arm cannot track: {name} {err[j]:.2f} rad off (at {q[j]:.3f}, "
                                            f"wanted {q_des[j]:.3f})", duration=self.t - t0), worst_chair
-                    worst_chair = max(worst_chair, float(np.abs(self.chair_q() - ph.obj(tt)).max()))
+                    worst_chair = np.maximum(worst_chair, np.abs(self.chair_q() - ph.obj(tt)))
                     if self.grasps and self.held_slip() > s.slip_tol:
                         return StepOutcome("dropped: a held part slipped out of the gripper", dropped=True,
                                            duration=self.t - t0), worst_chair
@@ -569,7 +590,7 @@ class PhysicsExecutor(BulletClient):
             if self.grasps and self.held_slip() > s.slip_tol:
                 return StepOutcome("dropped: a held part slipped out of the gripper", dropped=True,
                                    duration=self.t - t0), worst_chair
-            worst_chair = max(worst_chair, float(np.abs(self.chair_q() - last.obj(last.duration)).max()))
+            worst_chair = np.maximum(worst_chair, np.abs(self.chair_q() - last.obj(last.duration)))
         return StepOutcome(duration=self.t - t0), worst_chair
 
     def drive_base(self, T_new: np.ndarray) -> float:
@@ -630,15 +651,34 @@ def base_off(T_seen: np.ndarray, plan_T: np.ndarray, s: ExecSettings) -> str | N
     return None
 
 
-def _deviation(obs: Observation, planned_q, plan_T: np.ndarray, s: ExecSettings, names) -> str | None:
+def joint_errors(joints, a, b) -> tuple[np.ndarray, np.ndarray]:
+    """|a - b| per joint: in degrees for revolute joints (0 for prismatic ones), and in mm for
+    prismatic joints (0 for revolute ones)."""
+    d = np.abs(np.asarray(a, float) - np.asarray(b, float))
+    prismatic = np.array([j.prismatic for j in joints], bool)
+    return np.where(prismatic, 0.0, np.degrees(d)), np.where(prismatic, 1e3 * d, 0.0)
+
+
+def _deviation(obs: Observation, planned_q, plan_T: np.ndarray, s: ExecSettings, joints) -> str | None:
     """Why what is seen differs from the plan beyond the tolerances, or None."""
     if why := base_off(base_transform(*obs.base), plan_T, s):
         return why
-    err = np.degrees(np.abs(np.asarray(obs.joints) - np.asarray(planned_q)))
-    if err.max() > s.replan_tol_deg:
-        j = int(np.argmax(err))
-        return f"{names[j]} seen {err[j]:.1f} deg off the plan"
+    deg, mm = joint_errors(joints, obs.joints, planned_q)
+    over = np.maximum(deg / s.replan_tol_deg, mm / s.replan_tol_mm)
+    if over.max() > 1.0:
+        j = int(np.argmax(over))
+        return (f"{joints[j].name} seen {mm[j]:.1f} mm off the plan" if joints[j].prismatic
+                else f"{joints[j].name} seen {deg[j]:.1f} deg off the plan")
     return None
+
+
+def on_plan(obs: Observation, planned_q, s: ExecSettings, joints) -> Observation:
+    """The estimate with each joint within the replan tolerance of the plan taken at the plan's
+    value: a difference that small is noise as `_deviation` judges, and a planner given it would
+    fold a joint back by a fraction of a degree, or not replay the plan's own folds."""
+    deg, mm = joint_errors(joints, obs.joints, planned_q)
+    near = (deg <= s.replan_tol_deg) & (mm <= s.replan_tol_mm)
+    return replace(obs, joints=tuple(float(p if n else o) for o, p, n in zip(obs.joints, planned_q, near)))
 
 
 def estimated_task(task: Task, obs: Observation, robot_T: np.ndarray | None = None) -> Task:
@@ -718,14 +758,24 @@ def plan_actions(steps: list[dict], joint_names: list[str], first: int = 0) -> l
     return out
 
 
-def plan_from_here(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator, actions: list):
+def plan_grasp_seeds(steps: list[dict], model) -> list:
+    """Where the plan's arms were as they closed on each grasp (seeds for repairing the plan)."""
+    from foldenv.stance_graph import GraspSeed
+
+    return [GraspSeed(st["arm"], st["stance_after"][st["arm"]], tuple(st["object_waypoints"][-1]),
+                      tuple(st["robot_waypoints"][-1][model.slot(st["arm"])]))
+            for st in steps if st["kind"] == "grasp"]
+
+
+def plan_from_here(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator, actions: list, seeds: list):
     """Plan from where the robot is (its stance and joints, the chair as estimated).
 
-    Nothing is released unless the current state is not a valid start in the estimated world;
-    only then do the grippers open, retreat and go HOME (`recover`), and the plan starts there.
-    Returns (PlanResult, None) or (None, why not).
+    `actions`: the plan's remaining actions (for the repair); `seeds`: where the plan held its
+    grasps (`plan_grasp_seeds`). Nothing is released unless the current state is not a valid
+    start in the estimated world; only then do the grippers open, retreat and go HOME
+    (`recover`), and the plan starts there. Returns (PlanResult, None) or (None, why not).
     """
-    from foldenv.planning import plan_task
+    from foldenv.planning import plan_task, repair_plan
     from foldenv.reachability import Reachability
     from foldenv.world import World
 
@@ -739,15 +789,24 @@ def plan_from_here(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator
                 return None, f"recovery failed: {fail}"
             start = None  # HOME, nothing held: the task's own start
         whys = []
-        for planner, checks in s.replan_planners:
-            result = plan_task(task_est, planner="bfs" if planner == "replay" else planner,
-                               time_limit=s.plan_time_limit, world=world, max_checks=checks, start=start,
-                               actions=actions if planner == "replay" else None)
+        for planner, checks, cap, step in s.replan_planners:
+            # A finer lattice is a search for another plan: the old plan's arm solutions would pull its
+            # grasps back to the branch that failed (seeded, 4000 checks found nothing where 694 did).
+            bounds = dict(time_limit=s.plan_time_limit, world=world, max_checks=checks, start=start,
+                          grasp_seeds=seeds if step == 1.0 else None, max_cap=cap)
+            b = task_est.budget  # a joint's own fold step in the object's facts is kept
+            task_p = task_est if step == 1.0 else replace(task_est, budget=replace(
+                b, fold_step=b.fold_step * step, prismatic_fold_step=b.prismatic_fold_step * step))
+            if planner == "repair":
+                result = repair_plan(task_p, actions, **bounds)
+            else:
+                result = plan_task(task_p, planner=planner, **bounds)
             if result.solved:
-                if whys:
-                    ex.replan_notes.append("; ".join(whys))
+                whys.append(f"{result.planner}{'' if step == 1.0 else f' (fold step x{step:g})'}: {result.search.reason} "
+                            f"({result.search.stats.reachability_checks} checks)")
+                ex.replan_notes.append("; ".join(whys))
                 return result, None
-            whys.append(f"{planner}: {result.search.reason}")
+            whys.append(f"{planner}{'' if step == 1.0 else f' (fold step x{step:g})'}: {result.search.reason}")
     return None, f"replanning failed: {'; '.join(whys)}"
 
 
@@ -855,9 +914,10 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
     vlim, alim = _arm_limits(s, task.scene.robot_model)
     plan_s = plan_duration(doc, s)
     names = task.scene.articulated.joint_names
+    joints = task.scene.articulated.joints
     noise = (perturbation.noise_deg, perturbation.marker_mm)
     replan_log: list[str] = []
-    track = 0.0
+    track = np.zeros(len(joints))
     reason, dropped = "", False
     with PhysicsExecutor(task, drawn, s) as ex:
         ex.held, ex.pushed, ex.push_from, ex.replan_notes = {}, False, -1.0, []
@@ -867,7 +927,7 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
         steps, plan_T, i = doc["steps"], ex.plan_T, 0
         obs = ex.observe(rng, *noise, n_frames=s.first_frames)
         expect_q = steps[0]["object_waypoints"][0]
-        why = _deviation(obs, expect_q, plan_T, s, names)
+        why = _deviation(obs, expect_q, plan_T, s, joints)
         redo = 0  # the plan's transition to take up again on a replan
         while True:
             if why and s.replan:
@@ -887,16 +947,17 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
                     ex.drive_base(T_new)
                     plan_T = T_seen
                     obs = ex.observe(rng, *noise, n_frames=s.first_frames)
-                    why = _deviation(obs, expect_q, plan_T, s, names)
+                    why = _deviation(obs, expect_q, plan_T, s, joints)
                     continue
-                task_est = estimated_task(task, obs, ex.robot_T)
+                task_est = estimated_task(task, on_plan(obs, expect_q, s, joints), ex.robot_T)
                 ex.caption = f"replan: {why}"
                 replan_log.append(f"after step {i}: {why}")
                 if log:
                     log(f"  trial {trial}: replan after step {i}: {why}")
                 if start_is_goal(task_est.start, task_est.goal):
                     break
-                result, fail = plan_from_here(ex, task_est, rng, plan_actions(steps, names, redo))
+                result, fail = plan_from_here(ex, task_est, rng, plan_actions(steps, names, redo),
+                                              plan_grasp_seeds(steps, ex.model))
                 if ex.replan_notes:
                     replan_log[-1] += f" ({'; '.join(ex.replan_notes)})"
                     ex.replan_notes = []
@@ -909,7 +970,7 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
             if i == len(steps):
                 break
             out, worst = run_step(ex, steps[i], vlim, alim)
-            track = max(track, worst)
+            track = np.maximum(track, worst)
             if out.failure:
                 if out.dropped or not s.replan:
                     reason, dropped = out.failure, out.dropped
@@ -919,18 +980,22 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
                 continue
             obs = ex.observe(rng, *noise)
             expect_q = steps[i]["object_waypoints"][-1]
-            why = _deviation(obs, expect_q, plan_T, s, names)
+            why = _deviation(obs, expect_q, plan_T, s, joints)
             redo = steps[i]["transition"]
             i += 1
         final = ex.chair_q()
-        final_err = float(np.degrees(np.abs(final - np.asarray(task.goal)).max()))
+        final_deg, final_mm = (float(e.max()) for e in joint_errors(joints, final, task.goal))
+        track_deg, track_mm = (float(e.max()) for e in joint_errors(joints, track, np.zeros(len(joints))))
         contact, sim_s, frames = ex.max_contact, ex.t, ex.frames
         contact_what = ex.contact_what
     if not reason:
-        if final_err > s.goal_tol_deg:
-            reason = f"goal missed by {final_err:.1f} deg"
+        if final_deg > s.goal_tol_deg:
+            reason = f"goal missed by {final_deg:.1f} deg"
+        elif final_mm > s.goal_tol_mm:
+            reason = f"goal missed by {final_mm:.1f} mm"
         elif contact > s.contact_force:
             reason = f"unintended contact of {contact:.0f} N ({contact_what})"
     success = not reason
     return TrialResult(trial, seed, success, reason or "goal reached", len(replan_log), time.monotonic() - wall0,
-                       time.process_time() - cpu0, sim_s, plan_s, final_err, math.degrees(track), contact, replan_log, frames)
+                       time.process_time() - cpu0, sim_s, plan_s, final_deg, track_deg, contact, replan_log, frames,
+                       final_mm, track_mm)
