@@ -45,17 +45,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _load(args):
-    from foldenv.config import load_task, task_from_dict
+    from foldenv.config import load_task
     from foldenv.loader import ConfigError
-    from foldenv.plan_io import read_plan
+    from foldenv.plan_io import read_plan, task_of_plan
 
     if args.plan is None:
         return (load_task(args.task) if args.task else load_task()), None
     doc = read_plan(args.plan)
-    if args.task:
-        return load_task(args.task), doc
-    try:
-        return task_from_dict(doc["task"], f"{args.plan}: task"), doc
+    try:  # the plan's own grasp list where it embeds one, as the validator reads it
+        return task_of_plan(doc, str(args.plan), load_task(args.task) if args.task else None), doc
     except ConfigError:
         raise
     except (KeyError, TypeError) as exc:

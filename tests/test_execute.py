@@ -192,3 +192,20 @@ def test_a_drawer_is_judged_in_millimetres_and_a_hinge_in_degrees():
     # Within the tolerances a replan starts from the plan's values; beyond them, from what is seen.
     assert on_plan(seen(0.006, math.radians(1.0)), planned, s, table).joints == tuple(planned)
     assert on_plan(seen(0.010, 0.0), planned, s, table).joints[drawer] == pytest.approx(0.11)
+
+
+def test_execute_reads_the_plans_embedded_grasps(short, tmp_path):
+    """A plan carries the grasp list it was made with: execution runs against that list, not
+    against whatever the task's grasp file says today (here: only the grasps the plan holds)."""
+    import argparse
+    import json
+
+    from foldenv.execute_cli import _load
+
+    _, doc, _ = short
+    held = {g for s in doc["steps"] for g in s["stance_after"].values() if g}
+    doc = {**doc, "grasps": [g for g in doc["grasps"] if g["id"] in held]}
+    path = tmp_path / "plan.json"
+    path.write_text(json.dumps(doc))
+    task, _ = _load(argparse.Namespace(plan=path, task=None))
+    assert set(task.scene.grasps) == held and len(held) == 2
