@@ -190,8 +190,9 @@ def test_shipped_model_needs_fewer_checks_on_the_default_task(default_plan):
     assert learned.stats()["reachability_checks"] * 2 <= bfs.stats()["reachability_checks"]
 
 
-def test_missing_model_is_a_clear_error(capsys):
-    assert main(["plan", "--planner", "learned", "--model", "/nonexistent.zip", "--no-render"]) == 2
+def test_missing_model_is_a_clear_error(tmp_path, capsys):
+    assert main(["plan", "--planner", "learned", "--model", "/nonexistent.zip", "--no-render",
+                 "--out", str(tmp_path)]) == 2
     assert "model not found" in capsys.readouterr().err
 
 
@@ -317,12 +318,12 @@ def test_a_model_that_does_not_fit_is_a_one_line_error(tmp_path, capsys):
     # The old index-based model scores the chair's action indices: it cannot guide the chest.
     code = main(["plan", "--planner", "learned", "--task", "configs/tasks/chest_of_drawers.yaml",
                  "--model", "models/fold_chair_policy.zip",
-                 "--no-render"])
+                 "--no-render", "--out", str(tmp_path)])
     err = capsys.readouterr().err  # (a progress bar shares stderr)
     assert code == 2 and "do not fit" in err and "Traceback" not in err
     bad = tmp_path / "bad.zip"
     bad.write_bytes(b"not a zip")
-    assert main(["plan", "--planner", "learned", "--model", str(bad), "--no-render"]) == 2
+    assert main(["plan", "--planner", "learned", "--model", str(bad), "--no-render", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "not a MaskablePPO model" in err and "Traceback" not in err
 
