@@ -47,7 +47,13 @@ class Shape:
         return o[0] + s[:, None] * dd, dd
 
     def tilt(self, point: np.ndarray, d: np.ndarray) -> float:
-        """Angle (rad) between the line `point + s*d` and the surface normals where it enters and leaves."""
+        """Angle (rad) between the line `point + s*d` and the surface normals where it enters and
+        leaves (a right angle where it misses)."""
+        hit = self._crossings(point, d)
+        return math.pi / 2 if hit is None else self._tilt_at(*hit)
+
+    def _tilt_at(self, points: np.ndarray, dd: np.ndarray) -> float:
+        """`tilt` from the entry and exit points and the direction, in the shape's frame."""
         raise NotImplementedError
 
     def extent(self, d: np.ndarray) -> float:
@@ -113,11 +119,7 @@ class Cylinder(Shape):
         out[lo > hi] = np.nan
         return out
 
-    def tilt(self, point, d):
-        hit = self._crossings(point, d)
-        if hit is None:
-            return math.pi / 2
-        points, dd = hit
+    def _tilt_at(self, points, dd):
         worst = 0.0
         for p in points:
             if abs(abs(p[2]) - self.length / 2) < 1e-9:  # on an end cap
@@ -146,11 +148,7 @@ class Sphere(Shape):
         out[disc < 0] = np.nan
         return out
 
-    def tilt(self, point, d):
-        hit = self._crossings(point, d)
-        if hit is None:
-            return math.pi / 2
-        points, dd = hit
+    def _tilt_at(self, points, dd):
         p = points[0]
         return math.acos(min(1.0, abs(float(p @ dd)) / self.radius))
 
