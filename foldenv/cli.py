@@ -167,6 +167,8 @@ def _eval_args(p: argparse.ArgumentParser) -> None:
                    help="comma-separated planners of bfs, hand, learned, e.g. bfs,hand (default: the config's)")
     p.add_argument("--model", default=None, help="learned planner's model (default: the config's)")
     p.add_argument("--out", type=flags.output_dir, default=None, help="output folder (default: the config's)")
+    p.add_argument("--max-checks", type=flags.positive_int, default=None,
+                   help="reachability checks per plan, a work budget (default: the config's)")
     p.add_argument("--resume", default=None, metavar="DIR",
                    help="continue the evaluation in DIR: its eval.yaml is the config, recorded plans are skipped")
     _sweep_args(p, "plans", "the config's workers, 1")
@@ -188,6 +190,8 @@ def cmd_eval(args) -> int:
         cfg = replace(cfg, planners=check_planners([p.strip() for p in args.planners.split(",")], "--planners"))
     if args.workers is not None:
         cfg = replace(cfg, workers=args.workers)
+    if args.max_checks is not None:
+        cfg = replace(cfg, max_checks=args.max_checks)
     summary = evaluate(cfg, args.tasks, args.model, args.resume or args.out, address=args.address,
                        resume=bool(args.resume))
     return 0 if not summary.get("missed") else EXIT_FAIL

@@ -85,7 +85,7 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
               max_checks: int | None = None, start: WorldState | None = None,
               frontier: Frontier | None = None, actions: list | None = None,
               hand_weights: tuple[float, float] = HAND_WEIGHTS, grasp_seeds: list | None = None,
-              max_cap: int | None = None) -> PlanResult:
+              max_cap: int | None = None, on_check: Callable | None = None) -> PlanResult:
     """Search the task's stance graph; the world is built here unless one is given.
 
     `max_checks` bounds the search by reachability checks (work, not time), as training does.
@@ -97,6 +97,7 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
     `grasp_seeds` (`foldenv.stance_graph.GraspSeed`s: where a plan being repaired held its grasps)
     start each grasp's first IK sample there; `max_cap` bounds the sampling cap relaxation may
     reach (a replan's checks then stay cheap: one at a high cap can sample for minutes).
+    `on_check(edge, outcome)` hears each of the search's reachability checks (`planners.search.search`).
     """
     t0 = time.monotonic()
     own = world is None
@@ -119,7 +120,7 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
         else:
             frontier = frontier if frontier is not None else make_frontier(planner, graph, model, hand_weights)
             result = search(graph, frontier, max_expansions=task.budget.max_expansions, max_checks=max_checks,
-                            time_limit=limit, started=t0, on_progress=on_progress)
+                            time_limit=limit, started=t0, on_progress=on_progress, on_check=on_check)
         wall = time.monotonic() - t0  # the search's time; shortening the found plan is not search work
         work = dict(world.work)
         result.plan = [replace(step, path=graph.reach.shorten(step.path)) for step in result.plan]

@@ -7,6 +7,13 @@ same weights apply to any number of candidates, and reordering the candidates re
 scores with them (permutation invariance); padded slots never enter the context. The value
 head reads the context.
 
+With `feasibility`, a third head reads each candidate's own embedding alone and estimates
+the probability that its reachability check succeeds (trained on every check the expert
+searches made, failed ones included: `training.train`). Its log-probability is added to the
+candidate's score, so the policy is pi(a | s) ~ exp(score_a) * P(a reachable): the planner
+orders candidates by how likely they lead to the goal *and* pass their check, and the checks
+that fail, most of a search's work on a new object, are put off.
+
 As Stable-Baselines3 wants it: `SetPolicy` is a MaskablePPO policy whose mlp_extractor is
 the `SetScorer` (latent_pi: the K slot scores, latent_vf: the context) and whose action net
 is the identity. The observation is (K, 1 + features): column 0 marks a real candidate.
@@ -31,12 +38,14 @@ def _mlp(sizes: list[int], last_act: bool = True) -> nn.Sequential:
 class SetScorer(nn.Module):
     """(B, K, 1 + F) candidate sets -> (B, K) scores and (B, 2H) contexts."""
 
-    def __init__(self, n_slots: int, n_features: int, hidden: tuple[int, ...] = (64, 64)):
+    def __init__(self, n_slots: int, n_features: int, hidden: tuple[int, ...] = (64, 64),
+                 feasibility: bool = False):
         super().__init__()
         h = list(hidden)
         self.n_slots, self.n_features = n_slots, n_features
         self.phi = _mlp([n_features] + h)
         self.score = _mlp([h[-1] + 2 * h[-1]] + h + [1], last_act=False)
+        self.feasible = _mlp([h[-1], h[-1], 1], last_act=False) if feasibility else None
         self.latent_dim_pi = n_slots
         self.latent_dim_vf = 2 * h[-1]
 
@@ -53,7 +62,13 @@ class SetScorer(nn.Module):
 
     def _scores(self, x: torch.Tensor, e: torch.Tensor, ctx: torch.Tensor) -> torch.Tensor:
         s = self.score(torch.cat([e, ctx[:, None, :].expand(-1, e.shape[1], -1)], dim=-1))[..., 0]
+        if self.feasible is not None:
+            s = s + nn.functional.logsigmoid(self.feasible(e)[..., 0])
         return torch.where(x[..., 0] > 0.5, s, torch.zeros_like(s))
+
+    def feasibility_logits(self, rows: torch.Tensor) -> torch.Tensor:
+        """(N, 1 + F) single candidates -> (N,) logits of their checks succeeding."""
+        return self.feasible(self.phi(rows[:, 1:]))[:, 0]
 
     def scores(self, features: torch.Tensor) -> torch.Tensor:
         """One score per slot (any number of slots); padded slots score 0."""
@@ -73,15 +88,17 @@ class SetScorer(nn.Module):
 
 
 class SetPolicy(MaskableActorCriticPolicy):
-    """MaskablePPO's actor-critic with the SetScorer: `net_arch` is the scorer's hidden sizes."""
+    """MaskablePPO's actor-critic with the SetScorer: `net_arch` is the scorer's hidden sizes,
+    `feasibility` adds the reachability head (models saved without one load without it)."""
 
-    def __init__(self, *args, net_arch=None, **kwargs):
+    def __init__(self, *args, net_arch=None, feasibility: bool = False, **kwargs):
         self._hidden = tuple(net_arch or (64, 64))
+        self._feasibility = bool(feasibility)
         super().__init__(*args, net_arch=None, **kwargs)
 
     def _build_mlp_extractor(self) -> None:
         k, c = self.observation_space.shape
-        self.mlp_extractor = SetScorer(k, c - 1, self._hidden)
+        self.mlp_extractor = SetScorer(k, c - 1, self._hidden, self._feasibility)
 
     def _build(self, lr_schedule) -> None:
         super()._build(lr_schedule)
@@ -91,4 +108,5 @@ class SetPolicy(MaskableActorCriticPolicy):
     def _get_constructor_parameters(self) -> dict:
         data = super()._get_constructor_parameters()
         data["net_arch"] = self._hidden
+        data["feasibility"] = self._feasibility
         return data

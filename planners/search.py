@@ -230,8 +230,12 @@ def search(
     time_limit: float | None = None,
     started: float | None = None,
     on_progress: Callable[[SearchStats], None] | None = None,
+    on_check: Callable[[Edge, Success | Failure], None] | None = None,
 ) -> SearchResult:
     """Run Algorithm 1 lazily; see the module docstring.
+
+    ``on_check(edge, outcome)`` hears every reachability check as it is made (training learns
+    from the failed ones which candidates are worth checking).
 
     Budgets: ``max_expansions`` (states expanded), ``max_checks`` (reachability checks,
     the work that bounds a search which only relaxes), ``time_limit`` (s, counted from
@@ -299,6 +303,8 @@ def search(
                 continue
             outcome = problem.reachable(edge.parent, edge.action, edge.nxt)
             stats.record(outcome)
+            if on_check is not None:
+                on_check(edge, outcome)
             reached = edge.nxt
             if isinstance(outcome, Failure) and outcome.capped:
                 capped.append(edge)

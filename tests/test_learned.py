@@ -371,3 +371,92 @@ def test_cloning_on_the_used_slots_gives_sb3s_log_probs_and_values():
         v12, lp12 = cloned_log_probs(policy, torch.as_tensor(obs[:, :12]), acts, masks[:, :12])
     assert torch.allclose(lp, lp12, atol=1e-5) and torch.allclose(v, v12, atol=1e-5)
     assert lp[2] == pytest.approx(0.0, abs=1e-6) and (lp < 0).sum() == 4  # one candidate: certain
+
+
+# Learning from failed checks: the feasibility head ------------------------------------------
+def test_the_feasibility_head_multiplies_the_policy_by_its_chance_of_passing():
+    import torch
+
+    from foldenv.set_policy import SetScorer
+
+    torch.manual_seed(0)
+    rows = torch.ones(1, 6, 9)
+    rows[..., 1:] = torch.randn(1, 6, 8)
+    with_head = SetScorer(8, 8, (16, 16), feasibility=True)
+    without = SetScorer(8, 8, (16, 16))
+    without.load_state_dict({k: v for k, v in with_head.state_dict().items() if not k.startswith("feasible")})
+    with torch.no_grad():
+        lp = torch.nn.functional.logsigmoid(with_head.feasibility_logits(rows[0]))
+        # Its log-probability is each candidate's own, read from that candidate alone, added to the score.
+        assert torch.allclose(with_head.scores(rows)[0], without.scores(rows)[0] + lp, atol=1e-5)
+        assert lp.std() > 0 and (lp < 0).all()
+
+
+def test_cloning_teaches_the_feasibility_head_which_checks_fail():
+    import gymnasium as gym
+    import numpy as np
+    import torch
+    from gymnasium import spaces
+    from sb3_contrib import MaskablePPO
+
+    from foldenv.set_policy import SetPolicy
+    from training.config import BCSpec, TrainConfig
+    from training.train import behaviour_clone
+
+    class Sets(gym.Env):
+        observation_space = spaces.Box(-10, 10, (16, 9), np.float32)
+        action_space = spaces.Discrete(16)
+
+    model = MaskablePPO(SetPolicy, Sets(), seed=0, policy_kwargs={"net_arch": [16], "feasibility": True})
+    rng = np.random.default_rng(0)
+    obs = np.zeros((8, 16, 9), np.float32)
+    obs[:, :4, 0], obs[:, :4, 1:] = 1, rng.normal(size=(8, 4, 8))
+    masks = obs[..., 0] > 0
+    checks = np.ones((600, 9), np.float32)
+    checks[:, 1:] = rng.normal(size=(600, 8))
+    labels = (checks[:, 3] > 0).astype(np.float32)  # a check passes when one feature is positive
+    data = (obs, np.zeros(8, np.int64), masks, np.zeros(8, np.float32), checks[:500], labels[:500])
+    behaviour_clone(model, data, TrainConfig(bc=BCSpec(epochs=300, batch_size=8, learning_rate=3e-3)))
+    with torch.no_grad():
+        p = model.policy.mlp_extractor.feasibility_logits(torch.as_tensor(checks[500:])).numpy() > 0
+    assert (p == (labels[500:] > 0)).mean() > 0.9  # on checks it never saw
+    untrained = MaskablePPO(SetPolicy, Sets(), seed=0, policy_kwargs={"net_arch": [16], "feasibility": True})
+    behaviour_clone(untrained, data, TrainConfig(bc=BCSpec(epochs=300, batch_size=8, learning_rate=3e-3,
+                                                          check_weight=0.0)))
+    with torch.no_grad():
+        q = untrained.policy.mlp_extractor.feasibility_logits(torch.as_tensor(checks[500:])).numpy() > 0
+    assert (q == (labels[500:] > 0)).mean() < 0.75  # without the checks' loss it does not know
+
+
+@pytest.mark.slow
+def test_expert_data_holds_every_check_of_the_searches_with_its_outcome(tmp_path):
+    import numpy as np
+
+    from foldenv.config import load_tasks
+    from training.config import TrainConfig
+    from training.train import collect_expert
+
+    tasks = load_tasks("configs/eval/smoke.yaml")
+    (obs, acts, masks, rets, rows, labels), summary = collect_expert(TrainConfig(), tasks, log=lambda *_: None)
+    assert summary[0]["status"] == "solved" and len(labels) == summary[0]["checks"] > len(acts)
+    assert (rows[:, 0] == 1).all() and rows.shape[1] == obs.shape[2]
+    assert (labels == 0).sum() > 0 and (labels == 1).sum() >= len(acts)  # refusals, and every plan step passed
+    from foldenv.planning import plan_task
+
+    r = plan_task(tasks[0], "bfs", max_checks=4000)
+    assert (labels > 0).sum() == r.stats()["checks_by_outcome"].get("ok", 0)
+
+
+def test_eval_with_a_check_budget_stops_each_plan_there(tmp_path):
+    code = main(["eval", "--tasks", "configs/eval/smoke.yaml", "--planners", "bfs", "--max-checks", "3",
+                 "--out", str(tmp_path)])
+    rows = list(csv.DictReader(open(tmp_path / "results.csv")))
+    assert code == 0 and len(rows) == 1 and rows[0]["reachability_checks"] == "3"  # (no planner misses what BFS solves)
+    assert rows[0]["status"] == "budget" and "max_checks=3" in rows[0]["reason"]
+    assert yaml_load(tmp_path / "eval.yaml")["max_checks"] == 3
+
+
+def yaml_load(path):
+    import yaml
+
+    return yaml.safe_load(open(path))

@@ -8,7 +8,7 @@ from typing import Annotated
 
 from pydantic import Field
 
-from foldenv.loader import (FORBID, Fraction, Name, NonNegativeFloat, NonNegativeInt, PositiveFloat, PositiveInt,
+from foldenv.loader import (FORBID, Bool, Fraction, Name, NonNegativeFloat, NonNegativeInt, PositiveFloat, PositiveInt,
                             Seed, read_yaml, validate)
 from training.tasks import TaskRanges
 
@@ -48,6 +48,8 @@ class BCSpec:
     batch_size: PositiveInt = 256
     learning_rate: PositiveFloat = 1e-3
     vf_coef: NonNegativeFloat = 0.5
+    check_weight: NonNegativeFloat = 1.0  # the feasibility head's loss on the expert's checks (0: not trained)
+    check_batch_size: PositiveInt = 512  # checks per batch of plan steps
 
 
 @dataclass(frozen=True)
@@ -71,6 +73,7 @@ class TrainConfig:
     __pydantic_config__ = FORBID
     seed: Seed = 0
     net_arch: Annotated[tuple[PositiveInt, ...], Field(min_length=1)] = (64, 64)  # the set scorer's hidden sizes
+    feasibility: Bool = True  # a head that scores each candidate's chance of passing its check (foldenv.set_policy)
     tasks: TaskSpec = TaskSpec()  # one base task (the older form); TrainConfigList: a list
     max_candidates: PositiveInt = 128  # the candidate env's slots (foldenv/FoldCandidates-v0)
     expert: ExpertSpec = ExpertSpec()

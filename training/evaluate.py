@@ -39,7 +39,10 @@ class EvalConfig:
     tasks: Name = "configs/eval/heldout.yaml"
     planners: Annotated[tuple[Name, ...], Field(min_length=1)] = ("bfs", "hand", "learned")  # checked by check_planners
     model: Name | None = None  # None: the shipped model
-    time_limit: PositiveFloat = 120.0
+    time_limit: PositiveFloat = 120.0  # s of wall time per plan
+    # Reachability checks per plan: a work budget, so solved counts do not depend on how busy the
+    # machine is (set time_limit well above what the budget takes). None: time alone bounds a plan.
+    max_checks: PositiveInt | None = None
     max_tasks: PositiveInt | None = None  # None: all
     out: Name = "runs/eval"
     workers: PositiveInt = 1  # plans at once; 1 runs in-process without Ray
@@ -69,6 +72,7 @@ class PlanJob:
     planner: str
     model: str | None
     time_limit: float
+    max_checks: int | None = None
 
 
 def plan_and_validate(job: PlanJob) -> dict:
@@ -80,7 +84,7 @@ def plan_and_validate(job: PlanJob) -> dict:
     from training.tasks import family
 
     task = task_from_dict(job.task, f"task {job.task.get('name')}")
-    r = plan_task(task, job.planner, model=job.model, time_limit=job.time_limit)
+    r = plan_task(task, job.planner, model=job.model, time_limit=job.time_limit, max_checks=job.max_checks)
     s = r.stats()
     violations = validate_plan(plan_document(r)) if r.solved else []
     valid = r.solved and not violations
@@ -188,7 +192,7 @@ def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None =
     todo = [(t, p) for t in tasks for p in planners if (t.name, p) not in done]
     if resume:
         log(f"resuming {out_dir}: {len(keys) - len(todo)} of {len(keys)} plans already recorded")
-    jobs = [PlanJob(task_document(t), p, model_path, cfg.time_limit) for t, p in todo]
+    jobs = [PlanJob(task_document(t), p, model_path, cfg.time_limit, cfg.max_checks) for t, p in todo]
     rows = list(recorded)
     bar = tqdm(total=len(keys), initial=len(keys) - len(todo), desc="evaluating", unit="plan")
 

@@ -60,14 +60,41 @@ def expert_task(cfg: TrainConfig, task: Task) -> Task:
     return replace(task, budget=replace(task.budget, max_expansions=cfg.expert.max_expansions))
 
 
+def check_label(edge, outcome) -> float:
+    """What a reachability check found: 1 passed to its target, 0.5 a fold that stopped short, 0 refused."""
+    from planners.search import Success
+
+    if not isinstance(outcome, Success):
+        return 0.0
+    # The check fills in the robot's joints; a fold that stopped short reached other object values.
+    return 1.0 if outcome.state is None or outcome.state.config.key() == edge.nxt.config.key() else 0.5
+
+
 def expert_plan(job: tuple[dict, float, int]):
-    """One expert solution: BFS on a task (a task-file mapping), as a job of training.sweep."""
+    """One expert solution: BFS on a task (a task-file mapping), as a job of training.sweep.
+
+    Returns the plan result and every check the search made, as (state, action, next state,
+    depth of state, check_label): the failed checks teach the feasibility head what not to try.
+    """
     from foldenv.config import task_from_dict
     from foldenv.planning import plan_task
 
     doc, time_limit, max_checks = job
-    return plan_task(task_from_dict(doc, f"task {doc.get('name')}"), "bfs", time_limit=time_limit,
-                     max_checks=max_checks)
+    checks: list = []
+    result = plan_task(task_from_dict(doc, f"task {doc.get('name')}"), "bfs", time_limit=time_limit,
+                       max_checks=max_checks,
+                       on_check=lambda e, o: checks.append((e.parent, e.action, e.nxt, e.depth - 1, check_label(e, o))))
+    return result, checks
+
+
+def check_rows(env, task: Task, checks: list) -> tuple[np.ndarray, np.ndarray]:
+    """The checked candidates' feature rows (as the network reads them) and their labels."""
+    from foldenv.candidates import as_rows
+
+    features = env.context(task)[1]
+    rows = [features.describe(s, d, [(a, n)])[1] for s, a, n, d, _ in checks]
+    rows = as_rows(np.concatenate(rows)) if rows else np.zeros((0, env.observation_space.shape[1]), np.float32)
+    return rows, np.array([c[4] for c in checks], np.float32)
 
 
 def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print, workers: int = 1, address: str | None = None):
@@ -84,14 +111,19 @@ def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print, workers: int 
     bar.close()
     env = FoldCandidatesEnv(tasks, max_candidates=cfg.max_candidates)
     obs, acts, masks, rets = [], [], [], []
+    c_rows, c_labels = [], []
     summary = []
-    for task, result in zip(tasks, results):  # in task order, however the jobs finished
-        if isinstance(result, JobFailure):
-            summary.append({"task": task.name, "status": "error", "reason": result.reason})
+    for task, outcome in zip(tasks, results):  # in task order, however the jobs finished
+        if isinstance(outcome, JobFailure):
+            summary.append({"task": task.name, "status": "error", "reason": outcome.reason})
             continue
+        result, checks = outcome
         s = result.stats()
         summary.append({"task": task.name, "status": s["status"], "checks": s["reachability_checks"],
                         "wall_s": s["wall_s"]})
+        rows, labels = check_rows(env, task, checks)  # solved or not, its checks say what is reachable
+        c_rows.append(rows)
+        c_labels.append(labels)
         if not result.solved:
             continue
         pairs = expert_pairs(env, task, result)
@@ -106,9 +138,12 @@ def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print, workers: int 
             rets.append(ret)
     env.close()
     solved = sum(s["status"] == "solved" for s in summary)
-    log(f"expert: {solved}/{len(tasks)} training tasks solved by BFS, {len(acts)} (state, action) pairs")
+    c_rows = np.concatenate(c_rows) if c_rows else np.zeros((0, env.observation_space.shape[1]), np.float32)
+    c_labels = np.concatenate(c_labels) if c_labels else np.zeros(0, np.float32)
+    log(f"expert: {solved}/{len(tasks)} training tasks solved by BFS, {len(acts)} (state, action) pairs, "
+        f"{len(c_labels)} checks ({int((c_labels == 0).sum())} refused)")
     return (np.array(obs, np.float32), np.array(acts, np.int64), np.array(masks, bool),
-            np.array(rets, np.float32)), summary
+            np.array(rets, np.float32), c_rows, c_labels), summary
 
 
 def make_vec_env(cfg: TrainConfig, tasks: list[Task]):
@@ -148,7 +183,7 @@ def behaviour_clone(model, data, cfg: TrainConfig, writer=None) -> float:
     import torch.nn.functional as F
     from tqdm import tqdm
 
-    obs, acts, masks, rets = data
+    obs, acts, masks, rets, c_rows, c_labels = data
     if len(acts) == 0:
         raise RuntimeError("no expert data: BFS solved none of the training tasks (raise expert.max_checks?)")
     policy = model.policy
@@ -157,8 +192,13 @@ def behaviour_clone(model, data, cfg: TrainConfig, writer=None) -> float:
     width = int(np.flatnonzero(masks.any(0)).max()) + 1
     obs, masks = obs[:, :width], masks[:, :width]
     obs_t, acts_t, rets_t = torch.as_tensor(obs), torch.as_tensor(acts), torch.as_tensor(rets)
+    scorer = policy.mlp_extractor
+    # The feasibility head (when the policy has one) learns from every expert check, a batch of
+    # checks beside each batch of plan steps.
+    feasible = getattr(scorer, "feasible", None) is not None and len(c_labels) > 0 and cfg.bc.check_weight > 0
+    c_rows_t, c_labels_t = torch.as_tensor(c_rows), torch.as_tensor(c_labels)
     policy.set_training_mode(True)
-    loss = float("nan")
+    loss = l_check = float("nan")
     bar = tqdm(range(cfg.bc.epochs), desc="behaviour cloning", unit="epoch")
     for epoch in bar:
         order = rng.permutation(len(acts))
@@ -168,6 +208,11 @@ def behaviour_clone(model, data, cfg: TrainConfig, writer=None) -> float:
             l_pi = -log_prob.mean()
             l_v = F.mse_loss(values.flatten(), rets_t[idx])
             total = l_pi + cfg.bc.vf_coef * l_v
+            if feasible:
+                ci = torch.as_tensor(rng.integers(len(c_labels), size=cfg.bc.check_batch_size))
+                l_c = F.binary_cross_entropy_with_logits(scorer.feasibility_logits(c_rows_t[ci]), c_labels_t[ci])
+                total = total + cfg.bc.check_weight * l_c
+                l_check = l_c.item()
             opt.zero_grad()
             total.backward()
             opt.step()
@@ -175,9 +220,11 @@ def behaviour_clone(model, data, cfg: TrainConfig, writer=None) -> float:
         with torch.no_grad():
             _, lp = cloned_log_probs(policy, obs_t, acts_t, masks)
             acc = float((lp > np.log(0.5)).float().mean())
-        bar.set_postfix(nll=f"{loss:.3f}", p_gt_half=f"{acc:.2f}")
+        bar.set_postfix(nll=f"{loss:.3f}", p_gt_half=f"{acc:.2f}", **({"check_bce": f"{l_check:.3f}"} if feasible else {}))
         if writer is not None:
             writer.add_scalar("bc/nll", loss, epoch)
+            if feasible:
+                writer.add_scalar("bc/check_bce", l_check, epoch)
             writer.add_scalar("bc/frac_expert_prob_over_half", acc, epoch)
     return loss
 
@@ -234,7 +281,7 @@ def train(cfg: TrainConfig, resume: str | None = None, log=print, workers: int =
         log(f"resumed from {resume} at {model.num_timesteps} timesteps")
     else:
         model = MaskablePPO(SetPolicy, venv, seed=cfg.seed, device="cpu", verbose=0,
-                            policy_kwargs=dict(net_arch=list(cfg.net_arch)),
+                            policy_kwargs=dict(net_arch=list(cfg.net_arch), feasibility=cfg.feasibility),
                             tensorboard_log=str(out / "tb"), **ppo_kw)
         data, summary = collect_expert(cfg, tasks, log, workers, address)
         (out / "expert.json").write_text(json.dumps(summary, indent=1))

@@ -4,5 +4,6 @@
 tasks: configs/eval/chairs_wide_tasks.yaml
 planners: [bfs, hand, learned]
 model: null           # the shipped model
-time_limit: 240      # s of wall time per plan: BFS folds the chair fully in 24-43 s idle, past 180 s with the machine shared
+max_checks: 4000      # reachability checks per plan: the budget, so solved counts do not depend on the machine's load
+time_limit: 900      # s per plan: only a guard, far above what the check budget takes
 out: runs/eval/chairs_wide

@@ -4,5 +4,6 @@
 tasks: configs/eval/chest_tasks.yaml
 planners: [bfs, hand, learned]
 model: null           # the shipped model
-time_limit: 60       # s of wall time per plan (the machine shared: BFS's longest plan here, times 2 or more)
+max_checks: 3000      # reachability checks per plan: the budget, so solved counts do not depend on the machine's load
+time_limit: 600      # s per plan: only a guard, far above what the check budget takes
 out: runs/eval/chest
