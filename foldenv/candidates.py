@@ -16,6 +16,8 @@ features that mean the same thing on any object, grasp list and robot:
 - what the other arms hold (the same role fractions);
 - for a fold: the joint's type, its hold rule, whether it heads toward the goal, the fold
   steps left to the goal and the fold steps this candidate covers;
+- what the search's checks so far found of the same transition (`CheckHistory`): refused at
+  this object configuration, refused anywhere, passed anywhere;
 - the object's progress (joints at their goal, fold steps left) and the search depth.
 
 Geometry is pinocchio forward kinematics on the models the task already builds (the
@@ -24,6 +26,7 @@ object's and each arm's); no pybullet call and no reachability check is made her
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,6 +46,7 @@ FEATURES = (
     "link_parent", "link_child", "link_neither", "link_needed", "movable_after",
     "other_holds", "other_parent", "other_child", "other_neither",
     "revolute", "prismatic", "hold_child", "toward_goal", "steps_left", "steps_covered", "ends_at_goal",
+    "refused_here", "refused_before", "passed_before",
     "joints_done", "steps_left_total", "movable_now", "arms_holding", "depth",
 )
 N_FEATURES = len(FEATURES)
@@ -50,6 +54,50 @@ _AT = {name: i for i, name in enumerate(FEATURES)}
 FEATURE_BOUND = 10.0  # features are clipped to +-this (they are O(1): metres, fractions, steps / 10)
 STEP_SCALE = 10.0  # fold steps are divided by this (a full fold is 10-20 steps)
 DEPTH_SCALE = 20.0
+HISTORY_CAP = 3  # checks of the same transition counted, as a fraction of this
+
+
+class CheckHistory:
+    """What one search's (or one episode's) reachability checks found, per transition.
+
+    A grasp refused with the object in one configuration is usually refused again from another
+    stance with the object the same (its IK does not depend on the other arm), while one that
+    passed somewhere is likely reachable: most of a search's refused checks on a new object are
+    such repeats. A transition is the arm and grasp for a grasp, the arm and the grasp it lets go
+    for a release, the joint, target and held grasps for a fold; "here" adds the object's joints.
+    """
+
+    def __init__(self) -> None:
+        self.refused_here: Counter = Counter()
+        self.refused: Counter = Counter()
+        self.passed: Counter = Counter()
+        self.version = 0  # bumped by every record (a cached answer from before is stale)
+
+    @staticmethod
+    def _keys(state: WorldState, action: Action) -> tuple:
+        held = state.stance.held()
+        if action.kind == "release":
+            what = ("release", action.arm, held.get(action.arm))
+        elif action.kind == "fold":
+            what = (action, tuple(sorted(held.items())))
+        else:
+            what = action
+        return what, (what, state.config.key()[1])
+
+    def record(self, state: WorldState, action: Action, passed: bool) -> None:
+        what, here = self._keys(state, action)
+        if passed:
+            self.passed[what] += 1
+        else:
+            self.refused[what] += 1
+            self.refused_here[here] += 1
+        self.version += 1
+
+    def facts(self, state: WorldState, action: Action) -> tuple[float, float, float]:
+        """(refused here, refused anywhere, passed anywhere), each a count over HISTORY_CAP, capped at 1."""
+        what, here = self._keys(state, action)
+        return tuple(min(c, HISTORY_CAP) / HISTORY_CAP
+                     for c in (self.refused_here[here], self.refused[what], self.passed[what]))
 
 
 @dataclass(frozen=True)
@@ -138,9 +186,10 @@ class CandidateFeatures:
         return list(self.graph.candidates(state))
 
     def describe(self, state: WorldState, depth: int = 0,
-                 candidates: list[tuple[Action, WorldState]] | None = None
-                 ) -> tuple[list[tuple[Action, WorldState]], np.ndarray]:
-        """The candidates of `state` (or those given) and their (n, N_FEATURES) features."""
+                 candidates: list[tuple[Action, WorldState]] | None = None,
+                 history: CheckHistory | None = None) -> tuple[list[tuple[Action, WorldState]], np.ndarray]:
+        """The candidates of `state` (or those given) and their (n, N_FEATURES) features;
+        `history`: the checks made so far (none: a search that has checked nothing)."""
         cands = self.candidates(state) if candidates is None else candidates
         out = np.zeros((len(cands), N_FEATURES), np.float32)
         if not cands:
@@ -204,7 +253,18 @@ class CandidateFeatures:
             f[_AT["other_holds"]] = len(others) / A
             if others:
                 f[_AT["other_parent"]:_AT["other_neither"] + 1] = np.mean([self._role(o, unfinished) for o in others], axis=0)
+        if history is not None:
+            out[:, HISTORY_COLUMNS] = history_columns(state, cands, history)
         return cands, out
+
+
+HISTORY_COLUMNS = slice(_AT["refused_here"], _AT["passed_before"] + 1)
+
+
+def history_columns(state: WorldState, cands, history: CheckHistory) -> np.ndarray:
+    """The history features (columns HISTORY_COLUMNS) of the candidates of `state`: a dictionary
+    lookup each, so a planner refreshes them after every check without describing the state again."""
+    return np.array([history.facts(state, a) for a, _ in cands], np.float32).reshape(len(cands), 3)
 
 
 def _part(shapes, grasp_pose: np.ndarray, axes: tuple[int, int]) -> tuple[float, float, float]:

@@ -60,7 +60,8 @@ class CandidateHeuristic:
     """log pi(candidate | state, depth) from the candidate-set network, over the state's candidates."""
 
     def __init__(self, graph, model, path: str | Path = ""):
-        from foldenv.candidates import N_FEATURES, CandidateFeatures, as_rows
+        from foldenv.candidates import HISTORY_COLUMNS, N_FEATURES, CandidateFeatures, CheckHistory, as_rows, \
+            history_columns
 
         shape = model.observation_space.shape
         if len(shape) != 2 or shape[1] != 1 + N_FEATURES:
@@ -70,31 +71,53 @@ class CandidateHeuristic:
         self.scorer = model.policy.mlp_extractor
         self.features = CandidateFeatures(graph)
         self._rows = as_rows
+        self._history_columns, self._at = history_columns, HISTORY_COLUMNS
         self.key = graph.key
+        self.history = CheckHistory()  # this search's checks so far, which the features read
+        # (state, depth) -> [history version, candidates, their features, distribution]: a state is
+        # described once; after a check only its history columns are refreshed, and the network
+        # runs again only when they changed.
         self._cache: dict = {}
         self.evaluations = 0
         self.feature_s = 0.0  # time spent describing candidates (for the per-candidate cost)
         self.candidates = 0
 
+    def checked(self, edge, outcome) -> None:
+        """A check the search made: what the features say of the same transition changes."""
+        from planners.search import Success
+
+        self.history.record(edge.parent, edge.action, isinstance(outcome, Success))
+
     def distribution(self, state, depth: int = 0) -> dict:
-        """action -> log-probability among the candidates of `state` at `depth`."""
+        """action -> log-probability among the candidates of `state` at `depth`, given the checks so far."""
         k = (state.key(), depth)
-        out = self._cache.get(k)
-        if out is None:
-            import time
+        entry = self._cache.get(k)
+        if entry is not None and entry[0] == self.history.version:
+            return entry[3]
+        import time
 
-            import torch
-
-            t0 = time.perf_counter()
-            cands, feats = self.features.describe(state, depth)
-            self.feature_s += time.perf_counter() - t0
+        t0 = time.perf_counter()
+        if entry is None:
+            cands, feats = self.features.describe(state, depth, history=self.history)
             self.candidates += len(cands)
-            with torch.no_grad():
-                s = self.scorer.scores(torch.as_tensor(self._rows(feats)[None]))[0].numpy().astype(float)
-            lp = s - np.logaddexp.reduce(s) if len(s) else s
-            out = {a: float(v) for (a, _), v in zip(cands, lp)}
-            self._cache[k] = out
-            self.evaluations += 1
+        else:
+            _, cands, feats, out = entry
+            hist = self._history_columns(state, cands, self.history)
+            if np.array_equal(hist, feats[:, self._at]):
+                entry[0] = self.history.version
+                self.feature_s += time.perf_counter() - t0
+                return out
+            feats = feats.copy()
+            feats[:, self._at] = hist
+        self.feature_s += time.perf_counter() - t0
+        import torch
+
+        with torch.no_grad():
+            s = self.scorer.scores(torch.as_tensor(self._rows(feats)[None]))[0].numpy().astype(float)
+        lp = s - np.logaddexp.reduce(s) if len(s) else s
+        out = {a: float(v) for (a, _), v in zip(cands, lp)}
+        self._cache[k] = [self.history.version, cands, feats, out]
+        self.evaluations += 1
         return out
 
     def log_prob(self, state, action, depth: int = 0) -> float:

@@ -75,7 +75,7 @@ def make_frontier(planner: str, graph: StanceGraph, model: str | None = None,
         from planners.learned import policy_frontier
 
         heuristic = heuristic_for(graph, model)
-        return policy_frontier(heuristic.log_prob, graph.key)
+        return policy_frontier(heuristic.log_prob, graph.key, checked=getattr(heuristic, "checked", None))
     raise ValueError(f"unknown planner {planner!r}; choose one of {PLANNERS}")
 
 

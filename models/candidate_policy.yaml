@@ -2,6 +2,7 @@ seed: 0
 net_arch:
 - 64
 - 64
+feasibility: true
 tasks:
 - n: 12
   ranges:
@@ -26,6 +27,7 @@ tasks:
     torso:
     - 0.05
     - 0.25
+    torso_over_limits: false
     problems: []
   base: configs/tasks/fold_chair.yaml
 - n: 8
@@ -51,6 +53,7 @@ tasks:
     torso:
     - 0.05
     - 0.25
+    torso_over_limits: false
     problems: []
   base: configs/tasks/fold_chair_left.yaml
 - n: 8
@@ -76,6 +79,7 @@ tasks:
     torso:
     - 0.05
     - 0.25
+    torso_over_limits: false
     problems: []
   base: configs/tasks/chest_of_drawers.yaml
 max_candidates: 128
@@ -89,6 +93,8 @@ bc:
   batch_size: 256
   learning_rate: 0.001
   vf_coef: 0.5
+  check_weight: 1.0
+  check_batch_size: 512
 ppo:
   timesteps: 1536
   n_envs: 1
@@ -100,4 +106,4 @@ ppo:
   ent_coef: 0.0
   max_episode_steps: 40
 checkpoint_every: 512
-out: runs/train/default
+out: /tmp/train_h1

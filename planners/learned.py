@@ -21,11 +21,13 @@ MIN_LOG_PROB = -30.0  # an impossible-looking action still gets a finite cost
 
 
 def policy_frontier(log_prob: Callable[..., float], key: Callable[[Any], Hashable],
-                    depth_cost: float = 0.0) -> PriorityFrontier:
+                    depth_cost: float = 0.0, checked: Callable[[Any, Any], None] | None = None) -> PriorityFrontier:
     """A PriorityFrontier ordering edges by path cost under the policy.
 
     `log_prob(state, action[, depth])`; `depth_cost` adds a constant per step (0: pure policy
-    likelihood; larger: more breadth-first).
+    likelihood; larger: more breadth-first). `checked(edge, outcome)` hears every check: a
+    policy that reads the search's refusals changes its mind, and an edge is scored again
+    when it comes to the top of the queue.
     """
     # Path cost of each reached state, keyed by the state actually reached. A fold that stops
     # short reaches a state the policy did not choose: it keeps its parent's cost, so the
@@ -40,4 +42,4 @@ def policy_frontier(log_prob: Callable[..., float], key: Callable[[Any], Hashabl
     def reached(edge, state, c: float) -> None:
         cost[key(state)] = c if key(state) == key(edge.nxt) else cost.get(key(edge.parent), 0.0)
 
-    return PriorityFrontier(score, reached)
+    return PriorityFrontier(score, reached, on_checked=checked, rescore=checked is not None)

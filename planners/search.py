@@ -106,7 +106,9 @@ class Frontier(Protocol):
 
     A frontier may also define ``reached(edge, state)``: called when the edge last
     popped passed its check and reached ``state``, which may differ from ``edge.nxt``
-    (a fold that stopped short); the children of ``state`` are pushed next.
+    (a fold that stopped short); the children of ``state`` are pushed next. And
+    ``checked(edge, outcome)``: called with every check's outcome (an order that learns
+    from the search's refusals).
     """
 
     def push(self, edge: Edge, depth: int) -> None: ...
@@ -136,29 +138,49 @@ class PriorityFrontier:
 
     ``on_reached(edge, state, score)`` hears each edge that passed its check, the state it
     reached (not always ``edge.nxt``: a fold may stop short) and the edge's score (a path-cost
-    score keeps the cost of the state's children's parent from it).
+    score keeps the cost of the state's children's parent from it). ``on_checked(edge,
+    outcome)`` hears every check. With ``rescore``, a score that can change as the search
+    learns (from ``on_checked``) is asked again when its edge comes to the top, and an edge
+    whose score has grown goes back in the queue (lazy re-prioritisation): a score only ever
+    recomputed from a finite history, so every edge is still popped and checked in the end.
     """
 
     def __init__(self, score: Callable[[Any, Any, Any, int], float],
-                 on_reached: Callable[[Edge, Any, float], None] | None = None) -> None:
+                 on_reached: Callable[[Edge, Any, float], None] | None = None,
+                 on_checked: Callable[[Edge, Any], None] | None = None, rescore: bool = False) -> None:
         self._score = score
         self._on_reached = on_reached
+        self._on_checked = on_checked
+        self._rescore = rescore
         self._heap: list[tuple[float, int, Edge]] = []
         self._counter = itertools.count()  # tie-break keeps pops deterministic
         self._popped: tuple[Edge, float] | None = None
+        self.rescored = 0  # edges sent back because their score grew
 
     def push(self, edge: Edge, depth: int) -> None:
         s = self._score(edge.parent, edge.action, edge.nxt, depth)
         heapq.heappush(self._heap, (s, next(self._counter), edge))
 
     def pop(self) -> Edge:
-        s, _, edge = heapq.heappop(self._heap)
-        self._popped = (edge, s)
-        return edge
+        while True:
+            s, _, edge = heapq.heappop(self._heap)
+            if self._rescore and self._heap:
+                now = self._score(edge.parent, edge.action, edge.nxt, edge.depth)
+                if now > s + 1e-9 and now > self._heap[0][0]:
+                    heapq.heappush(self._heap, (now, next(self._counter), edge))
+                    self.rescored += 1
+                    continue
+                s = now
+            self._popped = (edge, s)
+            return edge
 
     def reached(self, edge: Edge, state: Any) -> None:
         if self._on_reached is not None and self._popped is not None and self._popped[0] is edge:
             self._on_reached(edge, state, self._popped[1])
+
+    def checked(self, edge: Edge, outcome: Any) -> None:
+        if self._on_checked is not None:
+            self._on_checked(edge, outcome)
 
     def __len__(self) -> int:
         return len(self._heap)
@@ -251,6 +273,7 @@ def search(
     capped: list[Edge] = []  # edges refused only as far as the problem's caps let them be checked
     relax = getattr(problem, "relax", None)
     notify = getattr(frontier, "reached", None)
+    heard = getattr(frontier, "checked", None)
 
     def finish(status: str, reason: str, plan: list[PlanStep] | None = None) -> SearchResult:
         stats.nodes_reached = len(parents)
@@ -305,6 +328,8 @@ def search(
             stats.record(outcome)
             if on_check is not None:
                 on_check(edge, outcome)
+            if heard is not None:
+                heard(edge, outcome)
             reached = edge.nxt
             if isinstance(outcome, Failure) and outcome.capped:
                 capped.append(edge)

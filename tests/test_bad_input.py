@@ -37,12 +37,14 @@ def one_line_error(loader, path) -> str:
 
 
 @pytest.mark.parametrize("text, field, what", [
-    ("bc: {epochz: 3}\n", "bc.epochz", "unknown field; known: batch_size, epochs, learning_rate, vf_coef"),
+    ("bc: {epochz: 3}\n", "bc.epochz", "unknown field; known: batch_size, check_batch_size, check_weight, epochs, learning_rate, vf_coef"),
     ("tasks: {ranges: {seat_hieght: [0.4, 0.5]}}\n", "tasks.ranges.seat_hieght", "unknown field; known: base_dx"),
     ("seed: -1\n", "seed", "must be >= 0, got -1"),
     ("seed: 0.5\n", "seed", "must be an integer, got 0.5"),
     ("net_arch: [64, 6.5]\n", "net_arch[1]", "must be an integer, got 6.5"),
     ("net_arch: []\n", "net_arch", "must have at least 1 item(s)"),
+    ("feasibility: 'yes'\n", "feasibility", "must be true or false"),
+    ("bc: {check_weight: -1}\n", "bc.check_weight", "must be >= 0, got -1"),
     ("expert: {time_limit: 0}\n", "expert.time_limit", "must be > 0, got 0"),
     ("bc: {epochs: '300'}\n", "bc.epochs", "must be an integer, got '300'"),
     ("bc: {learning_rate: .nan}\n", "bc.learning_rate", "must be a finite number, got nan"),
@@ -69,7 +71,8 @@ def test_train_config_errors(tmp_path, text, field, what):
     ("planners: []\n", "planners", "must have at least 1 item(s)"),
     ("time_limit: 0\n", "time_limit", "must be > 0, got 0"),
     ("time_limit: -1\n", "time_limit", "must be > 0, got -1"),
-    ("colour: 1\n", "colour", "unknown field; known: max_tasks, model, out, planners, tasks, time_limit, workers"),
+    ("max_checks: 0\n", "max_checks", "must be > 0, got 0"),
+    ("colour: 1\n", "colour", "unknown field; known: max_checks, max_tasks, model, out, planners, tasks, time_limit, workers"),
 ])
 def test_eval_config_errors(tmp_path, text, field, what):
     path = write(tmp_path, text)
@@ -86,6 +89,7 @@ def test_eval_config_yaml_syntax_error(tmp_path):
 # The command line --------------------------------------------------------------------
 @pytest.mark.parametrize("argv, flag, what", [
     (["plan", "--seed", "-1"], "--seed", "must be an integer in [0, 4294967295], got '-1'"),
+    (["eval", "--max-checks", "0"], "--max-checks", "must be an integer > 0, got '0'"),
     (["plan", "--seed", "1.5"], "--seed", "must be an integer >= 0, got '1.5'"),
     (["plan", "--time-limit", "nan"], "--time-limit", "must be a finite number of seconds > 0, got 'nan'"),
     (["plan", "--time-limit", "0"], "--time-limit", "must be a finite number of seconds > 0, got '0'"),

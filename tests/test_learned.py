@@ -185,9 +185,21 @@ def test_shipped_model_needs_fewer_checks_on_the_default_task(default_plan):
     bfs = default_plan
     learned = plan_task(default_plan.task, "learned")
     assert bfs.solved and learned.solved
-    # The candidate-set model, trained across families (not on this task alone): 511 learned vs
-    # 1465 BFS checks when it was shipped (the older index-based model of this one task: 122).
-    assert learned.stats()["reachability_checks"] * 2 <= bfs.stats()["reachability_checks"]
+    # The candidate-set model, trained across families (not on this task alone): 1002 learned vs
+    # 1465 BFS checks as shipped (the model before it, without the feasibility head and the check
+    # history: 511; it missed the held-out targets below).
+    assert learned.stats()["reachability_checks"] * 1.25 <= bfs.stats()["reachability_checks"]
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not DEFAULT_MODEL.is_file(), reason="no shipped model")
+def test_shipped_model_transfers_to_the_held_out_table():
+    from foldenv.config import load_tasks
+
+    task = next(t for t in load_tasks("configs/eval/table_tasks.yaml") if t.name == "table_3000_004")
+    checks = {p: plan_task(task, p, max_checks=3000).stats()["reachability_checks"] for p in ("hand", "learned")}
+    # A family training never saw: 32 checks as shipped, against hand 139 and BFS 243.
+    assert checks["learned"] * 2 <= checks["hand"], checks
 
 
 def test_missing_model_is_a_clear_error(tmp_path, capsys):
@@ -441,6 +453,11 @@ def test_expert_data_holds_every_check_of_the_searches_with_its_outcome(tmp_path
     assert summary[0]["status"] == "solved" and len(labels) == summary[0]["checks"] > len(acts)
     assert (rows[:, 0] == 1).all() and rows.shape[1] == obs.shape[2]
     assert (labels == 0).sum() > 0 and (labels == 1).sum() >= len(acts)  # refusals, and every plan step passed
+    from foldenv.candidates import FEATURES
+
+    # Rows and plan steps read the search's history as it stood: later checks see earlier refusals.
+    refused = 1 + FEATURES.index("refused_before")
+    assert rows[0, refused] == 0 and rows[:, refused].max() > 0
     from foldenv.planning import plan_task
 
     r = plan_task(tasks[0], "bfs", max_checks=4000)
@@ -460,3 +477,54 @@ def yaml_load(path):
     import yaml
 
     return yaml.safe_load(open(path))
+
+
+def test_the_check_history_tells_a_refused_grasp_from_one_never_tried():
+    from foldenv.candidates import HISTORY_CAP, CheckHistory
+    from foldenv.stance import WorldState
+
+    env, graph, feats = _features("drop_leaf_table")
+    start = graph.start()
+    cands, _ = feats.describe(start, 0)
+    grasp = next(a for a, _ in cands if a.kind == "grasp")
+    history = CheckHistory()
+    history.record(start, grasp, passed=False)
+    _, f = feats.describe(start, 0, history=history)
+    i = [a for a, _ in cands].index(grasp)
+    cols = [_col(c) for c in ("refused_here", "refused_before", "passed_before")]
+    assert list(f[i, cols]) == [1 / HISTORY_CAP, 1 / HISTORY_CAP, 0] and (f[[j for j in range(len(f)) if j != i]][:, cols] == 0).all()
+    # The arms elsewhere, the object the same: still refused here. The object moved: refused before, not here.
+    moved_arms = WorldState(start.config, tuple(q + 0.1 for q in start.robot_q))
+    assert history.facts(moved_arms, grasp)[0] == 1 / HISTORY_CAP
+    other = graph.target(start, next(a for a, _ in cands if a.kind == "grasp" and a != grasp))
+    assert history.facts(start, grasp) == history.facts(moved_arms, grasp)
+    for _ in range(5):
+        history.record(moved_arms, grasp, passed=True)
+    assert history.facts(start, grasp)[2] == 1.0  # counts are capped
+    assert other is not None
+    env.close()
+
+
+def test_a_score_that_grows_sends_its_edge_back_and_every_edge_is_still_popped():
+    from planners.search import Edge, PriorityFrontier
+
+    scores = {"a": 1.0, "b": 2.0, "c": 3.0}
+    edges = {k: Edge(None, k, k, 1) for k in scores}
+    plain, lazy = (PriorityFrontier(lambda p, a, n, d: scores[a], rescore=r) for r in (False, True))
+    for f in (plain, lazy):
+        for e in edges.values():
+            f.push(e, 1)
+    scores["a"] = 2.5  # what the search learned since a was pushed makes it look worse
+    assert plain.pop().action == "a"
+    assert [lazy.pop().action for _ in range(3)] == ["b", "a", "c"] and lazy.rescored == 1 and len(lazy) == 0
+
+
+@pytest.mark.slow
+def test_the_learned_search_hears_its_checks_and_rescoring_keeps_it_complete(tiny_model):
+    from planners.search import Failure
+
+    task = load_task("configs/tasks/drop_leaf_table.yaml")  # a family the tiny model never saw
+    heard = []
+    r = plan_task(task, "learned", model=str(tiny_model), max_checks=3000,
+                  on_check=lambda e, o: heard.append(isinstance(o, Failure)))
+    assert r.solved and len(heard) == r.stats()["reachability_checks"] and any(heard)

@@ -36,23 +36,40 @@ def training_tasks(cfg: TrainConfig) -> list[Task]:
     return out
 
 
-def expert_pairs(env, task: Task, result) -> list[tuple[np.ndarray, int, np.ndarray]]:
-    """(observation, chosen slot, mask of real candidates) along a BFS plan, in the env's encoding.
+def expert_data(env, task: Task, result, checks: list) -> tuple[list, np.ndarray, np.ndarray]:
+    """What one expert search teaches: its plan's (observation, chosen slot, mask) pairs and the
+    feature rows and labels of every check it made, each as the search saw it then.
 
-    The search's own candidate order, so the chosen slot is where the plan's action sits among
-    the candidates of the state it was taken from; the depth is the step's index in the plan.
+    The checks are replayed in the order made, with a `CheckHistory` of those before: a check's
+    row, and a plan step's observation (the candidates of its state, in the search's order,
+    at the moment the search checked the step), read the history as the learned planner's
+    features will. Depth is the step's index in the plan.
     """
-    out = []
-    for depth, step in enumerate(result.plan):
-        cands, obs = env.observation_of(task, step.state_before, depth)
-        slot = next((i for i, (a, _) in enumerate(cands) if a == step.action), None)
-        if slot is None:
-            raise RuntimeError(f"{task.name}: the plan's step {depth} ({step.action.label()}) is not a candidate "
-                               "of its state: the candidates differ from the search's")
-        mask = np.zeros(env.max_candidates, bool)
-        mask[:len(cands)] = True
-        out.append((obs, slot, mask))
-    return out
+    from foldenv.candidates import CheckHistory, as_rows
+
+    features = env.context(task)[1]
+    steps = {(step.state_before.key(), step.action): depth for depth, step in enumerate(result.plan)}
+    pairs: dict[int, tuple] = {}
+    history = CheckHistory()
+    rows = []
+    for state, action, nxt, depth, label in checks:
+        step = steps.get((state.key(), action))
+        if step is not None and label > 0 and step not in pairs:
+            cands, feats = features.describe(state, step, history=history)
+            slot = next((i for i, (a, _) in enumerate(cands) if a == action), None)
+            if slot is None:
+                raise RuntimeError(f"{task.name}: the plan's step {step} ({action.label()}) is not a candidate "
+                                   "of its state: the candidates differ from the search's")
+            mask = np.zeros(env.max_candidates, bool)
+            mask[:len(cands)] = True
+            pairs[step] = (env.encode(feats, task), slot, mask)
+        rows.append(features.describe(state, depth, [(action, nxt)], history)[1])
+        history.record(state, action, label > 0)
+    if result.solved and len(pairs) != len(result.plan):
+        raise RuntimeError(f"{task.name}: {len(result.plan) - len(pairs)} plan steps are not among the search's checks")
+    rows = as_rows(np.concatenate(rows)) if rows else np.zeros((0, env.observation_space.shape[1]), np.float32)
+    return [pairs[i] for i in sorted(pairs)] if result.solved else [], rows, \
+        np.array([c[4] for c in checks], np.float32)
 
 
 def expert_task(cfg: TrainConfig, task: Task) -> Task:
@@ -87,16 +104,6 @@ def expert_plan(job: tuple[dict, float, int]):
     return result, checks
 
 
-def check_rows(env, task: Task, checks: list) -> tuple[np.ndarray, np.ndarray]:
-    """The checked candidates' feature rows (as the network reads them) and their labels."""
-    from foldenv.candidates import as_rows
-
-    features = env.context(task)[1]
-    rows = [features.describe(s, d, [(a, n)])[1] for s, a, n, d, _ in checks]
-    rows = as_rows(np.concatenate(rows)) if rows else np.zeros((0, env.observation_space.shape[1]), np.float32)
-    return rows, np.array([c[4] for c in checks], np.float32)
-
-
 def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print, workers: int = 1, address: str | None = None):
     from tqdm import tqdm
 
@@ -121,12 +128,11 @@ def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print, workers: int 
         s = result.stats()
         summary.append({"task": task.name, "status": s["status"], "checks": s["reachability_checks"],
                         "wall_s": s["wall_s"]})
-        rows, labels = check_rows(env, task, checks)  # solved or not, its checks say what is reachable
+        pairs, rows, labels = expert_data(env, task, result, checks)  # solved or not, its checks teach
         c_rows.append(rows)
         c_labels.append(labels)
         if not result.solved:
             continue
-        pairs = expert_pairs(env, task, result)
         n = len(pairs)
         for i, (o, a, m) in enumerate(pairs):
             remaining = n - i  # steps to the goal from here, the last one earning the bonus

@@ -1,12 +1,14 @@
 # The shipped model (models/candidate_policy.zip): BFS solutions of training tasks drawn about
 # three base tasks (the chair from its right and its left, the chest of drawers; the drop-leaf
-# table is the held-out family and appears nowhere here), each solution step a (candidate set,
-# chosen slot) pair cloned into the candidate-set network (foldenv.set_policy) on
-# foldenv/FoldCandidates-v0; then ppo.timesteps of MaskablePPO fine-tuning on the same tasks.
-# The shipped model was trained before the left chair's and the chest's task files took
-# `grasps: auto`: on their hand grasp lists (the network reads any list; not retrained since).
+# table is the held-out family and appears nowhere here). Each solution step becomes a (candidate
+# set, chosen slot) pair and every check the BFS searches made, refused ones included, a
+# (candidate, passed) pair, both described as the search saw them then (foldenv.candidates,
+# CheckHistory); both are cloned into the candidate-set network (foldenv.set_policy, its policy
+# and its feasibility head); then ppo.timesteps of MaskablePPO fine-tuning on
+# foldenv/FoldCandidates-v0.
 seed: 0
 net_arch: [64, 64]    # the shared candidate scorer's hidden sizes
+feasibility: true     # the head that scores each candidate's chance of passing its check
 max_candidates: 128
 tasks:                # per base task: n draws from ranges (training/tasks.py TaskRanges), seed + its index
   - base: configs/tasks/fold_chair.yaml
@@ -28,6 +30,8 @@ bc:
   batch_size: 256
   learning_rate: 0.001
   vf_coef: 0.5
+  check_weight: 1.0   # the feasibility head's loss on the expert searches' checks
+  check_batch_size: 512
 ppo:
   timesteps: 1536
   n_envs: 1

@@ -16,7 +16,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from foldenv.candidates import FEATURE_BOUND, N_FEATURES, CandidateFeatures, as_rows
+from foldenv.candidates import FEATURE_BOUND, N_FEATURES, CandidateFeatures, CheckHistory, as_rows
 from foldenv.config import Task
 from foldenv.envs.fold_chair import WorldOwner, _LazyReachability, resolve_tasks
 from foldenv.loader import ConfigError
@@ -56,7 +56,8 @@ class FoldCandidatesEnv(gym.Env, WorldOwner):
     | 1 + f   | feature f of `foldenv.candidates.FEATURES` (clipped to +-10)            |
 
     The search depth feature counts the transitions taken in this episode (as the search
-    counts them from its start), not the attempts.
+    counts them from its start), not the attempts; the history features (`refused_here`,
+    `refused_before`, `passed_before`) count this episode's attempts, as a search counts its checks.
 
     ## Rewards
 
@@ -116,6 +117,7 @@ class FoldCandidatesEnv(gym.Env, WorldOwner):
         self._task: Task | None = None
         self._state: WorldState | None = None
         self._depth = 0
+        self._history = CheckHistory()
         self._cands: list = []
         self._obs: np.ndarray | None = None
         self.work: Counter = Counter()  # reachability checks made and answers reused, since construction
@@ -142,9 +144,10 @@ class FoldCandidatesEnv(gym.Env, WorldOwner):
         obs[:n] = as_rows(features)
         return obs
 
-    def observation_of(self, task: Task, state: WorldState, depth: int = 0) -> tuple[list, np.ndarray]:
+    def observation_of(self, task: Task, state: WorldState, depth: int = 0,
+                       history: CheckHistory | None = None) -> tuple[list, np.ndarray]:
         """The candidates of `state` in `task` and the observation that offers them."""
-        cands, feats = self.context(task)[1].describe(state, depth)
+        cands, feats = self.context(task)[1].describe(state, depth, history=history)
         return cands, self.encode(feats, task)
 
     # Gymnasium API --------------------------------------------------------------------------
@@ -164,7 +167,7 @@ class FoldCandidatesEnv(gym.Env, WorldOwner):
         return mask
 
     def _observe(self) -> np.ndarray:
-        self._cands, self._obs = self.observation_of(self._task, self._state, self._depth)
+        self._cands, self._obs = self.observation_of(self._task, self._state, self._depth, self._history)
         return self._obs.copy()
 
     def _info(self, **extra) -> dict:
@@ -183,6 +186,7 @@ class FoldCandidatesEnv(gym.Env, WorldOwner):
         self._task = task
         self._state = self.context(task)[0].start()
         self._depth = 0
+        self._history = CheckHistory()
         obs = self._observe()
         return obs, self._info(task=task.name, is_success=False)
 
@@ -213,6 +217,7 @@ class FoldCandidatesEnv(gym.Env, WorldOwner):
                 self.work["reachability_checks"] += 1
                 out = out if isinstance(out, Failure) else (out.state if out.state is not None else nxt)
                 outcomes[key] = out
+            self._history.record(self._state, action_i, not isinstance(out, Failure))
             if isinstance(out, Failure):
                 failure = out.reason
             else:
