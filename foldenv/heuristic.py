@@ -60,8 +60,7 @@ class CandidateHeuristic:
     """log pi(candidate | state, depth) from the candidate-set network, over the state's candidates."""
 
     def __init__(self, graph, model, path: str | Path = ""):
-        from foldenv.candidates import HISTORY_COLUMNS, N_FEATURES, CandidateFeatures, CheckHistory, as_rows, \
-            history_columns
+        from foldenv.candidates import N_FEATURES, CandidateFeatures, CheckHistory, as_rows
 
         shape = model.observation_space.shape
         if len(shape) != 2 or shape[1] != 1 + N_FEATURES:
@@ -71,7 +70,6 @@ class CandidateHeuristic:
         self.scorer = model.policy.mlp_extractor
         self.features = CandidateFeatures(graph)
         self._rows = as_rows
-        self._history_columns, self._at = history_columns, HISTORY_COLUMNS
         self.key = graph.key
         self.history = CheckHistory()  # this search's checks so far, which the features read
         # (state, depth) -> [history version, candidates, their features, distribution]: a state is
@@ -96,19 +94,21 @@ class CandidateHeuristic:
             return entry[3]
         import time
 
+        from foldenv.candidates import HISTORY_COLUMNS, history_columns
+
         t0 = time.perf_counter()
         if entry is None:
             cands, feats = self.features.describe(state, depth, history=self.history)
             self.candidates += len(cands)
         else:
             _, cands, feats, out = entry
-            hist = self._history_columns(state, cands, self.history)
-            if np.array_equal(hist, feats[:, self._at]):
+            hist = history_columns(state, cands, self.history)
+            if np.array_equal(hist, feats[:, HISTORY_COLUMNS]):
                 entry[0] = self.history.version
                 self.feature_s += time.perf_counter() - t0
                 return out
             feats = feats.copy()
-            feats[:, self._at] = hist
+            feats[:, HISTORY_COLUMNS] = hist
         self.feature_s += time.perf_counter() - t0
         import torch
 

@@ -164,13 +164,13 @@ class PriorityFrontier:
     def pop(self) -> Edge:
         while True:
             s, _, edge = heapq.heappop(self._heap)
-            if self._rescore and self._heap:
+            if self._rescore:
                 now = self._score(edge.parent, edge.action, edge.nxt, edge.depth)
-                if now > s + 1e-9 and now > self._heap[0][0]:
+                if now > s + 1e-9 and self._heap and now > self._heap[0][0]:
                     heapq.heappush(self._heap, (now, next(self._counter), edge))
                     self.rescored += 1
                     continue
-                s = now
+                s = now  # the last edge too: its reached state's cost comes from its current score
             self._popped = (edge, s)
             return edge
 

@@ -481,7 +481,7 @@ def yaml_load(path):
 
 def test_the_check_history_tells_a_refused_grasp_from_one_never_tried():
     from foldenv.candidates import HISTORY_CAP, CheckHistory
-    from foldenv.stance import WorldState
+    from foldenv.stance import Configuration, WorldState
 
     env, graph, feats = _features("drop_leaf_table")
     start = graph.start()
@@ -495,13 +495,12 @@ def test_the_check_history_tells_a_refused_grasp_from_one_never_tried():
     assert list(f[i, cols]) == [1 / HISTORY_CAP, 1 / HISTORY_CAP, 0] and (f[[j for j in range(len(f)) if j != i]][:, cols] == 0).all()
     # The arms elsewhere, the object the same: still refused here. The object moved: refused before, not here.
     moved_arms = WorldState(start.config, tuple(q + 0.1 for q in start.robot_q))
-    assert history.facts(moved_arms, grasp)[0] == 1 / HISTORY_CAP
-    other = graph.target(start, next(a for a, _ in cands if a.kind == "grasp" and a != grasp))
-    assert history.facts(start, grasp) == history.facts(moved_arms, grasp)
+    assert history.facts(moved_arms, grasp) == history.facts(start, grasp) == (1 / HISTORY_CAP, 1 / HISTORY_CAP, 0)
+    moved_object = WorldState(Configuration(start.stance, tuple(q + 0.3 for q in start.object_q)), start.robot_q)
+    assert history.facts(moved_object, grasp) == (0, 1 / HISTORY_CAP, 0)
     for _ in range(5):
         history.record(moved_arms, grasp, passed=True)
     assert history.facts(start, grasp)[2] == 1.0  # counts are capped
-    assert other is not None
     env.close()
 
 
