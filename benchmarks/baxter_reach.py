@@ -19,8 +19,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from foldenv.config import load_task
-from foldenv.robots import load_robot
+from foldenv.model.task import load_task
+from foldenv.model.robots import load_robot
 from planners.ik import IKSettings, solve_ik
 
 ROBOT = "configs/robots/baxter.yaml"

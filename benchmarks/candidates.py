@@ -1,8 +1,8 @@
 """How cheap are the learned heuristic's candidate features and scores?
 
-For each task, the candidates of its start state are described with `foldenv.candidates`
+For each task, the candidates of its start state are described with `foldenv.envs.candidates`
 (pinocchio FK only; no pybullet, no reachability check) with cold FK caches, and scored by the
-set network (`foldenv.set_policy.SetScorer`, untrained, the shipped size). Prints µs per
+set network (`foldenv.learning.set_policy.SetScorer`, untrained, the shipped size). Prints µs per
 candidate for each; last line: one JSON object of the medians.
 """
 
@@ -21,9 +21,9 @@ TASKS = ("fold_chair", "fold_chair_left", "fold_chair_auto", "chest_of_drawers",
 def main() -> None:
     import torch
 
-    from foldenv.candidates import as_rows
+    from foldenv.envs.candidates import as_rows
     from foldenv.envs.fold_candidates import FoldCandidatesEnv
-    from foldenv.set_policy import SetScorer
+    from foldenv.learning.set_policy import SetScorer
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=50)

@@ -22,7 +22,7 @@ from pathlib import Path
 import gymnasium as gym
 
 import foldenv  # noqa: F401  registers the environment
-from foldenv.transition_cache import TransitionCache
+from foldenv.graph.transition_cache import TransitionCache
 
 SCRIPT = (
     ["left gripper: grasp back_right_tube_55"]  # unreachable from the start

@@ -15,10 +15,10 @@ import csv
 import json
 from pathlib import Path
 
-from foldenv.config import DEFAULT_TASK, load_task
-from foldenv.execution import ExecSettings, Perturbation, run_trial
-from foldenv.plan_io import plan_document
-from foldenv.planning import plan_task
+from foldenv.model.task import DEFAULT_TASK, load_task
+from foldenv.execution.executor import ExecSettings, Perturbation, run_trial
+from foldenv.planning.plan_io import plan_document
+from foldenv.planning.plan_task import plan_task
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -33,8 +33,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default="runs/execute_sweep")
     args = ap.parse_args(argv)
     if args.plan:
-        from foldenv.config import task_from_dict
-        from foldenv.plan_io import read_plan
+        from foldenv.model.task import task_from_dict
+        from foldenv.planning.plan_io import read_plan
 
         doc = read_plan(args.plan)
         task = task_from_dict(doc["task"], f"{args.plan}: task")

@@ -15,11 +15,11 @@ from collections import Counter
 
 import numpy as np
 
-from foldenv.chair import REAR_LEG_JOINT, SEAT_JOINT
-from foldenv.config import DEFAULT_TASK, load_task
-from foldenv.reachability import Reachability
-from foldenv.stance import Configuration, Stance, WorldState
-from foldenv.world import World
+from foldenv.model.chair import REAR_LEG_JOINT, SEAT_JOINT
+from foldenv.model.task import DEFAULT_TASK, load_task
+from foldenv.graph.reachability import Reachability
+from foldenv.core.stance import Configuration, Stance, WorldState
+from foldenv.sim.world import World
 
 
 def held_by_an_arm(reach: Reachability, object_q, grasp: str, seed: int) -> bool:

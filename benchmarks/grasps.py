@@ -2,7 +2,7 @@
 
 For every shipped task file's object (the chair from its dimensions, any `object.urdf`) and
 any URDF under configs/objects/ no task names, generates the grasp candidates
-(`foldenv.grasp_generation`, with the task's own settings and its robot's gripper; the default
+(`foldenv.model.grasp_generation`, with the task's own settings and its robot's gripper; the default
 settings and the PR2's for an object no task names) `--repeat` times
 and prints the median wall time and the grasps kept, in total and per link. Last line: one JSON object {object: {"seconds": .., "grasps": .., "per_link": {..}}}.
 """
@@ -15,10 +15,10 @@ import statistics
 import time
 from pathlib import Path
 
-from foldenv.articulated import ArticulatedObject
-from foldenv.assets import CONFIG_DIR
-from foldenv.config import load_task
-from foldenv.grasp_generation import GenerationSettings, NoGraspError, generate, robot_gripper
+from foldenv.model.articulated import ArticulatedObject
+from foldenv.core.assets import CONFIG_DIR
+from foldenv.model.task import load_task
+from foldenv.model.grasp_generation import GenerationSettings, NoGraspError, generate, robot_gripper
 
 
 def objects() -> dict[str, tuple[str, ArticulatedObject, Path | None, GenerationSettings, object]]:

@@ -14,9 +14,9 @@ import json
 
 import numpy as np
 
-from foldenv.config import DEFAULT_TASK, load_task, load_tasks
-from foldenv.loader import read_yaml
-from foldenv.planning import plan_task
+from foldenv.model.task import DEFAULT_TASK, load_task, load_tasks
+from foldenv.core.loader import read_yaml
+from foldenv.planning.plan_task import plan_task
 
 # (g_weight, h_weight) of planners.best_first.heuristic_frontier; "_deep": ties go to the deeper edge.
 VARIANTS = {"astar": (1.0, 1.0), "astar_deep": (0.999, 1.0), "w15_deep": (0.999, 1.5), "w05": (1.0, 0.5),

@@ -9,11 +9,11 @@ where), and the deepest holding-pad contact. Last line: one JSON object (mm).
 import json
 import sys
 
-from foldenv.config import load_task, task_from_dict
-from foldenv.plan_io import plan_document, read_plan
-from foldenv.planning import plan_task
-from foldenv.validate import max_penetration, validate_plan
-from foldenv.world import World
+from foldenv.model.task import load_task, task_from_dict
+from foldenv.planning.plan_io import plan_document, read_plan
+from foldenv.planning.plan_task import plan_task
+from foldenv.validate.replay import max_penetration, validate_plan
+from foldenv.sim.world import World
 
 
 def main() -> None:

@@ -1,7 +1,7 @@
 """Plan tasks with BFS and print wall time and the work done.
 
 Per task, last line: one JSON object (task, wall_s, steps, expansions, reachability_checks,
-ik_solves, collision_checks, valid: the plan passes foldenv.validate).
+ik_solves, collision_checks, valid: the plan passes foldenv.validate.replay).
 Run: python benchmarks/plan.py [--task FILE ...] [--all] [--profile] (default: the default task;
 --all: every task file in configs/tasks/).
 """
@@ -11,11 +11,11 @@ import cProfile
 import json
 import pstats
 
-from foldenv.assets import CONFIG_DIR
-from foldenv.config import DEFAULT_TASK, load_task
-from foldenv.plan_io import plan_document
-from foldenv.planning import plan_task
-from foldenv.validate import validate_plan
+from foldenv.core.assets import CONFIG_DIR
+from foldenv.model.task import DEFAULT_TASK, load_task
+from foldenv.planning.plan_io import plan_document
+from foldenv.planning.plan_task import plan_task
+from foldenv.validate.replay import validate_plan
 
 
 def main() -> None:

@@ -17,7 +17,7 @@ import json
 import time
 from pathlib import Path
 
-from foldenv.cli import main as foldenv
+from foldenv.cli.main import main as foldenv
 
 
 def timed_eval(tasks: str, planners: str, workers: int, out: Path, config: str) -> float:

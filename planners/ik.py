@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from foldenv.robot import ArmKinematics
+from foldenv.model.robot import ArmKinematics
 
 
 @dataclass(frozen=True)

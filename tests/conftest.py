@@ -10,13 +10,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from foldenv.config import load_task
-from foldenv.reachability import Reachability
-from foldenv.robots import load_robot
+from foldenv.model.task import load_task
+from foldenv.graph.reachability import Reachability
+from foldenv.model.robots import load_robot
 
 PR2 = load_robot()
 HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
-from foldenv.world import World
+from foldenv.sim.world import World
 
 HOME_Q = PR2.home_q()
 
@@ -35,7 +35,7 @@ def task():
 @pytest.fixture(scope="session")
 def default_plan(task):
     """BFS's plan of the default task, planned once for the session (the full fold takes ~35 s)."""
-    from foldenv.planning import plan_task
+    from foldenv.planning.plan_task import plan_task
 
     result = plan_task(task, time_limit=240)
     assert result.solved, result.search.reason

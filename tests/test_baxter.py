@@ -10,15 +10,15 @@ import numpy as np
 import pytest
 import yaml
 
-from foldenv.assets import REPO_ROOT
-from foldenv.bullet import pybullet as p
-from foldenv.config import load_task
-from foldenv.plan_io import plan_document
-from foldenv.planning import plan_task
-from foldenv.reachability import Reachability
-from foldenv.robots import load_robot
-from foldenv.validate import DENSE_STEP, DENSE_STEP_PRISMATIC, dense_steps, validate_plan
-from foldenv.world import World
+from foldenv.core.assets import REPO_ROOT
+from foldenv.core.bullet import pybullet as p
+from foldenv.model.task import load_task
+from foldenv.planning.plan_io import plan_document
+from foldenv.planning.plan_task import plan_task
+from foldenv.graph.reachability import Reachability
+from foldenv.model.robots import load_robot
+from foldenv.validate.replay import DENSE_STEP, DENSE_STEP_PRISMATIC, dense_steps, validate_plan
+from foldenv.sim.world import World
 
 BAXTER_FILE = REPO_ROOT / "configs" / "robots" / "baxter.yaml"
 TASK_FILE = REPO_ROOT / "configs" / "tasks" / "baxter_bar_chair.yaml"

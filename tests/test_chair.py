@@ -10,14 +10,14 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from foldenv.articulated import ArticulatedObject
-from foldenv.chair import REAR_LEG_JOINT, SEAT_JOINT, ChairDims, chair_urdf, named_configurations, write_chair_urdf
-from foldenv.config import DEFAULT_GRASPS, ConfigError, ObjectSpec, Scene, task_from_dict
-from foldenv.robots import load_robot
+from foldenv.model.articulated import ArticulatedObject
+from foldenv.model.chair import REAR_LEG_JOINT, SEAT_JOINT, ChairDims, chair_urdf, named_configurations, write_chair_urdf
+from foldenv.model.task import DEFAULT_GRASPS, ConfigError, ObjectSpec, Scene, task_from_dict
+from foldenv.model.robots import load_robot
 
 PR2 = load_robot()
 HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
-from foldenv.world import World
+from foldenv.sim.world import World
 
 
 def aabb(world: World, link: str) -> np.ndarray:
@@ -204,7 +204,7 @@ def test_rear_legs_forced_past_limits(world):
 
 def test_masses_and_centres_of_mass_from_the_geometry(world):
     """Steel tubes and a plywood panel: a chair of a few kg whose hinges feel gravity."""
-    from foldenv.chair import STEEL_DENSITY, STEEL_WALL, WOOD_DENSITY
+    from foldenv.model.chair import STEEL_DENSITY, STEEL_WALL, WOOD_DENSITY
 
     d = ChairDims()
     c = world.client

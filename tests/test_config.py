@@ -8,8 +8,8 @@ import textwrap
 import pytest
 import yaml
 
-from foldenv.chair import REAR_LEG_JOINT, SEAT_JOINT, ChairDims, write_chair_urdf
-from foldenv.config import DEFAULT_GRASPS, DEFAULT_TASK, ConfigError, load_task, load_tasks, task_from_dict
+from foldenv.model.chair import REAR_LEG_JOINT, SEAT_JOINT, ChairDims, write_chair_urdf
+from foldenv.model.task import DEFAULT_GRASPS, DEFAULT_TASK, ConfigError, load_task, load_tasks, task_from_dict
 
 
 def test_default_task():

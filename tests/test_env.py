@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 
 import foldenv  # noqa: F401  registers the environment
-from foldenv.config import DEFAULT_TASK, load_task
+from foldenv.model.task import DEFAULT_TASK, load_task
 from foldenv.envs.fold_chair import FoldChairEnv, TaskDistribution
-from foldenv.stance import Configuration, Stance, WorldState
-from foldenv.stance_graph import Action
-from foldenv.transition_cache import CachedTransition, TransitionCache
+from foldenv.core.stance import Configuration, Stance, WorldState
+from foldenv.graph.stance_graph import Action
+from foldenv.graph.transition_cache import CachedTransition, TransitionCache
 from planners.search import Failure
 
 ENV_ID = "foldenv/FoldChair-v0"
@@ -84,7 +84,7 @@ def test_out_of_range_action_raises_value_error():
 
 
 def test_unknown_task_or_grasp_is_a_clear_error():
-    from foldenv.grasps import ConfigError
+    from foldenv.model.grasps import ConfigError
 
     with pytest.raises(ConfigError, match="nor a config name"):
         FoldChairEnv("no_such_task")
@@ -308,7 +308,7 @@ def test_time_limit_truncates(shared_cache):
 def test_episode_following_the_planners_plan_reaches_the_goal():
     """The planner's plan for the default task's seat fold in half-radian steps, each fold
     replayed one lattice step at a time."""
-    from foldenv.planning import plan_task
+    from foldenv.planning.plan_task import plan_task
 
     task = load_task(DEFAULT_TASK)
     task = replace(task, goal=task.scene.articulated.values({"seat_hinge": 1.0}),
@@ -489,7 +489,7 @@ def test_cached_steps_never_touch_pybullet(tmp_path):
 
 
 def test_crafted_cache_lines_with_valid_checksums_are_checked_against_the_task(tmp_path):
-    from foldenv.transition_cache import _record, entry_problem
+    from foldenv.graph.transition_cache import _record, entry_problem
 
     env = gym.make(ENV_ID, grasps=SMALL, cache=False)
     env.reset(seed=0)
@@ -534,7 +534,7 @@ def _play_args(**kw) -> Namespace:
 
 
 def test_play_runs_a_scripted_sequence(capsys):
-    from foldenv.cli import main
+    from foldenv.cli.main import main
 
     env = FoldChairEnv()
     seq = ",".join(str(index(env, n)) for n in (SEAT_UP, GRASP_SEAT, GRASP_BACK, SEAT_UP))
@@ -547,7 +547,7 @@ def test_play_runs_a_scripted_sequence(capsys):
 
 
 def test_play_reports_a_bad_action_number(capsys):
-    from foldenv.cli import main
+    from foldenv.cli.main import main
 
     assert main(["play", "--actions", "1,999"]) == 2
     err = capsys.readouterr().err
@@ -557,7 +557,7 @@ def test_play_reports_a_bad_action_number(capsys):
 
 
 def test_play_interactive_asks_again_on_bad_input_and_quits_on_eof():
-    from foldenv.play import run
+    from foldenv.cli.play import run
 
     env = FoldChairEnv()
     grasp = index(env, GRASP_SEAT)
@@ -576,7 +576,7 @@ def test_play_interactive_asks_again_on_bad_input_and_quits_on_eof():
 def test_play_records_a_gif(tmp_path):
     import imageio.v2 as imageio
 
-    from foldenv.play import run
+    from foldenv.cli.play import run
 
     env = FoldChairEnv()
     gif = tmp_path / "play.gif"
@@ -645,7 +645,7 @@ def test_candidate_env_same_seed_same_rollout():
 
 def test_candidate_env_too_many_candidates_names_the_task():
     from foldenv.envs.fold_candidates import FoldCandidatesEnv
-    from foldenv.loader import ConfigError
+    from foldenv.core.loader import ConfigError
 
     env = FoldCandidatesEnv("fold_chair", max_candidates=8)  # the chair's start offers 32
     with pytest.raises(ConfigError, match="fold_chair.*32 candidate transitions.*max_candidates=8"):

@@ -1,17 +1,17 @@
-"""foldenv.execution: a plan run in pybullet dynamics, the chair watched through markers, replans."""
+"""foldenv.execution.executor: a plan run in pybullet dynamics, the chair watched through markers, replans."""
 
 import math
 
 import numpy as np
 import pytest
 
-from foldenv.config import task_from_dict
-from foldenv.execution import (ExecSettings, Observation, Perturbation, estimated_task, plan_actions, plan_grasp_seeds,
+from foldenv.model.task import task_from_dict
+from foldenv.execution.executor import (ExecSettings, Observation, Perturbation, estimated_task, plan_actions, plan_grasp_seeds,
                                run_trial)
-from foldenv.plan_io import plan_document
-from foldenv.planning import plan_task, repair_plan
-from foldenv.robot import base_transform
-from foldenv.stance_graph import Action, StanceGraph
+from foldenv.planning.plan_io import plan_document
+from foldenv.planning.plan_task import plan_task, repair_plan
+from foldenv.model.robot import base_transform
+from foldenv.graph.stance_graph import Action, StanceGraph
 
 
 @pytest.fixture(scope="module")
@@ -65,7 +65,7 @@ def test_chair_base_off_drives_the_base_and_the_chair_tracks_the_plan(short):
     (["--record", "{file}/run.gif"], "--record", "is a file, not a folder"),
 ])
 def test_bad_execute_flags_are_usage_errors(tmp_path, capsys, argv, flag, what):
-    from foldenv.cli import main
+    from foldenv.cli.main import main
 
     file = tmp_path / "a_file"
     file.write_text("x")
@@ -77,7 +77,7 @@ def test_bad_execute_flags_are_usage_errors(tmp_path, capsys, argv, flag, what):
 
 
 def test_missing_plan_file_is_one_line(tmp_path, capsys):
-    from foldenv.cli import main
+    from foldenv.cli.main import main
 
     assert main(["execute", "--plan", str(tmp_path / "nope.json"), "--out", str(tmp_path / "out")]) == 2
     err = capsys.readouterr().err.strip()
@@ -135,7 +135,7 @@ def test_the_full_fold_plan_is_repaired_for_a_chair_2cm_3deg_off(task, default_p
 
 
 def test_a_failed_replay_is_repaired_by_a_search_from_the_last_state_it_reached(short):
-    from foldenv.validate import validate_plan
+    from foldenv.validate.replay import validate_plan
 
     task, _, result = short
     grasps = result.plan[:2]
@@ -171,8 +171,8 @@ def test_a_fixed_base_replans_for_where_the_robot_stands(short):
 
 
 def test_a_drawer_is_judged_in_millimetres_and_a_hinge_in_degrees():
-    from foldenv.config import load_task
-    from foldenv.execution import _deviation, on_plan
+    from foldenv.model.task import load_task
+    from foldenv.execution.executor import _deviation, on_plan
 
     s, plan_T = ExecSettings(), np.eye(4)
     table = load_task("configs/tasks/drop_leaf_table.yaml").scene.articulated.joints  # a drawer and a leaf hinge
@@ -200,7 +200,7 @@ def test_execute_reads_the_plans_embedded_grasps(short, tmp_path):
     import argparse
     import json
 
-    from foldenv.execute_cli import _load
+    from foldenv.cli.execute import _load
 
     _, doc, _ = short
     held = {g for s in doc["steps"] for g in s["stance_after"].values() if g}

@@ -9,12 +9,12 @@ import struct
 import numpy as np
 import pytest
 
-from foldenv.cli import main
-from foldenv.config import ConfigError, load_task
-from foldenv.geometry import Box, Cylinder, Sphere, link_shapes
-from foldenv.grasp_generation import GenerationSettings, NoGraspError, generate, generate_grasps, gripper_geometry
-from foldenv.grasps import load_grasps
-from foldenv.gripper import fit_grasps, grasp_problems
+from foldenv.cli.main import main
+from foldenv.model.task import ConfigError, load_task
+from foldenv.model.geometry import Box, Cylinder, Sphere, link_shapes
+from foldenv.model.grasp_generation import GenerationSettings, NoGraspError, generate, generate_grasps, gripper_geometry
+from foldenv.model.grasps import load_grasps
+from foldenv.model.gripper import fit_grasps, grasp_problems
 
 AUTO_TASK = "configs/tasks/fold_chair_auto.yaml"
 
@@ -205,7 +205,7 @@ def test_generation_settings_in_a_task_file(tmp_path, text, what):
 def test_settings_shape_the_candidates_and_survive_a_plan_file(tmp_path, task):
     import json
 
-    from foldenv.config import task_from_dict
+    from foldenv.model.task import task_from_dict
 
     path = tmp_path / "task.yaml"
     path.write_text("object: {grasps: auto, grasp_generation: {max_per_link: 4, tilts: [0.0]}}\n")
@@ -219,9 +219,9 @@ def test_generated_grasps_plan_and_validate(tmp_path):
     """With `grasps: auto` the planner folds the seat part way and the plan replays as valid."""
     import json
 
-    from foldenv.plan_io import plan_document
-    from foldenv.planning import plan_task
-    from foldenv.validate import validate_plan
+    from foldenv.planning.plan_io import plan_document
+    from foldenv.planning.plan_task import plan_task
+    from foldenv.validate.replay import validate_plan
 
     path = tmp_path / "seat.yaml"
     path.write_text("object: {grasps: auto}\ngoal: {seat_hinge: 1.0, rear_leg_hinge: 0.0}\n")

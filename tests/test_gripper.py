@@ -8,17 +8,17 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from foldenv import gripper
-from foldenv.chair import ChairDims, chair_urdf
-from foldenv.config import load_task
-from foldenv.gripper import fit_grasp, grasp_problems, link_shapes
-from foldenv.grasps import GraspPoint
-from foldenv.robots import load_robot
+from foldenv.model import gripper
+from foldenv.model.chair import ChairDims, chair_urdf
+from foldenv.model.task import load_task
+from foldenv.model.gripper import fit_grasp, grasp_problems, link_shapes
+from foldenv.model.grasps import GraspPoint
+from foldenv.model.robots import load_robot
 
 PR2 = load_robot()
 HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
-from foldenv.validate import max_penetration
-from foldenv.world import PENETRATION_TOL
+from foldenv.validate.replay import max_penetration
+from foldenv.sim.world import PENETRATION_TOL
 
 
 def pad_gap(world, arm: str) -> float:
@@ -133,8 +133,8 @@ def test_problem_grasp_is_refused_with_its_reason(task, shared_world):
     """The reachability check refuses a grasp the gripper cannot hold, naming why."""
     from dataclasses import replace
 
-    from foldenv.reachability import Reachability
-    from foldenv.stance import Configuration, Stance, WorldState
+    from foldenv.graph.reachability import Reachability
+    from foldenv.core.stance import Configuration, Stance, WorldState
 
     bad = _grasp("rear_legs", (0, -0.2475, -0.06), (math.pi, 0.0, math.pi / 4))
     world = shared_world
@@ -156,9 +156,9 @@ def test_default_plan_has_no_penetration_with_real_finger_widths(task, fresh_wor
     """Acceptance: the default plan, fingers at their real closing widths, every step including
     releases and retreats: nothing but a holding pad touches the chair deeper than 1 mm, and
     those pads sit on the surface of what they hold."""
-    from foldenv.plan_io import plan_document
-    from foldenv.planning import plan_task
-    from foldenv.validate import validate_plan
+    from foldenv.planning.plan_io import plan_document
+    from foldenv.planning.plan_task import plan_task
+    from foldenv.validate.replay import validate_plan
 
     result = plan_task(task, time_limit=240)
     assert result.solved, result.search.reason

@@ -1,4 +1,4 @@
-"""The hand-written heuristic (foldenv.hand_heuristic), its frontier (planners.best_first),
+"""The hand-written heuristic (foldenv.learning.hand_heuristic), its frontier (planners.best_first),
 the `hand` planner on the default task, and `--planner`/`--planners` on the command line."""
 
 import csv
@@ -6,14 +6,14 @@ import csv
 import pytest
 import yaml
 
-from foldenv.assets import CONFIG_DIR
-from foldenv.cli import main
-from foldenv.config import load_tasks
-from foldenv.hand_heuristic import HandHeuristic, Remaining
-from foldenv.plan_io import read_plan
-from foldenv.planning import plan_task
-from foldenv.stance import Configuration, Stance, WorldState
-from foldenv.stance_graph import StanceGraph
+from foldenv.core.assets import CONFIG_DIR
+from foldenv.cli.main import main
+from foldenv.model.task import load_tasks
+from foldenv.learning.hand_heuristic import HandHeuristic, Remaining
+from foldenv.planning.plan_io import read_plan
+from foldenv.planning.plan_task import plan_task
+from foldenv.core.stance import Configuration, Stance, WorldState
+from foldenv.graph.stance_graph import StanceGraph
 from planners.best_first import heuristic_frontier
 from planners.search import search
 from test_learned import Chain
@@ -56,9 +56,9 @@ def test_unheld_joints_cost_their_grasps_plus_their_fold_steps(h, task):
 
 
 def test_a_child_hold_rule_needs_one_grasp_per_drawer():
-    from foldenv.config import load_task
-    from foldenv.reachability import Reachability
-    from foldenv.world import World
+    from foldenv.model.task import load_task
+    from foldenv.graph.reachability import Reachability
+    from foldenv.sim.world import World
 
     task = load_task(CONFIG_DIR / "tasks" / "chest_of_drawers.yaml")  # 3 drawers, 0 -> 0.2 m in 0.1 m steps
     with World(task.scene) as world:

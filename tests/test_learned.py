@@ -6,11 +6,11 @@ import math
 
 import pytest
 
-from foldenv.cli import main
-from foldenv.config import load_task
-from foldenv.grasps import ConfigError
-from foldenv.heuristic import DEFAULT_MODEL
-from foldenv.planning import plan_task
+from foldenv.cli.main import main
+from foldenv.model.task import load_task
+from foldenv.model.grasps import ConfigError
+from foldenv.learning.heuristic import DEFAULT_MODEL
+from foldenv.planning.plan_task import plan_task
 from planners.learned import policy_frontier
 from planners.search import Failure, FifoFrontier, Success, search
 from training.config import load_train_config
@@ -171,9 +171,9 @@ def test_one_task_evaluation(tiny_model, tmp_path):
     assert "learned/bfs" in (tmp_path / "summary.md").read_text()
     assert (tmp_path / "checks.png").stat().st_size > 5000
     # And the learned planner's plan of it, with this model, passes the validator.
-    from foldenv.config import load_tasks
-    from foldenv.plan_io import plan_document
-    from foldenv.validate import validate_plan
+    from foldenv.model.task import load_tasks
+    from foldenv.planning.plan_io import plan_document
+    from foldenv.validate.replay import validate_plan
 
     result = plan_task(load_tasks("configs/eval/smoke.yaml")[0], "learned", model=str(tiny_model))
     assert result.solved and validate_plan(plan_document(result)) == []
@@ -194,7 +194,7 @@ def test_shipped_model_needs_fewer_checks_on_the_default_task(default_plan):
 @pytest.mark.slow
 @pytest.mark.skipif(not DEFAULT_MODEL.is_file(), reason="no shipped model")
 def test_shipped_model_transfers_to_the_held_out_table():
-    from foldenv.config import load_tasks
+    from foldenv.model.task import load_tasks
 
     task = next(t for t in load_tasks("configs/eval/table_tasks.yaml") if t.name == "table_3000_004")
     checks = {p: plan_task(task, p, max_checks=3000).stats()["reachability_checks"] for p in ("hand", "learned")}
@@ -212,8 +212,8 @@ def test_policy_heuristic_cache_key_is_what_the_network_sees(tmp_path):
     from sb3_contrib import MaskablePPO
 
     from foldenv.envs.fold_chair import FoldChairEnv
-    from foldenv.heuristic import PolicyHeuristic
-    from foldenv.stance import WorldState
+    from foldenv.learning.heuristic import PolicyHeuristic
+    from foldenv.core.stance import WorldState
 
     task = load_task()
     env = FoldChairEnv(task, mask="legal", cache=False)
@@ -239,7 +239,7 @@ def _features(task_name):
 
 
 def _col(name):
-    from foldenv.candidates import FEATURES
+    from foldenv.envs.candidates import FEATURES
 
     return FEATURES.index(name)
 
@@ -249,7 +249,7 @@ def test_candidates_are_the_searchs_and_their_features_say_what_they_do():
     start = graph.start()
     cands, f = feats.describe(start, 0)
     assert [a for a, _ in cands] == [a for a, _ in graph.candidates(start)]  # the set the search pushes
-    assert f.shape == (len(cands), len(__import__("foldenv.candidates", fromlist=["FEATURES"]).FEATURES))
+    assert f.shape == (len(cands), len(__import__("foldenv.envs.candidates", fromlist=["FEATURES"]).FEATURES))
     for (a, _), row in zip(cands, f):
         assert row[_col(a.kind)] == 1 and row[[_col(k) for k in ("grasp", "release", "fold")]].sum() == 1
         # A drawer moves while its pull is held (hold: child): grasping it lets one of three drawers move.
@@ -281,7 +281,7 @@ def test_features_need_no_pybullet():
 def _scorer(n_features, seed=0):
     import torch
 
-    from foldenv.set_policy import SetScorer
+    from foldenv.learning.set_policy import SetScorer
 
     torch.manual_seed(seed)
     return SetScorer(8, n_features, (16, 16))
@@ -291,7 +291,7 @@ def test_set_scorer_is_permutation_invariant_and_ignores_padding():
     import numpy as np
     import torch
 
-    from foldenv.candidates import as_rows
+    from foldenv.envs.candidates import as_rows
 
     env, graph, feats = _features("fold_chair")
     _, f = feats.describe(graph.start(), 0)
@@ -313,7 +313,7 @@ def test_set_scorer_is_permutation_invariant_and_ignores_padding():
 def test_candidate_heuristic_log_probs_normalise_over_the_candidates(tiny_model):
     import numpy as np
 
-    from foldenv.heuristic import CandidateHeuristic, heuristic_for
+    from foldenv.learning.heuristic import CandidateHeuristic, heuristic_for
 
     env, graph, feats = _features("drop_leaf_table")  # a family the tiny model never saw
     h = heuristic_for(graph, tiny_model)
@@ -363,7 +363,7 @@ def test_cloning_on_the_used_slots_gives_sb3s_log_probs_and_values():
     from gymnasium import spaces
     from sb3_contrib import MaskablePPO
 
-    from foldenv.set_policy import SetPolicy
+    from foldenv.learning.set_policy import SetPolicy
     from training.train import cloned_log_probs
 
     class Sets(gym.Env):  # spaces only: MaskablePPO builds its policy from an env's
@@ -389,7 +389,7 @@ def test_cloning_on_the_used_slots_gives_sb3s_log_probs_and_values():
 def test_the_feasibility_head_multiplies_the_policy_by_its_chance_of_passing():
     import torch
 
-    from foldenv.set_policy import SetScorer
+    from foldenv.learning.set_policy import SetScorer
 
     torch.manual_seed(0)
     rows = torch.ones(1, 6, 9)
@@ -411,7 +411,7 @@ def test_cloning_teaches_the_feasibility_head_which_checks_fail():
     from gymnasium import spaces
     from sb3_contrib import MaskablePPO
 
-    from foldenv.set_policy import SetPolicy
+    from foldenv.learning.set_policy import SetPolicy
     from training.config import BCSpec, TrainConfig
     from training.train import behaviour_clone
 
@@ -444,7 +444,7 @@ def test_cloning_teaches_the_feasibility_head_which_checks_fail():
 def test_expert_data_holds_every_check_of_the_searches_with_its_outcome(tmp_path):
     import numpy as np
 
-    from foldenv.config import load_tasks
+    from foldenv.model.task import load_tasks
     from training.config import TrainConfig
     from training.train import collect_expert
 
@@ -453,12 +453,12 @@ def test_expert_data_holds_every_check_of_the_searches_with_its_outcome(tmp_path
     assert summary[0]["status"] == "solved" and len(labels) == summary[0]["checks"] > len(acts)
     assert (rows[:, 0] == 1).all() and rows.shape[1] == obs.shape[2]
     assert (labels == 0).sum() > 0 and (labels == 1).sum() >= len(acts)  # refusals, and every plan step passed
-    from foldenv.candidates import FEATURES
+    from foldenv.envs.candidates import FEATURES
 
     # Rows and plan steps read the search's history as it stood: later checks see earlier refusals.
     refused = 1 + FEATURES.index("refused_before")
     assert rows[0, refused] == 0 and rows[:, refused].max() > 0
-    from foldenv.planning import plan_task
+    from foldenv.planning.plan_task import plan_task
 
     r = plan_task(tasks[0], "bfs", max_checks=4000)
     assert (labels > 0).sum() == r.stats()["checks_by_outcome"].get("ok", 0)
@@ -480,8 +480,8 @@ def yaml_load(path):
 
 
 def test_the_check_history_tells_a_refused_grasp_from_one_never_tried():
-    from foldenv.candidates import HISTORY_CAP, CheckHistory
-    from foldenv.stance import Configuration, WorldState
+    from foldenv.envs.candidates import HISTORY_CAP, CheckHistory
+    from foldenv.core.stance import Configuration, WorldState
 
     env, graph, feats = _features("drop_leaf_table")
     start = graph.start()

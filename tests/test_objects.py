@@ -12,13 +12,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from foldenv.assets import CONFIG_DIR, REPO_ROOT
-from foldenv.chair import chair_urdf
-from foldenv.config import ConfigError, load_task, load_tasks
-from foldenv.stance_graph import StanceGraph
-from foldenv.validate import validate_plan
-from foldenv.bullet import pybullet as p
-from foldenv.world import World
+from foldenv.core.assets import CONFIG_DIR, REPO_ROOT
+from foldenv.model.chair import chair_urdf
+from foldenv.model.task import ConfigError, load_task, load_tasks
+from foldenv.graph.stance_graph import StanceGraph
+from foldenv.validate.replay import validate_plan
+from foldenv.core.bullet import pybullet as p
+from foldenv.sim.world import World
 
 TABLE = CONFIG_DIR / "tasks" / "drop_leaf_table.yaml"
 CHEST = CONFIG_DIR / "tasks" / "chest_of_drawers.yaml"
@@ -91,7 +91,7 @@ def test_todays_task_files_and_suites_load_unchanged():
 
 @pytest.mark.parametrize("path", OBJECT_TASKS, ids=lambda p: p.stem)
 def test_shipped_tasks_load_and_their_documents_round_trip(path):
-    from foldenv.config import task_from_dict
+    from foldenv.model.task import task_from_dict
 
     task = load_task(path)
     again = task_from_dict(task.to_dict(), "round trip")
@@ -157,7 +157,7 @@ def test_bad_urdf_joints_name_the_file_and_the_joint(tmp_path, urdf_change, what
 
 
 def test_the_cli_reports_a_bad_object_in_one_line_with_exit_code_2(tmp_path, capsys):
-    from foldenv.cli import main
+    from foldenv.cli.main import main
 
     path = toy_task(tmp_path, extra="  on_floor: [wheel]\n")
     assert main(["plan", "--task", str(path), "--no-render", "--out", str(tmp_path / "out")]) == 2
@@ -238,8 +238,8 @@ def test_on_floor_links_must_stay_above_the_floor(tmp_path):
 # The shipped object families ------------------------------------------------------------
 @pytest.fixture(scope="module")
 def table_plan():
-    from foldenv.plan_io import plan_document
-    from foldenv.planning import plan_task
+    from foldenv.planning.plan_io import plan_document
+    from foldenv.planning.plan_task import plan_task
 
     task = load_task(TABLE)
     result = plan_task(task, "bfs")
@@ -248,7 +248,7 @@ def table_plan():
 
 
 def test_the_drop_leaf_table_is_planned_and_validated(table_plan):
-    from foldenv.reachability import Reachability
+    from foldenv.graph.reachability import Reachability
 
     task, doc = table_plan
     assert [s["kind"] for s in doc["steps"]].count("fold") == 2
@@ -293,7 +293,7 @@ def test_no_shipped_object_part_is_named_in_the_code():
         names |= set(task.scene.grasps)
     assert {"seat_hinge", "top_drawer", "leaf_hinge", "top_drawer_03"} <= names
     # perception.py places the chair's markers by link (owned by the execute work, issue 10 notes it).
-    allowed = {REPO_ROOT / "foldenv" / "chair.py", REPO_ROOT / "foldenv" / "perception.py"}
+    allowed = {REPO_ROOT / "foldenv" / "model" / "chair.py", REPO_ROOT / "foldenv" / "execution" / "perception.py"}
     patterns = [re.compile(rf"\b{re.escape(n)}\b" if "_" in n else rf"[\"']{re.escape(n)}[\"']") for n in sorted(names)]
     hits = []
     for folder in ("foldenv", "planners", "training"):
@@ -307,7 +307,7 @@ def test_no_shipped_object_part_is_named_in_the_code():
 
 def test_a_urdf_is_loaded_where_it_lies_with_meshes_relative_to_it(tmp_path):
     """A mesh beside the URDF (not beside the task file) is found: the URDF is not copied away."""
-    from foldenv.assets import erd_share
+    from foldenv.core.assets import erd_share
 
     mesh = erd_share() / "example-robot-data/robots/pr2_description/meshes/gripper_v0/gripper_palm.stl"
     folder = tmp_path / "objects" / "toy"
@@ -330,7 +330,7 @@ def test_a_urdf_is_loaded_where_it_lies_with_meshes_relative_to_it(tmp_path):
 
 
 def test_task_randomisation_is_generic_for_a_urdf_object_and_unchanged_for_the_chair():
-    from foldenv.chair import TRAINING_PROBLEMS
+    from foldenv.model.chair import TRAINING_PROBLEMS
     from training.tasks import TaskRanges, default_problems, draw_tasks, problems_for
 
     chest = load_task(CHEST)

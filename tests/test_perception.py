@@ -9,10 +9,10 @@ from functools import lru_cache
 import numpy as np
 import pytest
 
-from foldenv.articulated import ArticulatedObject
-from foldenv.config import load_task
-from foldenv.observe_cli import main as observe_main
-from foldenv.perception import (
+from foldenv.model.articulated import ArticulatedObject
+from foldenv.model.task import load_task
+from foldenv.cli.observe import main as observe_main
+from foldenv.execution.perception import (
     MarkerSimulator,
     PerceptionError,
     RotationError,
@@ -356,8 +356,8 @@ def test_cli_reports_bad_input_without_a_traceback(capsys):
 
 
 def test_markers_are_placed_by_the_objects_marker_file_and_a_bad_one_names_its_field(tmp_path):
-    from foldenv.loader import ConfigError
-    from foldenv.perception import GENERIC_MARKER, MARKER_DIR, default_markers, load_markers
+    from foldenv.core.loader import ConfigError
+    from foldenv.execution.perception import GENERIC_MARKER, MARKER_DIR, default_markers, load_markers
 
     obj = load_task().scene.articulated
     placed = load_markers(MARKER_DIR / "folding_chair.yaml", obj)

@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 import yaml
 
-from foldenv.assets import CONFIG_DIR
-from foldenv.cli import main
-from foldenv.config import load_task, load_tasks
-from foldenv.plan_io import plan_document
-from foldenv.planning import plan_task
-from foldenv.validate import validate_plan
+from foldenv.core.assets import CONFIG_DIR
+from foldenv.cli.main import main
+from foldenv.model.task import load_task, load_tasks
+from foldenv.planning.plan_io import plan_document
+from foldenv.planning.plan_task import plan_task
+from foldenv.validate.replay import validate_plan
 from planners.arm_motion import ArmMotionPlanner
 
 
@@ -116,8 +116,8 @@ def test_an_arm_query_past_the_search_deadline_does_not_run(world):
     """The deadline reaches the free-arm planner that reachability checks use."""
     import time
 
-    from foldenv.reachability import Reachability, ReachSettings
-    from foldenv.stance import Configuration, Stance, WorldState
+    from foldenv.graph.reachability import Reachability, ReachSettings
+    from foldenv.core.stance import Configuration, Stance, WorldState
     from planners.arm_motion import ArmMotionSettings
 
     task = load_task()
@@ -131,7 +131,7 @@ def test_an_arm_query_past_the_search_deadline_does_not_run(world):
 
 
 def reach_home():
-    from foldenv.robots import load_robot
+    from foldenv.model.robots import load_robot
 
     return load_robot().home_q()
 

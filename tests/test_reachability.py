@@ -8,16 +8,16 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from foldenv.chair import REAR_LEG_JOINT, SEAT_JOINT
-from foldenv.config import Scene
-from foldenv.reachability import Reachability, Transition
-from foldenv.robots import load_robot
+from foldenv.model.chair import REAR_LEG_JOINT, SEAT_JOINT
+from foldenv.model.task import Scene
+from foldenv.graph.reachability import Reachability, Transition
+from foldenv.model.robots import load_robot
 
 PR2 = load_robot()
 HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
-from foldenv.robot import RobotPose
-from foldenv.stance import Configuration, Stance, WorldState
-from foldenv.world import PLAN_MARGIN, World
+from foldenv.model.robot import RobotPose
+from foldenv.core.stance import Configuration, Stance, WorldState
+from foldenv.sim.world import PLAN_MARGIN, World
 from planners.arm_motion import ArmMotionPlanner, ArmMotionSettings, densify
 from planners.ik import solve_ik
 from planners.search import Failure

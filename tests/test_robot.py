@@ -7,13 +7,13 @@ import math
 import numpy as np
 import pytest
 
-from foldenv.robots import load_robot
+from foldenv.model.robots import load_robot
 
 PR2 = load_robot()
 HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
 ARMS = PR2.arm_names
 CONTINUOUS = PR2.arm("right").continuous
-from foldenv.robot import ArmKinematics
+from foldenv.model.robot import ArmKinematics
 from planners.ik import IKSettings, solve_ik
 
 

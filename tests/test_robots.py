@@ -11,10 +11,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from foldenv.assets import REPO_ROOT
-from foldenv.config import load_task
-from foldenv.loader import ConfigError
-from foldenv.robots import RobotModel, load_robot
+from foldenv.core.assets import REPO_ROOT
+from foldenv.model.task import load_task
+from foldenv.core.loader import ConfigError
+from foldenv.model.robots import RobotModel, load_robot
 
 PR2_FILE = REPO_ROOT / "configs" / "robots" / "pr2.yaml"
 
@@ -134,8 +134,8 @@ def test_fingers_that_open_toward_the_lower_limit(tmp_path):
 def test_the_toy_robot_in_a_task_world_and_env(toy, tmp_path):
     """The task names the toy robot; world, kinematics, stance graph and env take its arms and DoF."""
     from foldenv.envs.fold_chair import FoldChairEnv
-    from foldenv.reachability import Reachability
-    from foldenv.world import World
+    from foldenv.graph.reachability import Reachability
+    from foldenv.sim.world import World
 
     task_file = tmp_path / "task.yaml"
     task_file.write_text(f"robot: {{file: {toy}, joints: {{lift_joint: 0.05}}}}\n")
@@ -308,7 +308,7 @@ def test_no_robot_names_in_the_code():
 
 
 def test_a_bad_robot_file_stops_the_cli_with_one_line(tmp_path, capsys):
-    from foldenv.cli import main
+    from foldenv.cli.main import main
 
     robot = tmp_path / "robot.yaml"
     robot.write_text(PR2_TEXT.replace("tool_frame: r_gripper_tool_frame", "tool_frame: r_hand"))

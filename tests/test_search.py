@@ -410,8 +410,8 @@ def test_check_budget():
 def test_infeasible_placement_says_why():
     from dataclasses import replace
 
-    from foldenv.config import load_task
-    from foldenv.planning import plan_task
+    from foldenv.model.task import load_task
+    from foldenv.planning.plan_task import plan_task
 
     task = load_task()
     far = replace(task, scene=replace(task.scene, robot=replace(task.scene.robot, x=5.0)))
@@ -426,7 +426,7 @@ def _four_shipped_grasps(tmp_path):
     """A grasp file with four of the shipped grasps: fewer ways round a capped intersection."""
     import yaml
 
-    from foldenv.config import DEFAULT_GRASPS
+    from foldenv.model.task import DEFAULT_GRASPS
 
     keep = ("seat_right_edge_12", "backrest_top_right", "seat_right_edge_38", "back_right_tube_55")
     data = yaml.safe_load(DEFAULT_GRASPS.read_text())
@@ -440,10 +440,10 @@ def test_a_task_cap_one_cannot_solve_is_solved_by_relaxing(tmp_path):
     # Robot turned and set back from the chair, four of the shipped grasps, goal: seat up 0.5 rad.
     # At one sample per intersection the frontier empties (each first IK solution collides or
     # has no path); the default settings double the cap and solve it.
-    from foldenv.config import task_from_dict
-    from foldenv.plan_io import plan_document
-    from foldenv.planning import plan_task
-    from foldenv.validate import validate_plan
+    from foldenv.model.task import task_from_dict
+    from foldenv.planning.plan_io import plan_document
+    from foldenv.planning.plan_task import plan_task
+    from foldenv.validate.replay import validate_plan
 
     grasps = _four_shipped_grasps(tmp_path)
     task = task_from_dict({"name": "turned_away", "object": {"grasps": str(grasps)},
@@ -458,8 +458,8 @@ def test_a_task_cap_one_cannot_solve_is_solved_by_relaxing(tmp_path):
 def test_a_search_out_of_time_does_not_spin_on_relaxing(tmp_path):
     """Grasp sampling stops at the search's deadline: that must end the search, not count as a
     cap to raise (one clock, from plan_task's start, for sampling, arm queries and the search)."""
-    from foldenv.config import task_from_dict
-    from foldenv.planning import plan_task
+    from foldenv.model.task import task_from_dict
+    from foldenv.planning.plan_task import plan_task
 
     grasps = _four_shipped_grasps(tmp_path)
     task = task_from_dict({"name": "set_back", "object": {"grasps": str(grasps)},

@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from foldenv.cli import main
-from foldenv.config import load_tasks
+from foldenv.cli.main import main
+from foldenv.model.task import load_tasks
 from training.evaluate import COLUMNS, ERROR, OLD_COLUMNS, EvalConfig, evaluate
 from training.sweep import JobFailure, run_jobs
 

@@ -18,16 +18,16 @@ import numpy as np
 import pytest
 import yaml
 
-from foldenv.cli import main
-from foldenv.config import DEFAULT_TASK, load_task
-from foldenv.grasps import grasp_entries
-from foldenv.plan_io import plan_document
-from foldenv.planning import plan_task
-from foldenv.robots import load_robot
+from foldenv.cli.main import main
+from foldenv.model.task import DEFAULT_TASK, load_task
+from foldenv.model.grasps import grasp_entries
+from foldenv.planning.plan_io import plan_document
+from foldenv.planning.plan_task import plan_task
+from foldenv.model.robots import load_robot
 
 PR2 = load_robot()
 HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
-from foldenv.validate import validate_plan
+from foldenv.validate.replay import validate_plan
 
 RIGHT, LEFT = slice(0, 7), slice(7, 14)
 

@@ -9,13 +9,13 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from foldenv.assets import suppress_stdout
-from foldenv.robots import load_robot
+from foldenv.core.assets import suppress_stdout
+from foldenv.model.robots import load_robot
 
 PR2 = load_robot()
 HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
-from foldenv.stance import RESOLUTION, Configuration, Stance, WorldState
-from foldenv.world import PENETRATION_TOL, PLAN_MARGIN
+from foldenv.core.stance import RESOLUTION, Configuration, Stance, WorldState
+from foldenv.sim.world import PENETRATION_TOL, PLAN_MARGIN
 from planners.ik import solve_ik
 
 HOME_Q = HOME["right"] + HOME["left"]

@@ -8,7 +8,7 @@ from typing import Annotated
 
 from pydantic import Field
 
-from foldenv.loader import (FORBID, Bool, Fraction, Name, NonNegativeFloat, NonNegativeInt, PositiveFloat, PositiveInt,
+from foldenv.core.loader import (FORBID, Bool, Fraction, Name, NonNegativeFloat, NonNegativeInt, PositiveFloat, PositiveInt,
                             Seed, read_yaml, validate)
 from training.tasks import TaskRanges
 
@@ -73,7 +73,7 @@ class TrainConfig:
     __pydantic_config__ = FORBID
     seed: Seed = 0
     net_arch: Annotated[tuple[PositiveInt, ...], Field(min_length=1)] = (64, 64)  # the set scorer's hidden sizes
-    feasibility: Bool = True  # a head that scores each candidate's chance of passing its check (foldenv.set_policy)
+    feasibility: Bool = True  # a head that scores each candidate's chance of passing its check (foldenv.learning.set_policy)
     tasks: TaskSpec = TaskSpec()  # one base task (the older form); TrainConfigList: a list
     max_candidates: PositiveInt = 128  # the candidate env's slots (foldenv/FoldCandidates-v0)
     expert: ExpertSpec = ExpertSpec()

@@ -2,7 +2,7 @@
 
 Each (task, planner) plan is one job of `training.sweep.run_jobs`: in-process with one worker,
 a Ray task with more (or on a cluster). A job plans with a cold reachability cache (a new world
-per plan) and validates its plan with `foldenv.validate` before reporting it: only a plan that
+per plan) and validates its plan with `foldenv.validate.replay` before reporting it: only a plan that
 validates counts as solved. Rows stream to results.csv as jobs finish (a resumed run skips the
 rows already there); at the end results.csv is rewritten in task order, and summary.md (medians
 and each planner/BFS ratio, then one table per object family with ratios to BFS and to the
@@ -21,8 +21,8 @@ import numpy as np
 import yaml
 from pydantic import Field
 
-from foldenv.config import load_tasks
-from foldenv.loader import FORBID, ConfigError, Name, PositiveFloat, PositiveInt, load
+from foldenv.model.task import load_tasks
+from foldenv.core.loader import FORBID, ConfigError, Name, PositiveFloat, PositiveInt, load
 
 COLUMNS = ["task", "family", "planner", "solved", "found", "valid", "steps", "reachability_checks", "ik_solves",
            "collision_checks", "wall_s", "status", "reason"]
@@ -49,7 +49,7 @@ class EvalConfig:
 
 
 def check_planners(planners, where: str) -> tuple[str, ...]:
-    from foldenv.planning import PLANNERS
+    from foldenv.planning.plan_task import PLANNERS
 
     planners = tuple(planners)
     bad = [p for p in planners if p not in PLANNERS]
@@ -77,10 +77,10 @@ class PlanJob:
 
 def plan_and_validate(job: PlanJob) -> dict:
     """Plan, then validate the plan (here, on the worker): one results.csv row."""
-    from foldenv.config import task_from_dict
-    from foldenv.plan_io import plan_document
-    from foldenv.planning import plan_task
-    from foldenv.validate import validate_plan
+    from foldenv.model.task import task_from_dict
+    from foldenv.planning.plan_io import plan_document
+    from foldenv.planning.plan_task import plan_task
+    from foldenv.validate.replay import validate_plan
     from training.tasks import family
 
     task = task_from_dict(job.task, f"task {job.task.get('name')}")
@@ -166,7 +166,7 @@ def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None =
     if len(set(names)) != len(names):
         raise ConfigError(f"{cfg.tasks}: task names repeat; results are keyed by (task, planner)")
     if "learned" in planners:  # once here, not as a failed job per task
-        from foldenv.heuristic import DEFAULT_MODEL
+        from foldenv.learning.heuristic import DEFAULT_MODEL
 
         if not Path(cfg.model or DEFAULT_MODEL).is_file():
             raise ConfigError(f"model not found: {cfg.model or DEFAULT_MODEL}")
@@ -213,7 +213,7 @@ def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None =
     by_key = {(r["task"], r["planner"]): r for r in rows}
     # The summary shows every planner recorded on every task of the suite, so a resumed run that
     # adds one planner (--planners learned) is compared with the baselines already there.
-    from foldenv.planning import PLANNERS
+    from foldenv.planning.plan_task import PLANNERS
 
     complete = {p for p in (r["planner"] for r in rows) if all((n, p) in by_key for n in names)}
     shown = tuple(sorted(set(planners) | complete, key=lambda p: (PLANNERS.index(p) if p in PLANNERS else 99, p)))

@@ -6,7 +6,7 @@ with other seeds shares no task with training. A suite is written out as a task 
 
 Nothing here names an object's parts: start/goal pairs are the object's named
 configurations or joint values given in the config, and the generated chair's dimensions
-(and its own training problems, `foldenv.chair.TRAINING_PROBLEMS`) apply only to a task whose
+(and its own training problems, `foldenv.model.chair.TRAINING_PROBLEMS`) apply only to a task whose
 object is the generated chair.
 """
 
@@ -21,10 +21,10 @@ import numpy as np
 import yaml
 from pydantic import AfterValidator
 
-from foldenv.assets import REPO_ROOT
-from foldenv.chair import TRAINING_PROBLEMS
-from foldenv.config import JointValues, Task, load_task
-from foldenv.loader import FORBID, Bool, Float
+from foldenv.core.assets import REPO_ROOT
+from foldenv.model.chair import TRAINING_PROBLEMS
+from foldenv.model.task import JointValues, Task, load_task
+from foldenv.core.loader import FORBID, Bool, Float
 
 
 def _ordered(r: tuple[float, float]) -> tuple[float, float]:

@@ -4,7 +4,7 @@ Planner experience as supervision, in the spirit of Hauser, Bretl and Latombe's 
 search guidance: BFS solves the training tasks (drawn about several base tasks: object
 families), and each solution step becomes a (candidate set, chosen slot) pair on
 `foldenv/FoldCandidates-v0`, cloned into a MaskablePPO policy whose network is the shared
-candidate scorer (`foldenv.set_policy.SetPolicy`; its policy and value head trained on the
+candidate scorer (`foldenv.learning.set_policy.SetPolicy`; its policy and value head trained on the
 used slots, `cloned_log_probs`). MaskablePPO can then fine-tune the clone on the environment
 (`ppo.timesteps`). The config says how much of each.
 """
@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from foldenv.config import Task, load_task
+from foldenv.model.task import Task, load_task
 from training.config import TrainConfig
 from training.tasks import draw_tasks
 
@@ -45,7 +45,7 @@ def expert_data(env, task: Task, result, checks: list) -> tuple[list, np.ndarray
     at the moment the search checked the step), read the history as the learned planner's
     features will. Depth is the step's index in the plan.
     """
-    from foldenv.candidates import CheckHistory, as_rows
+    from foldenv.envs.candidates import CheckHistory, as_rows
 
     features = env.context(task)[1]
     steps = {(step.state_before.key(), step.action): depth for depth, step in enumerate(result.plan)}
@@ -93,8 +93,8 @@ def expert_plan(job: tuple[dict, float, int]):
     Returns the plan result and every check the search made, as (state, action, next state,
     depth of state, check_label): the failed checks teach the feasibility head what not to try.
     """
-    from foldenv.config import task_from_dict
-    from foldenv.planning import plan_task
+    from foldenv.model.task import task_from_dict
+    from foldenv.planning.plan_task import plan_task
 
     doc, time_limit, max_checks = job
     checks: list = []
@@ -274,7 +274,7 @@ def train(cfg: TrainConfig, resume: str | None = None, log=print, workers: int =
     out = Path(cfg.out)
     (out / "checkpoints").mkdir(parents=True, exist_ok=True)
     (out / "config.yaml").write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
-    from foldenv.set_policy import SetPolicy
+    from foldenv.learning.set_policy import SetPolicy
 
     tasks = training_tasks(cfg)
     venv = make_vec_env(cfg, tasks)

@@ -1,5 +1,5 @@
 # Grasp points of the bar-height folding chair (configs/tasks/baxter_bar_chair.yaml: seat at
-# 0.76 m, back 1.10 m, rear-leg hinge at 0.72 m; other dimensions as foldenv.chair.ChairDims()).
+# 0.76 m, back 1.10 m, rear-leg hinge at 0.72 m; other dimensions as foldenv.model.chair.ChairDims()).
 # The same points as configs/grasps/folding_chair.yaml, the back frame's moved up with the
 # taller frame: seat and rear-leg points are in their own link's frame, so they carry over.
 # Each is a pose of the tool frame in its link's frame (x approach, fingers close along y, the

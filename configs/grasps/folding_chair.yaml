@@ -1,7 +1,7 @@
-# Grasp points of the default folding chair (foldenv.chair.ChairDims()).
+# Grasp points of the default folding chair (foldenv.model.chair.ChairDims()).
 # Each is a pose of the PR2's gripper tool frame in its link's frame:
 # x is the approach direction (out of the palm), the fingers close along y, and the
-# tube or edge held runs along z. Every grasp must fit the gripper (foldenv.gripper.grasp_problems):
+# tube or edge held runs along z. Every grasp must fit the gripper (foldenv.model.gripper.grasp_problems):
 # pads flat on a face, the part between them over at least half their area, centred. xyz in metres, rpy in radians (URDF convention).
 # Link frames: back_frame = the chair frame (x forward, y to the chair's left, z up);
 # seat = at the seat hinge, x toward the front edge; rear_legs = at the rear-leg hinge,

@@ -3,7 +3,7 @@
     python configs/objects/make_urdfs.py
 
 Every part is a box (honest widths for a parallel gripper, cheap collision checks) whose mass
-and inertia come from its volume and material (foldenv.urdf_boxes). Each object's frame: x
+and inertia come from its volume and material (foldenv.model.urdf_boxes). Each object's frame: x
 forward (its front), y to its left, z up, origin on the floor below its middle.
 """
 
@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from foldenv.urdf_boxes import Box, joint_xml, link_xml
+from foldenv.model.urdf_boxes import Box, joint_xml, link_xml
 
 HERE = Path(__file__).resolve().parent
 CHIPBOARD, OAK, STEEL = 650.0, 700.0, 7850.0  # kg/m^3

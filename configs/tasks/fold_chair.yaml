@@ -2,7 +2,7 @@
 name: fold_chair
 object:
   grasps: configs/grasps/folding_chair.yaml
-  dims: {}            # ChairDims defaults; any field of foldenv.chair.ChairDims may be set
+  dims: {}            # ChairDims defaults; any field of foldenv.model.chair.ChairDims may be set
 robot:
   base: {x: -0.1, y: -0.72, yaw: 1.5708}   # base_footprint in the chair frame (m, rad)
   torso: 0.15

@@ -2,7 +2,7 @@
 # fold_chair.yaml, mirrored across the chair's middle plane, and grasps where the chair's
 # collision geometry offers the gripper a hold (`grasps: auto`). The chair is symmetric about
 # that plane, so the generated list is the mirror image of fold_chair_auto.yaml's (the robot's
-# side picks it: foldenv.grasp_generation.generate's `toward`). The mirrored hand list,
+# side picks it: foldenv.model.grasp_generation.generate's `toward`). The mirrored hand list,
 # configs/grasps/folding_chair_left.yaml, still loads as `object.grasps:`.
 name: fold_chair_left
 object:

@@ -2,8 +2,8 @@
 # three base tasks (the chair from its right and its left, the chest of drawers; the drop-leaf
 # table is the held-out family and appears nowhere here). Each solution step becomes a (candidate
 # set, chosen slot) pair and every check the BFS searches made, refused ones included, a
-# (candidate, passed) pair, both described as the search saw them then (foldenv.candidates,
-# CheckHistory); both are cloned into the candidate-set network (foldenv.set_policy, its policy
+# (candidate, passed) pair, both described as the search saw them then (foldenv.envs.candidates,
+# CheckHistory); both are cloned into the candidate-set network (foldenv.learning.set_policy, its policy
 # and its feasibility head); then ppo.timesteps of MaskablePPO fine-tuning on
 # foldenv/FoldCandidates-v0.
 seed: 0

@@ -2,7 +2,7 @@
 
 Where `foldenv/FoldChair-v0` numbers actions by grasp index (one object, one grasp list),
 this environment offers the candidate set the search pushes (`StanceGraph.candidates`),
-each candidate described by `foldenv.candidates` features, as a padded, masked array; the
+each candidate described by `foldenv.envs.candidates` features, as a padded, masked array; the
 action picks a slot. Any object, grasp list and robot fit the same spaces.
 """
 
@@ -16,12 +16,12 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from foldenv.candidates import FEATURE_BOUND, N_FEATURES, CandidateFeatures, CheckHistory, as_rows
-from foldenv.config import Task
+from foldenv.envs.candidates import FEATURE_BOUND, N_FEATURES, CandidateFeatures, CheckHistory, as_rows
+from foldenv.model.task import Task
 from foldenv.envs.fold_chair import WorldOwner, _LazyReachability, resolve_tasks
-from foldenv.loader import ConfigError
-from foldenv.stance import WorldState
-from foldenv.stance_graph import StanceGraph
+from foldenv.core.loader import ConfigError
+from foldenv.core.stance import WorldState
+from foldenv.graph.stance_graph import StanceGraph
 from planners.search import Failure
 
 DEFAULT_MAX_CANDIDATES = 128
@@ -48,12 +48,12 @@ class FoldCandidatesEnv(gym.Env, WorldOwner):
 
     ## Observation Space
 
-    `Box(-10, 10, (max_candidates, 1 + F), float32)`, F = `len(foldenv.candidates.FEATURES)`:
+    `Box(-10, 10, (max_candidates, 1 + F), float32)`, F = `len(foldenv.envs.candidates.FEATURES)`:
 
     | column  | meaning                                                                 |
     |---------|-------------------------------------------------------------------------|
     | 0       | 1 for a real candidate, 0 for padding (padding rows are all 0)          |
-    | 1 + f   | feature f of `foldenv.candidates.FEATURES` (clipped to +-10)            |
+    | 1 + f   | feature f of `foldenv.envs.candidates.FEATURES` (clipped to +-10)            |
 
     The search depth feature counts the transitions taken in this episode (as the search
     counts them from its start), not the attempts; the history features (`refused_here`,

@@ -17,14 +17,14 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from foldenv.assets import CONFIG_DIR
-from foldenv.config import Task, chair_dims, load_task, load_tasks, start_is_goal
-from foldenv.loader import FORBID, ConfigError, NonNegativeFloat, NonNegativeInt, read_yaml, validate
-from foldenv.reachability import Reachability
-from foldenv.stance import Stance, WorldState
-from foldenv.stance_graph import Action, StanceGraph
-from foldenv.transition_cache import CachedTransition, TransitionCache, entry_problem, reach_identity
-from foldenv.world import World
+from foldenv.core.assets import CONFIG_DIR
+from foldenv.model.task import Task, chair_dims, load_task, load_tasks, start_is_goal
+from foldenv.core.loader import FORBID, ConfigError, NonNegativeFloat, NonNegativeInt, read_yaml, validate
+from foldenv.graph.reachability import Reachability
+from foldenv.core.stance import Stance, WorldState
+from foldenv.graph.stance_graph import Action, StanceGraph
+from foldenv.graph.transition_cache import CachedTransition, TransitionCache, entry_problem, reach_identity
+from foldenv.sim.world import World
 from planners.search import Failure
 
 DEFAULT_MAX_EPISODE_STEPS = 60
@@ -258,7 +258,7 @@ class FoldChairEnv(gym.Env, WorldOwner):
 
     A two-armed robot (the PR2 by default; any robot file's arms) stands beside a folding chair
     and must fold it, one stance change or one fold
-    step at a time. The environment is the planner's stance graph (`foldenv.stance_graph`):
+    step at a time. The environment is the planner's stance graph (`foldenv.graph.stance_graph`):
     a stance says which grasp point each gripper holds; a fold moves one object joint
     while the two grippers hold its two links. Whether an action is reachable (IK, motion
     planning, a collision-free closed-chain fold) is decided by the same

@@ -1,0 +1,3 @@
+from foldenv.cli.main import main
+
+raise SystemExit(main())

@@ -1,0 +1,169 @@
+"""Plan a task: the stance-graph search with a chosen frontier order, and the plan it finds."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field, replace
+from typing import Callable
+
+import numpy as np
+
+from foldenv.model.task import Task
+from foldenv.graph.reachability import Reachability, ReachSettings
+from foldenv.core.stance import WorldState
+from foldenv.graph.stance_graph import StanceGraph
+from foldenv.sim.world import World
+from planners.arm_motion import ArmMotionSettings
+from planners.search import FifoFrontier, Frontier, SearchResult, SearchStats, replay, search
+
+PLANNERS = ("bfs", "hand", "learned")
+# The hand planner's frontier order (g_weight, h_weight) of planners.best_first: the variant
+# with the fewest reachability checks for plans of reasonable length (benchmarks/hand.py).
+HAND_WEIGHTS = (1.0, 1.0)
+
+
+@dataclass
+class PlanResult:
+    task: Task
+    planner: str
+    search: SearchResult
+    work: dict = field(default_factory=dict)  # IK solves, collision checks, motion plans, ...
+    wall_s: float = 0.0
+
+    @property
+    def solved(self) -> bool:
+        return self.search.solved
+
+    @property
+    def plan(self):
+        return self.search.plan
+
+    def stats(self) -> dict:
+        s = self.search.stats.as_dict()
+        return {
+            "planner": self.planner,
+            "status": self.search.status,
+            "reason": self.search.reason,
+            "wall_s": round(self.wall_s, 3),
+            "steps": len(self.search.plan),
+            "expansions": s["expansions"],
+            "nodes_reached": s["nodes_reached"],
+            "relaxations": s["relaxations"],
+            "reachability_checks": s["reachability_checks"],
+            "checks_by_outcome": s["checks_by_outcome"],
+            "ik_solves": int(self.work.get("ik_solves", 0)),
+            "collision_checks": int(self.work.get("collision_checks", 0)),
+            "motion_plans": int(self.work.get("motion_plans", 0)),
+            "fold_checks": int(self.work.get("fold_checks", 0)),
+            "work": {k: int(v) for k, v in sorted(self.work.items())},
+            "top_failure_reasons": dict(list(s["failure_reasons"].items())[:10]),
+        }
+
+
+def make_frontier(planner: str, graph: StanceGraph, model: str | None = None,
+                  hand_weights: tuple[float, float] = HAND_WEIGHTS) -> Frontier:
+    if planner == "bfs":
+        return FifoFrontier()
+    if planner == "hand":
+        from foldenv.learning.hand_heuristic import HandHeuristic
+        from planners.best_first import heuristic_frontier
+
+        g_weight, h_weight = hand_weights
+        return heuristic_frontier(HandHeuristic(graph), h_weight=h_weight, g_weight=g_weight)
+    if planner == "learned":
+        from foldenv.learning.heuristic import heuristic_for
+        from planners.learned import policy_frontier
+
+        heuristic = heuristic_for(graph, model)
+        return policy_frontier(heuristic.log_prob, graph.key, checked=getattr(heuristic, "checked", None))
+    raise ValueError(f"unknown planner {planner!r}; choose one of {PLANNERS}")
+
+
+def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
+              on_progress: Callable[[SearchStats], None] | None = None,
+              time_limit: float | None = None, world: World | None = None,
+              max_checks: int | None = None, start: WorldState | None = None,
+              frontier: Frontier | None = None, actions: list | None = None,
+              hand_weights: tuple[float, float] = HAND_WEIGHTS, grasp_seeds: list | None = None,
+              max_cap: int | None = None, on_check: Callable | None = None) -> PlanResult:
+    """Search the task's stance graph; the world is built here unless one is given.
+
+    `max_checks` bounds the search by reachability checks (work, not time), as training does.
+    `start` is the search's start state (default: the task's start, robot at HOME, nothing
+    held); its object joints must be the task's start. `frontier` replaces the planner's order.
+    `actions`: check these stance-graph actions in order instead of searching
+    (`planners.search.replay`, plan repair; give max_checks); the result's planner is "replay".
+    `hand_weights`: the hand planner's (g_weight, h_weight), for comparing its variants.
+    `grasp_seeds` (`foldenv.graph.stance_graph.GraspSeed`s: where a plan being repaired held its grasps)
+    start each grasp's first IK sample there; `max_cap` bounds the sampling cap relaxation may
+    reach (a replan's checks then stay cheap: one at a high cap can sample for minutes).
+    `on_check(edge, outcome)` hears each of the search's reachability checks (`planners.search.search`).
+    """
+    t0 = time.monotonic()
+    own = world is None
+    world = world or World(task.scene)
+    try:
+        limit = time_limit if time_limit is not None else task.budget.time_limit
+        # One deadline, from the start of this call, for the search, grasp sampling and arm
+        # queries in flight: the time limit bounds the whole search, and sampling stopped by
+        # the clock finds the search out of time too (rather than relaxing its cap and spinning).
+        deadline = t0 + limit
+        arm = ArmMotionSettings.for_time_limit(task.budget.arm_time_limit, deadline=deadline)
+        if start is not None and np.abs(np.subtract(start.object_q, task.start)).max() > 1e-9:
+            raise ValueError("plan_task: the start state's object joints must be the task's start")
+        graph = StanceGraph(task, Reachability(world, seed=task.budget.seed, settings=ReachSettings(arm=arm)), start,
+                            grasp_seeds=grasp_seeds, max_cap=max_cap)
+        graph.deadline = deadline
+        if actions is not None:
+            planner = "replay"
+            result = replay(graph, actions, max_checks=max_checks)
+        else:
+            frontier = frontier if frontier is not None else make_frontier(planner, graph, model, hand_weights)
+            result = search(graph, frontier, max_expansions=task.budget.max_expansions, max_checks=max_checks,
+                            time_limit=limit, started=t0, on_progress=on_progress, on_check=on_check)
+        wall = time.monotonic() - t0  # the search's time; shortening the found plan is not search work
+        work = dict(world.work)
+        result.plan = [replace(step, path=graph.reach.shorten(step.path)) for step in result.plan]
+        result.partial = [replace(step, path=graph.reach.shorten(step.path)) for step in result.partial]
+        work["shortcuts_rejected"] = world.work["shortcuts_rejected"]  # failed their dense recheck
+        return PlanResult(task, planner, result, work, wall)
+    finally:
+        if own:
+            world.close()
+
+
+def repair_plan(task: Task, actions: list, planner: str = "hand", *, max_checks: int, world: World | None = None,
+                start: WorldState | None = None, time_limit: float | None = None, grasp_seeds: list | None = None,
+                max_cap: int | None = None) -> PlanResult:
+    """Plan repair: a plan's own actions checked again from `start` (`planners.search.replay`);
+    where one no longer works, `planner` searches on from the last state the replay reached.
+
+    The plan is the replayed steps and then the search's; `max_checks` bounds both together and
+    `time_limit` (s) both together. A replay that fails at its first action is returned as it is
+    (a search from `start` is the caller's next step, not a repair)."""
+    t0 = time.monotonic()
+    own = world is None
+    world = world or World(task.scene)
+    limit = time_limit if time_limit is not None else task.budget.time_limit
+    try:
+        first = plan_task(task, world=world, start=start, actions=actions, max_checks=max_checks, time_limit=limit,
+                          grasp_seeds=grasp_seeds, max_cap=max_cap)
+        done = first.search.partial
+        if first.solved or not done:
+            return first
+        used = first.search.stats.reachability_checks
+        here = done[-1].state_after
+        rest = plan_task(replace(task, start=here.object_q), planner, world=world, start=here,
+                         max_checks=max(1, max_checks - used), time_limit=max(1.0, limit - (time.monotonic() - t0)),
+                         grasp_seeds=grasp_seeds, max_cap=max_cap)
+        stats = rest.search.stats
+        stats.reachability_checks += used
+        for k, n in first.search.stats.checks_by_outcome.items():
+            stats.checks_by_outcome[k] = stats.checks_by_outcome.get(k, 0) + n
+        stats.failure_reasons.update(first.search.stats.failure_reasons)
+        why = (f"{len(done)} steps replayed ({first.search.reason}), then {planner}: {rest.search.reason}")
+        search_result = SearchResult(rest.search.status, why, done + rest.plan if rest.solved else [], stats)
+        return PlanResult(task, "repair", search_result, rest.work, time.monotonic() - t0)
+    finally:
+        if own:
+            world.close()

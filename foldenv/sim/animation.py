@@ -1,0 +1,36 @@
+"""Render a plan as an animated GIF with pybullet's software renderer (headless)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from foldenv.sim.world import World
+
+
+def plan_frames(world: World, doc: dict, frames_per_step: int = 6, size=(400, 300)) -> list[np.ndarray]:
+    frames = []
+    for s in doc["steps"]:
+        world.set_grasped({a: g for a, g in s["stance_before"].items() if g})
+        robot, objq = s["robot_waypoints"], s["object_waypoints"]
+        fingers = s.get("finger_waypoints")
+        n = len(robot)
+        picks = sorted({round(k * (n - 1) / max(1, frames_per_step - 1)) for k in range(frames_per_step)})
+        if fingers:  # every waypoint where the fingers move is shown
+            picks = sorted(set(picks) | {k for k in range(1, n) if fingers[k] != fingers[k - 1]})
+        for k in picks:
+            world.set_robot(robot[k])
+            world.set_object(objq[k] if len(objq) == n else objq[0])
+            if fingers:
+                for arm, angle in zip(world.arms, fingers[k]):
+                    world.set_fingers(arm, angle)
+            frames.append(world.render(*size))
+    return frames
+
+
+def write_gif(frames: list[np.ndarray], path: Path, fps: float = 8.0) -> None:
+    import imageio.v2 as imageio  # only when writing animations
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    imageio.mimsave(path, frames, duration=1.0 / fps, loop=0)

@@ -1,0 +1,370 @@
+"""Replay a plan independently of the planner and check every rule.
+
+The first broken rule is reported as a `Violation(step, what)`:
+
+- the plan's shape: types, sizes, finite numbers everywhere (foldenv.planning.plan_io.check_plan);
+- it starts at the task's start: object values, every gripper free, the robot at home (its file's);
+- continuity: each step starts where the previous one ended (robot, object, stance);
+- stances change only through their steps: a grasp step adds a grasp on its arm and closes
+  that gripper, a release step removes it and opens it, move and fold steps change nothing;
+  in a grasp, move or release step only the step's arm moves, and a move's arm holds nothing;
+- every grasp held fits its gripper (foldenv.model.gripper.fit_grasp: pads flat on the part, over
+  half their area, centred, no wider than the opening);
+- the object moves only in a fold, one joint at a time, held as that joint's rule says
+  (foldenv.model.rules.may_move);
+- replayed densely: joint limits (arms, object), no collision (World.collision: any robot
+  link against any object link not held, the floor, itself; the object against itself and
+  its on_floor links against the floor), and
+  every held gripper on its grasp point (within 5 mm and 2 degrees);
+- a grasp step's approach is replayed with that gripper open and not yet holding (contact
+  with the link is allowed only at its last, closing state); a release step, opening at its
+  first state, is replayed with the gripper open and no longer holding;
+- the plan ends at the task's goal.
+
+The task is the plan's embedded one unless another is given (`foldenv validate --task`); the
+grasps are the plan's embedded list (`grasps`, the list it was planned with) when it has one.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from foldenv.core.bullet import pybullet as p
+from foldenv.model.task import Task
+from foldenv.planning.plan_io import PlanFileError, check_plan, task_of_plan
+from foldenv.model.robots import RobotModel
+from foldenv.model.rules import hold_needs, may_move
+from foldenv.core.stance import RESOLUTION, Stance
+from foldenv.sim.world import World
+
+POS_TOL = 0.005  # m
+ROT_TOL = math.radians(2.0)
+# Between replayed states, per joint type: a rotary joint (arm, finger, object) moves at most
+# DENSE_STEP rad, a sliding one (Baxter's fingers, a drawer) at most DENSE_STEP_PRISMATIC m.
+DENSE_STEP = 0.005  # rad
+DENSE_STEP_PRISMATIC = 0.001  # m: as fine as 0.005 rad is on the PR2's fingers (about 1 mm of pad gap)
+CONTINUITY_TOL = 1e-6
+GOAL_TOL = RESOLUTION / 2  # as the search's goal test
+
+
+@dataclass(frozen=True)
+class Violation:
+    step: int | None  # None: the plan as a whole
+    what: str
+
+    def __str__(self) -> str:
+        return f"{'plan' if self.step is None else f'step {self.step}'}: {self.what}"
+
+
+class _Broken(Exception):
+    """A rule is broken at one step: unwinds the replay to its first violation."""
+
+    def __init__(self, step: int | None, what: str):
+        self.violation = Violation(step, what)
+
+
+def _rot_err(a: np.ndarray, b: np.ndarray) -> float:
+    c = (np.trace(a[:3, :3].T @ b[:3, :3]) - 1) / 2
+    return float(np.arccos(np.clip(c, -1.0, 1.0)))
+
+
+def _dense(wps: list[np.ndarray], step) -> list[np.ndarray]:
+    """The waypoints with states between them, no coordinate moving more than its `step` (one
+    value, or one per coordinate) from one state to the next."""
+    out = [wps[0]]
+    for a, b in zip(wps, wps[1:]):
+        n = max(1, int(np.ceil((np.abs(b - a) / step).max())))
+        out += [a + (b - a) * (k / n) for k in range(1, n + 1)]
+    return out
+
+
+def _held(stance: dict) -> dict[str, str]:
+    return {arm: g for arm, g in stance.items() if g is not None}
+
+
+def _label(held: dict[str, str], arms) -> str:
+    return Stance(held).label(arms)
+
+
+def _jump(a: np.ndarray, b: np.ndarray, names: list[str]) -> str:
+    k = int(np.argmax(np.abs(a - b)))
+    return f"{names[k]} {a[k]:.4f} vs {b[k]:.4f}"
+
+
+# Fingers ---------------------------------------------------------------------------
+# A step's `finger_waypoints` give each gripper's finger value (rad or m, in arm order) at each
+# robot waypoint; the fingers move with the robot between waypoints. A plan without them
+# is replayed with each gripper at its holding angle (closed on the grasp's part) while it
+# holds and fully open otherwise.
+FINGER_TOL = 0.001  # m of pad gap: a held gripper closes on its part's width (whatever its finger joint's unit)
+
+
+def dense_steps(robot: RobotModel, obj) -> np.ndarray:
+    """The dense replay's step per coordinate of a state (arm joints, one finger value per arm,
+    object joints), by joint type: DENSE_STEP for rotary joints, DENSE_STEP_PRISMATIC for sliding ones."""
+    def step(joint_type: str) -> float:
+        return DENSE_STEP_PRISMATIC if joint_type == "prismatic" else DENSE_STEP
+
+    joints = robot.urdf_joints
+    return np.array([step(joints[j].type) for j in robot.joint_names]
+                    + [step(joints[robot.arm(a).gripper.joint].type) for a in robot.arm_names]
+                    + [step(j.type) for j in obj.joints])
+
+
+def _finger_waypoints(s: dict, world: World, before: dict[str, str], after: dict[str, str]) -> np.ndarray:
+    if "finger_waypoints" in s:
+        return np.array(s["finger_waypoints"], float)
+    # Without them: a grasp closes at its last waypoint, a release opens after its first.
+    n = len(s["robot_waypoints"])
+    arms = world.arms
+    out = np.array([[world.holding_angle(a, before.get(a)) for a in arms]] * n)
+    if s["kind"] in ("grasp", "release") and n > 1:
+        arm = s["arm"]
+        k = arms.index(arm)
+        if s["kind"] == "grasp":
+            out[-1, k] = world.holding_angle(arm, after.get(arm))
+        else:
+            out[1:, k] = world.holding_angle(arm, after.get(arm))
+    return out
+
+
+def _gripper_rule(s: dict, before: dict, after: dict, fingers: np.ndarray, prev_fingers: np.ndarray,
+                  world: World) -> str | None:
+    """The step's gripper fields agree with its stances: a grasp closes on its part's width, a
+    release opens, other steps keep the fingers still, and a held gripper stays closed on its part."""
+    arms = world.arms
+    for which, held in (("before", before), ("after", after)):
+        g = s.get(f"gripper_{which}")
+        for arm in arms if g else ():
+            if (g[arm] == "closed") != (arm in held):
+                return f"gripper_{which}: the {arm} gripper is {g[arm]} while it {'holds' if arm in held else 'holds nothing'}"
+    if np.abs(fingers[0] - prev_fingers).max() > CONTINUITY_TOL:
+        return "the fingers do not start where the previous step left them: " + _jump(fingers[0], prev_fingers, list(arms))
+    for k, arm in enumerate(arms):
+        first, last = fingers[0, k], fingers[-1, k]
+        closes = s["kind"] == "grasp" and arm == s["arm"]
+        opens = s["kind"] == "release" and arm == s["arm"]
+        gap = world.calibration[arm].gap
+        if closes and not gap(last) < gap(first):
+            return f"the {arm} gripper does not close in its grasp step (fingers {first:.3f} -> {last:.3f} rad)"
+        if opens and not gap(last) > gap(first):
+            return f"the {arm} gripper does not open in its release step (fingers {first:.3f} -> {last:.3f} rad)"
+        if not (closes or opens) and np.abs(fingers[:, k] - first).max() > CONTINUITY_TOL:
+            return f"the {arm} gripper's fingers move in a {s['kind']} step that does not grasp or release with it"
+        for held, angle in ((before, first), (after, last)):
+            if arm in held and abs(gap(angle) - gap(world.holding_angle(arm, held[arm]))) > FINGER_TOL:
+                return (f"the {arm} gripper holds {held[arm]} with its fingers at {angle:.3f}, not closed on "
+                        f"the part ({world.holding_angle(arm, held[arm]):.3f})")
+    return None
+
+
+def _stance_rule(kind: str, arm: str | None, before: dict, after: dict, arms) -> str | None:
+    """Grasps change only through grasp and release steps, one arm at a time."""
+    changed = [a for a in arms if before.get(a) != after.get(a)]
+    change = f"{_label(before, arms)} -> {_label(after, arms)}"
+    if kind in ("move", "fold"):
+        if changed:
+            return f"the stance changes in a {kind} step ({change}): grasps change only in grasp and release steps"
+        if kind == "move" and arm in before:
+            return f"a move step moves the {arm} arm while it holds {before[arm]}"
+        return None
+    if changed != [arm]:
+        return f"a {kind} step of the {arm} gripper must change that gripper's grasp only ({change})"
+    if kind == "grasp" and arm in before:
+        return f"the {arm} gripper grasps while it already holds {before[arm]} ({change})"
+    if kind == "release" and arm in after:
+        return f"the {arm} gripper's release step leaves it holding {after[arm]} ({change})"
+    return None
+
+
+def validate_plan(doc, world: World | None = None, task: Task | None = None,
+                  source: str = "plan") -> list[Violation]:
+    """The first violation found ([] when the plan is valid).
+
+    `task`: check against this task instead of the plan's embedded one. `source` names the
+    plan in messages. A plan whose embedded task does not load raises ConfigError.
+    """
+    try:
+        check_plan(doc, source)
+    except PlanFileError as exc:
+        return [Violation(exc.step, str(exc).removeprefix(f"{source}: "))]
+    task = task_of_plan(doc, source, task)  # with the plan's embedded grasps, when it has them
+    obj = task.scene.articulated
+    if doc["object_joints"] != obj.joint_names:
+        return [Violation(None, f"object joints {doc['object_joints']} do not match the task's {obj.joint_names}")]
+    robot = task.scene.robot_model
+    if doc["robot_joints"] != robot.joint_names:
+        return [Violation(None, f"robot joints {doc['robot_joints']} are not {robot.name}'s arm joints "
+                                f"{robot.joint_names} ({robot.file})")]
+    for i, s in enumerate(doc["steps"]):
+        for key in ("stance_before", "stance_after", "gripper_before", "gripper_after"):
+            if key in s and set(s[key]) != set(robot.arm_names):
+                return [Violation(i, f"{key} names arms {sorted(s[key])}, {robot.name}'s are {list(robot.arm_names)}")]
+        if s["kind"] != "fold" and s.get("arm") not in robot.arms:
+            return [Violation(i, f"arm {s.get('arm')!r} is not one of {robot.name}'s arms {list(robot.arm_names)}")]
+        if "finger_waypoints" in s and any(len(f) != len(robot.arm_names) for f in s["finger_waypoints"]):
+            return [Violation(i, f"finger_waypoints need one value per arm ({len(robot.arm_names)})")]
+    own = world is None or world.scene.grasps != task.scene.grasps  # a world of other grasps fits them, not these
+    world = World(task.scene) if own else world
+    try:
+        _replay(doc["steps"], task, world)
+    except _Broken as broken:
+        v = broken.violation
+        if "grasps" not in doc and task.scene.object.auto_grasps:
+            v = Violation(v.step, v.what + " (this plan embeds no grasp list, so its `grasps: auto` list was "
+                                           "generated again: grasp generation may have changed since it was written)")
+        return [v]
+    finally:
+        if own:
+            world.close()
+    return []
+
+
+def _replay(steps: list[dict], task: Task, world: World) -> None:
+    obj = task.scene.articulated
+    grasps = task.scene.grasps
+    robot_model: RobotModel = task.scene.robot_model
+    names = robot_model.arm_names
+    robot_joints = robot_model.joint_names
+    arms = {arm: robot_model.kinematics(arm, task.scene.robot) for arm in names}
+    lo, hi = obj.lower, obj.upper
+    prev_robot, prev_obj, prev_stance = np.array(robot_model.home_q()), np.array(task.start), {}
+    prev_fingers = np.array([world.holding_angle(a, None) for a in names])  # the start: every gripper free and open
+    dense_step = dense_steps(robot_model, obj)
+    for i, s in enumerate(steps):
+        def fail(what: str):
+            raise _Broken(i, what)
+
+        kind, arm = s["kind"], s.get("arm")
+        robot = [np.array(q, float) for q in s["robot_waypoints"]]
+        objq = [np.array(q, float) for q in s["object_waypoints"]]
+        before, after = _held(s["stance_before"]), _held(s["stance_after"])
+        for a, g in list(before.items()) + list(after.items()):
+            if g not in grasps:
+                fail(f"unknown grasp {g!r} (the task's grasps are {sorted(grasps)})")
+            if problems := world.fits[a][g].problems:  # an embedded grasp is data like any other
+                fail(f"the {a} gripper cannot hold {g}: {problems[0]}")
+
+        # Continuity: where the previous step ended, or the task's start for the first.
+        where = "at the task's start" if i == 0 else "where the previous step ended"
+        if before != prev_stance:
+            fail(f"the stance {_label(before, names)} is not {_label(prev_stance, names)}, " + (
+                "the task's start" if i == 0 else "where the previous step ended: grasps change only in grasp and release steps"))
+        if np.abs(robot[0] - prev_robot).max() > CONTINUITY_TOL:
+            start = "at the robot's home pose (its robot file's arms.*.home)" if i == 0 else where
+            fail(f"the robot does not start {start}: {_jump(robot[0], prev_robot, robot_joints)}")
+        if np.abs(objq[0] - prev_obj).max() > CONTINUITY_TOL:
+            fail(f"the object does not start {where}: {_jump(objq[0], prev_obj, obj.joint_names)}")
+
+        # What the step may change.
+        fingers = _finger_waypoints(s, world, before, after)
+        if (why := _stance_rule(kind, arm, before, after, names)) or \
+                (why := _gripper_rule(s, before, after, fingers, prev_fingers, world)):
+            fail(why)
+        if kind != "fold":
+            other = [a for a in names if a != arm]
+            for a in other:
+                sa = robot_model.slot(a)
+                if any(np.abs(q[sa] - robot[0][sa]).max() > CONTINUITY_TOL for q in robot):
+                    fail(f"the {a} arm moves during the {arm} gripper's {kind} step")
+        moving = [j for j in range(len(lo)) if any(abs(q[j] - objq[0][j]) > 1e-9 for q in objq)]
+        if kind != "fold" and moving:
+            fail(f"the object moves ({obj.joint_names[moving[0]]}) during a {kind} step: it moves only in a fold")
+        if kind == "fold":
+            if len(moving) != 1:
+                fail("a fold step must move exactly one object joint, it moves "
+                     f"{[obj.joint_names[j] for j in moving] or 'none'}")
+            joint = obj.joints[moving[0]]
+            if not may_move(before, grasps, joint):
+                held_links = sorted({grasps[g].link for g in before.values()}) or "nothing"
+                fail(f"{hold_needs(joint)}; held: {held_links}")
+
+        # Joint limits at the waypoints: the limits are a box, so the lines between them stay inside.
+        for r, f, o in zip(robot, fingers, objq if len(objq) == len(robot) else objq * len(robot)):
+            for a in names:
+                k, q = arms[a], r[robot_model.slot(a)]
+                if not k.within_limits(q, 1e-6):
+                    j = int(np.argmax(np.maximum(k.lower - q, q - k.upper)))
+                    fail(f"{a} arm outside its joint limits: {k.spec.joints[j]} = {q[j]:.4f} "
+                         f"(limits [{k.lower[j]:.4f}, {k.upper[j]:.4f}])")
+            if np.any(o < lo - 1e-6) or np.any(o > hi + 1e-6):
+                j = int(np.argmax(np.maximum(lo - o, o - hi)))
+                fail(f"object outside its joint limits: {obj.joint_names[j]} = {o[j]:.4f} "
+                     f"(limits [{lo[j]:.4f}, {hi[j]:.4f}])")
+            for a, v in zip(names, f):
+                g = robot_model.arm(a).gripper
+                if not g.lower - 1e-6 <= v <= g.upper + 1e-6:
+                    fail(f"{a} finger value {v:.4f} outside {g.joint}'s limits [{g.lower:g}, {g.upper:g}]")
+
+        # Dense replay, the fingers moving with the robot, in phases of one stance each.
+        nf, nr = len(names), robot_model.dof
+        states = _dense([np.concatenate([r, f, o]) for (r, o), f in
+                         zip(zip(robot, objq) if len(objq) == len(robot) else ((r, objq[0]) for r in robot),
+                             fingers)], dense_step)
+        if kind == "grasp":
+            phases = [(states[:-1], before), (states[-1:], after)]
+        elif kind == "release":
+            phases = [(states, after)]
+        else:
+            phases = [(states, before)]
+        for phase_states, held in phases:
+            world.set_grasped({a: grasps[g].link for a, g in held.items()})  # only these pads may touch
+            for x in phase_states:
+                r, o = x[:nr], x[nr + nf:]
+                for a, angle in zip(names, x[nr:nr + nf]):
+                    world.set_fingers(a, float(angle))
+                world.set_robot(r)
+                world.set_object(o)
+                if reason := world.collision():
+                    fail(f"collision: {reason}")
+                for a, g in held.items():
+                    target = obj.link_pose(o, grasps[g].link) @ grasps[g].pose()
+                    tool = world.tool_pose(a)
+                    dp = np.linalg.norm(tool[:3, 3] - target[:3, 3])
+                    dr = _rot_err(tool, target)
+                    if dp > POS_TOL or dr > ROT_TOL:
+                        how = "closes away from" if kind == "grasp" and a == arm else "slips off"
+                        fail(f"{a} gripper {how} {g}: {dp * 1000:.1f} mm, {math.degrees(dr):.1f} deg")
+        prev_robot, prev_obj, prev_stance, prev_fingers = robot[-1], objq[-1], after, fingers[-1]
+
+    goal = np.array(task.goal)
+    if np.abs(prev_obj - goal).max() > GOAL_TOL:
+        raise _Broken(len(steps) - 1 if steps else None,
+                      f"the plan ends at {dict(zip(obj.joint_names, prev_obj.round(4).tolist()))}, "
+                      f"not the goal {dict(zip(obj.joint_names, goal.round(4).tolist()))}")
+
+
+# A measure, not a rule: how deep the robot's links go into the object's in a plan.
+def max_penetration(world, doc) -> tuple[float, str, float]:
+    """Replay a plan (every 0.005 rad, fingers as recorded) and measure, straight from pybullet's
+    contacts, the deepest robot-chair penetration that is not a holding pad on its held link,
+    the state it happens in, and the deepest pad contact on a held link."""
+    grasps = world.scene.grasps
+    worst, where, pad_worst = 0.0, "", 0.0
+    for s in doc["steps"]:
+        held = {a: g for a, g in s["stance_before"].items() if g and s["stance_after"].get(a) == g}
+        pads = {(pad, world.chair_links[grasps[g].link]) for a, g in held.items() for pad in world.pad_links[a]}
+        robot, objq, fingers = s["robot_waypoints"], s["object_waypoints"], s["finger_waypoints"]
+        rows = [np.array(r + f + (objq[k] if len(objq) == len(robot) else objq[0]))
+                for k, (r, f) in enumerate(zip(robot, fingers))]
+        nr, nf = world.robot_model.dof, len(world.arms)
+        for a, b in zip(rows, rows[1:] or rows):
+            n = max(1, int(np.ceil(np.abs(b - a).max() / 0.005)))
+            for k in range(n + 1):
+                x = a + (b - a) * k / n
+                world.set_robot(x[:nr])
+                for arm, v in zip(world.arms, x[nr:nr + nf]):
+                    world.set_fingers(arm, float(v))
+                world.set_object(x[nr + nf:])
+                p.performCollisionDetection(physicsClientId=world.client)
+                for pt in p.getContactPoints(world.robot, world.chair, physicsClientId=world.client):
+                    depth = -pt[8]
+                    if (pt[3], pt[4]) in pads:
+                        pad_worst = max(pad_worst, depth)
+                    elif depth > worst:
+                        worst, where = depth, (f"step {s['index']} ({s['kind']}): {world.robot_link_name[pt[3]]} "
+                                               f"in {world.chair_link_name[pt[4]]}")
+    return worst, where, pad_worst
