@@ -19,9 +19,11 @@ from dataclasses import replace
 
 import numpy as np
 
-from foldenv.model.task import load_task
 from foldenv.model.robots import load_robot
+from foldenv.model.task import load_task
 from planners.ik import IKSettings, solve_ik
+from foldenv.model.kinematics import arm_kinematics
+from foldenv.model.gripper import calibration_of
 
 ROBOT = "configs/robots/baxter.yaml"
 TASKS = "configs/tasks/fold_chair.yaml,configs/tasks/baxter_bar_chair.yaml"
@@ -31,7 +33,7 @@ PLACEMENTS = [(x, y) for y in (-0.7, -0.8, -0.9) for x in (-0.35, -0.2, -0.05, 0
 def reachable_counts(task, pose, rng) -> dict[str, int]:
     """Grasp points that some arm reaches by IK, in the start and in the goal configuration."""
     model = load_robot(ROBOT)
-    arms = [model.kinematics(a, pose) for a in model.arm_names]
+    arms = [arm_kinematics(model, a, pose) for a in model.arm_names]
     obj = task.scene.articulated
     out = {}
     for name, q in (("start", task.start), ("goal", task.goal)):
@@ -49,7 +51,7 @@ def main() -> None:
     args = ap.parse_args()
     model = load_robot(ROBOT)
     base = load_task(args.tasks.split(",")[-1]).scene.robot
-    k = model.kinematics(model.arm_names[0], base)
+    k = arm_kinematics(model, model.arm_names[0], base)
     shoulder = float(k.shoulder[2])
     # The second joint (the shoulder's pitch) is where the arm's height is decided.
     pitch = model.urdf_joints[model.arm(model.arm_names[0]).joints[1]].child
@@ -59,7 +61,7 @@ def main() -> None:
           f"reach {k.reach:.3f} m from the first to the tool frame")
     gaps = {}
     for arm in model.arm_names:
-        c = model.arm(arm).gripper.calibration
+        c = calibration_of(model.arm(arm).gripper)
         gaps[arm] = [round(c.gap(float(c.theta[0])) * 1000, 1), round(c.gap(c.open) * 1000, 1)]
         (x0, x1), (z0, z1) = c.pad(c.open)
         print(f"{arm} gripper: pads {gaps[arm][0]:.1f} mm apart at {c.theta[0]:.4f}, {gaps[arm][1]:.1f} mm at "

@@ -15,8 +15,8 @@ import csv
 import json
 from pathlib import Path
 
-from foldenv.model.task import DEFAULT_TASK, load_task
 from foldenv.execution.executor import ExecSettings, Perturbation, run_trial
+from foldenv.model.task import DEFAULT_TASK, load_task
 from foldenv.planning.plan_io import plan_document
 from foldenv.planning.plan_task import plan_task
 

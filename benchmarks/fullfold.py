@@ -15,10 +15,10 @@ from collections import Counter
 
 import numpy as np
 
+from foldenv.core.stance import Configuration, Stance, WorldState
+from foldenv.graph.reachability import Reachability
 from foldenv.model.chair import REAR_LEG_JOINT, SEAT_JOINT
 from foldenv.model.task import DEFAULT_TASK, load_task
-from foldenv.graph.reachability import Reachability
-from foldenv.core.stance import Configuration, Stance, WorldState
 from foldenv.sim.world import World
 
 

@@ -15,10 +15,11 @@ import statistics
 import time
 from pathlib import Path
 
-from foldenv.model.articulated import ArticulatedObject
 from foldenv.core.assets import CONFIG_DIR
+from foldenv.model.articulated import ArticulatedObject
+from foldenv.model.grasp_generation import GenerationSettings, NoGraspError, generate, gripper_geometry, robot_gripper
 from foldenv.model.task import load_task
-from foldenv.model.grasp_generation import GenerationSettings, NoGraspError, generate, robot_gripper
+from foldenv.model.gripper import calibration_of
 
 
 def objects() -> dict[str, tuple[str, ArticulatedObject, Path | None, GenerationSettings, object]]:
@@ -54,7 +55,7 @@ def main(argv: list[str] | None = None) -> int:
     figures = {}
     for name, (text, obj, base, settings, robot) in objects().items():
         hand = robot_gripper(robot)  # None: the default robot, configs/robots/pr2.yaml
-        gripper, calib = hand.geometry, hand.calibration  # measured once per process, not part of generation
+        gripper, calib = gripper_geometry(hand), calibration_of(hand)  # measured once per process, not part of generation
         times = []
         grasps = []
         for _ in range(args.repeat):

@@ -14,8 +14,8 @@ import json
 
 import numpy as np
 
-from foldenv.model.task import DEFAULT_TASK, load_task, load_tasks
 from foldenv.core.loader import read_yaml
+from foldenv.model.task import DEFAULT_TASK, load_task, load_tasks
 from foldenv.planning.plan_task import plan_task
 
 # (g_weight, h_weight) of planners.best_first.heuristic_frontier; "_deep": ties go to the deeper edge.

@@ -12,8 +12,8 @@ import sys
 from foldenv.model.task import load_task, task_from_dict
 from foldenv.planning.plan_io import plan_document, read_plan
 from foldenv.planning.plan_task import plan_task
-from foldenv.validate.replay import max_penetration, validate_plan
 from foldenv.sim.world import World
+from foldenv.validate.replay import max_penetration, validate_plan
 
 
 def main() -> None:

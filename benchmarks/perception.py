@@ -20,9 +20,8 @@ import time
 
 import numpy as np
 
-
-from foldenv.model.task import DEFAULT_TASK, load_task  # noqa: E402
 from foldenv.execution.perception import MarkerSimulator, joint_frames, observe_state, wrap_angle  # noqa: E402
+from foldenv.model.task import DEFAULT_TASK, load_task  # noqa: E402
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -18,11 +18,11 @@ import time
 
 import numpy as np
 
-from foldenv.model.chair import SEAT_JOINT
-from foldenv.model.task import load_task
-from foldenv.graph.reachability import Reachability, Transition
-from foldenv.model.robots import load_robot
 from foldenv.core.stance import Configuration, Stance, WorldState
+from foldenv.graph.reachability import Reachability, Transition
+from foldenv.model.chair import SEAT_JOINT
+from foldenv.model.robots import load_robot
+from foldenv.model.task import load_task
 from foldenv.sim.world import PLAN_MARGIN, World
 from planners.arm_motion import ArmMotionPlanner, ArmMotionSettings
 from planners.ik import solve_ik

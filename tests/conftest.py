@@ -10,9 +10,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from foldenv.model.task import load_task
 from foldenv.graph.reachability import Reachability
 from foldenv.model.robots import load_robot
+from foldenv.model.task import load_task
 
 PR2 = load_robot()
 HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}

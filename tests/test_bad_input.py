@@ -14,10 +14,10 @@ import gymnasium as gym
 import pytest
 
 import foldenv  # noqa: F401  registers the environment
-from foldenv.core.assets import REPO_ROOT
 from foldenv.cli.main import main
-from foldenv.model.task import load_task
+from foldenv.core.assets import REPO_ROOT
 from foldenv.core.loader import ConfigError
+from foldenv.model.task import load_task
 from training.config import load_train_config
 from training.evaluate import load_eval_config
 
@@ -135,11 +135,11 @@ def test_bad_files_exit_2_with_one_line(tmp_path, capsys, command, text, what):
 
 def test_no_library_banner_on_any_output():
     """pybullet's 'pybullet build time' banner reaches neither stdout nor stderr."""
-    for args in (["-m", "foldenv.cli.main", "--help"], ["-c", "import foldenv.sim.world, foldenv.execution.perception"]):
+    for args in (["-m", "foldenv.cli", "--help"], ["-c", "import foldenv.sim.world, foldenv.execution.perception"]):
         out = subprocess.run([sys.executable, *args], capture_output=True, text=True, cwd=REPO_ROOT, timeout=120)
         assert out.returncode == 0, out.stderr
         assert "pybullet build time" not in out.stdout + out.stderr, (args, out.stdout[:200], out.stderr[:200])
-    assert "usage: foldenv" in subprocess.run([sys.executable, "-m", "foldenv.cli.main", "--help"], capture_output=True,
+    assert "usage: foldenv" in subprocess.run([sys.executable, "-m", "foldenv.cli", "--help"], capture_output=True,
                                               text=True, cwd=REPO_ROOT, timeout=120).stdout
 
 

@@ -12,13 +12,13 @@ import yaml
 
 from foldenv.core.assets import REPO_ROOT
 from foldenv.core.bullet import pybullet as p
+from foldenv.graph.reachability import Reachability
+from foldenv.model.robots import load_robot
 from foldenv.model.task import load_task
 from foldenv.planning.plan_io import plan_document
 from foldenv.planning.plan_task import plan_task
-from foldenv.graph.reachability import Reachability
-from foldenv.model.robots import load_robot
-from foldenv.validate.replay import DENSE_STEP, DENSE_STEP_PRISMATIC, dense_steps, validate_plan
 from foldenv.sim.world import World
+from foldenv.validate.replay import DENSE_STEP, DENSE_STEP_PRISMATIC, dense_steps, validate_plan
 
 BAXTER_FILE = REPO_ROOT / "configs" / "robots" / "baxter.yaml"
 TASK_FILE = REPO_ROOT / "configs" / "tasks" / "baxter_bar_chair.yaml"

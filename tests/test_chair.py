@@ -11,9 +11,16 @@ import pybullet as p
 import pytest
 
 from foldenv.model.articulated import ArticulatedObject
-from foldenv.model.chair import REAR_LEG_JOINT, SEAT_JOINT, ChairDims, chair_urdf, named_configurations, write_chair_urdf
-from foldenv.model.task import DEFAULT_GRASPS, ConfigError, ObjectSpec, Scene, task_from_dict
+from foldenv.model.chair import (
+    REAR_LEG_JOINT,
+    SEAT_JOINT,
+    ChairDims,
+    chair_urdf,
+    named_configurations,
+    write_chair_urdf,
+)
 from foldenv.model.robots import load_robot
+from foldenv.model.task import DEFAULT_GRASPS, ConfigError, ObjectSpec, Scene, task_from_dict
 
 PR2 = load_robot()
 HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}

@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 
 import foldenv  # noqa: F401  registers the environment
-from foldenv.model.task import DEFAULT_TASK, load_task
-from foldenv.envs.fold_chair import FoldChairEnv, TaskDistribution
 from foldenv.core.stance import Configuration, Stance, WorldState
+from foldenv.envs.fold_chair import FoldChairEnv, TaskDistribution
 from foldenv.graph.stance_graph import Action
 from foldenv.graph.transition_cache import CachedTransition, TransitionCache
+from foldenv.model.task import DEFAULT_TASK, load_task
 from planners.search import Failure
 
 ENV_ID = "foldenv/FoldChair-v0"
@@ -644,8 +644,8 @@ def test_candidate_env_same_seed_same_rollout():
 
 
 def test_candidate_env_too_many_candidates_names_the_task():
-    from foldenv.envs.fold_candidates import FoldCandidatesEnv
     from foldenv.core.loader import ConfigError
+    from foldenv.envs.fold_candidates import FoldCandidatesEnv
 
     env = FoldCandidatesEnv("fold_chair", max_candidates=8)  # the chair's start offers 32
     with pytest.raises(ConfigError, match="fold_chair.*32 candidate transitions.*max_candidates=8"):

@@ -5,13 +5,20 @@ import math
 import numpy as np
 import pytest
 
+from foldenv.execution.executor import (
+    ExecSettings,
+    Observation,
+    Perturbation,
+    estimated_task,
+    plan_actions,
+    plan_grasp_seeds,
+    run_trial,
+)
+from foldenv.graph.stance_graph import Action, StanceGraph
+from foldenv.model.robot import base_transform
 from foldenv.model.task import task_from_dict
-from foldenv.execution.executor import (ExecSettings, Observation, Perturbation, estimated_task, plan_actions, plan_grasp_seeds,
-                               run_trial)
 from foldenv.planning.plan_io import plan_document
 from foldenv.planning.plan_task import plan_task, repair_plan
-from foldenv.model.robot import base_transform
-from foldenv.graph.stance_graph import Action, StanceGraph
 
 
 @pytest.fixture(scope="module")
@@ -171,8 +178,8 @@ def test_a_fixed_base_replans_for_where_the_robot_stands(short):
 
 
 def test_a_drawer_is_judged_in_millimetres_and_a_hinge_in_degrees():
-    from foldenv.model.task import load_task
     from foldenv.execution.executor import _deviation, on_plan
+    from foldenv.model.task import load_task
 
     s, plan_T = ExecSettings(), np.eye(4)
     table = load_task("configs/tasks/drop_leaf_table.yaml").scene.articulated.joints  # a drawer and a leaf hinge

@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 
 from foldenv.cli.main import main
-from foldenv.model.task import ConfigError, load_task
 from foldenv.model.geometry import Box, Cylinder, Sphere, link_shapes
 from foldenv.model.grasp_generation import GenerationSettings, NoGraspError, generate, generate_grasps, gripper_geometry
 from foldenv.model.grasps import load_grasps
 from foldenv.model.gripper import fit_grasps, grasp_problems
+from foldenv.model.task import ConfigError, load_task
 
 AUTO_TASK = "configs/tasks/fold_chair_auto.yaml"
 

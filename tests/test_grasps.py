@@ -8,8 +8,8 @@ from collections import Counter
 import numpy as np
 import pytest
 
-from foldenv.model.task import DEFAULT_GRASPS
 from foldenv.model.grasps import ConfigError, GraspPoint, load_grasps, pose_matrix
+from foldenv.model.task import DEFAULT_GRASPS
 
 LINKS = frozenset({"back_frame", "seat", "rear_legs"})
 

@@ -10,15 +10,16 @@ import pytest
 
 from foldenv.model import gripper
 from foldenv.model.chair import ChairDims, chair_urdf
-from foldenv.model.task import load_task
-from foldenv.model.gripper import fit_grasp, grasp_problems, link_shapes
 from foldenv.model.grasps import GraspPoint
+from foldenv.model.gripper import fit_grasp, grasp_problems, link_shapes
 from foldenv.model.robots import load_robot
+from foldenv.model.task import load_task
 
 PR2 = load_robot()
 HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
-from foldenv.validate.replay import max_penetration
 from foldenv.sim.world import PENETRATION_TOL
+from foldenv.validate.replay import max_penetration
+from foldenv.model.grasp_generation import gripper_geometry
 
 
 def pad_gap(world, arm: str) -> float:
@@ -42,7 +43,7 @@ def test_calibration_agrees_with_the_meshes(world):
     (x0, x1), (z0, z1) = cal.pad(cal.angle_for_gap(0.03))
     assert -0.025 < x0 < -0.01 and 0.01 < x1 < 0.025, "the flat pad spans about 3 cm around the tool frame"
     assert z0 == pytest.approx(-z1, abs=1e-3) and 0.008 < z1 < 0.015
-    geo = PR2.arm("left").gripper.geometry  # what a grasp generator reads
+    geo = gripper_geometry(PR2.arm("left").gripper)  # what a grasp generator reads
     assert geo.max_opening == pytest.approx(cal.gap(cal.open)) and 0.08 < geo.max_opening < 0.1
     assert (geo.approach_axis, geo.closing_axis) == ((1, 0, 0), (0, 1, 0))
     depth = geo.pad(geo.max_opening)[0]
@@ -133,8 +134,8 @@ def test_problem_grasp_is_refused_with_its_reason(task, shared_world):
     """The reachability check refuses a grasp the gripper cannot hold, naming why."""
     from dataclasses import replace
 
-    from foldenv.graph.reachability import Reachability
     from foldenv.core.stance import Configuration, Stance, WorldState
+    from foldenv.graph.reachability import Reachability
 
     bad = _grasp("rear_legs", (0, -0.2475, -0.06), (math.pi, 0.0, math.pi / 4))
     world = shared_world

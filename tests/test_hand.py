@@ -5,18 +5,18 @@ import csv
 
 import pytest
 import yaml
+from test_learned import Chain
 
-from foldenv.core.assets import CONFIG_DIR
 from foldenv.cli.main import main
-from foldenv.model.task import load_tasks
-from foldenv.learning.hand_heuristic import HandHeuristic, Remaining
-from foldenv.planning.plan_io import read_plan
-from foldenv.planning.plan_task import plan_task
+from foldenv.core.assets import CONFIG_DIR
 from foldenv.core.stance import Configuration, Stance, WorldState
 from foldenv.graph.stance_graph import StanceGraph
+from foldenv.learning.hand_heuristic import HandHeuristic, Remaining
+from foldenv.model.task import load_tasks
+from foldenv.planning.plan_io import read_plan
+from foldenv.planning.plan_task import plan_task
 from planners.best_first import heuristic_frontier
 from planners.search import search
-from test_learned import Chain
 from training.tasks import task_document
 
 REAR, SEAT = 0, 1  # the default chair's joints: rear_leg_hinge, seat_hinge (0 -> folded)
@@ -56,8 +56,8 @@ def test_unheld_joints_cost_their_grasps_plus_their_fold_steps(h, task):
 
 
 def test_a_child_hold_rule_needs_one_grasp_per_drawer():
-    from foldenv.model.task import load_task
     from foldenv.graph.reachability import Reachability
+    from foldenv.model.task import load_task
     from foldenv.sim.world import World
 
     task = load_task(CONFIG_DIR / "tasks" / "chest_of_drawers.yaml")  # 3 drawers, 0 -> 0.2 m in 0.1 m steps

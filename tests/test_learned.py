@@ -7,9 +7,9 @@ import math
 import pytest
 
 from foldenv.cli.main import main
-from foldenv.model.task import load_task
-from foldenv.model.grasps import ConfigError
 from foldenv.learning.heuristic import DEFAULT_MODEL
+from foldenv.model.grasps import ConfigError
+from foldenv.model.task import load_task
 from foldenv.planning.plan_task import plan_task
 from planners.learned import policy_frontier
 from planners.search import Failure, FifoFrontier, Success, search
@@ -211,9 +211,9 @@ def test_missing_model_is_a_clear_error(tmp_path, capsys):
 def test_policy_heuristic_cache_key_is_what_the_network_sees(tmp_path):
     from sb3_contrib import MaskablePPO
 
+    from foldenv.core.stance import WorldState
     from foldenv.envs.fold_chair import FoldChairEnv
     from foldenv.learning.heuristic import PolicyHeuristic
-    from foldenv.core.stance import WorldState
 
     task = load_task()
     env = FoldChairEnv(task, mask="legal", cache=False)
@@ -480,8 +480,8 @@ def yaml_load(path):
 
 
 def test_the_check_history_tells_a_refused_grasp_from_one_never_tried():
-    from foldenv.envs.candidates import HISTORY_CAP, CheckHistory
     from foldenv.core.stance import Configuration, WorldState
+    from foldenv.envs.candidates import HISTORY_CAP, CheckHistory
 
     env, graph, feats = _features("drop_leaf_table")
     start = graph.start()

@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 
 from foldenv.core.assets import CONFIG_DIR, REPO_ROOT
+from foldenv.core.bullet import pybullet as p
+from foldenv.graph.stance_graph import StanceGraph
 from foldenv.model.chair import chair_urdf
 from foldenv.model.task import ConfigError, load_task, load_tasks
-from foldenv.graph.stance_graph import StanceGraph
-from foldenv.validate.replay import validate_plan
-from foldenv.core.bullet import pybullet as p
 from foldenv.sim.world import World
+from foldenv.validate.replay import validate_plan
 
 TABLE = CONFIG_DIR / "tasks" / "drop_leaf_table.yaml"
 CHEST = CONFIG_DIR / "tasks" / "chest_of_drawers.yaml"

@@ -9,8 +9,6 @@ from functools import lru_cache
 import numpy as np
 import pytest
 
-from foldenv.model.articulated import ArticulatedObject
-from foldenv.model.task import load_task
 from foldenv.cli.observe import main as observe_main
 from foldenv.execution.perception import (
     MarkerSimulator,
@@ -33,6 +31,8 @@ from foldenv.execution.perception import (
     rotation_about,
     rotation_from_quaternion,
 )
+from foldenv.model.articulated import ArticulatedObject
+from foldenv.model.task import load_task
 
 
 @lru_cache(maxsize=1)

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 import yaml
 
-from foldenv.core.assets import CONFIG_DIR
 from foldenv.cli.main import main
+from foldenv.core.assets import CONFIG_DIR
 from foldenv.model.task import load_task, load_tasks
 from foldenv.planning.plan_io import plan_document
 from foldenv.planning.plan_task import plan_task
@@ -116,8 +116,8 @@ def test_an_arm_query_past_the_search_deadline_does_not_run(world):
     """The deadline reaches the free-arm planner that reachability checks use."""
     import time
 
-    from foldenv.graph.reachability import Reachability, ReachSettings
     from foldenv.core.stance import Configuration, Stance, WorldState
+    from foldenv.graph.reachability import Reachability, ReachSettings
     from planners.arm_motion import ArmMotionSettings
 
     task = load_task()

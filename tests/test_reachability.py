@@ -8,15 +8,15 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from foldenv.model.chair import REAR_LEG_JOINT, SEAT_JOINT
-from foldenv.model.task import Scene
 from foldenv.graph.reachability import Reachability, Transition
+from foldenv.model.chair import REAR_LEG_JOINT, SEAT_JOINT
 from foldenv.model.robots import load_robot
+from foldenv.model.task import Scene
 
 PR2 = load_robot()
 HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
-from foldenv.model.robot import RobotPose
 from foldenv.core.stance import Configuration, Stance, WorldState
+from foldenv.model.robot import RobotPose
 from foldenv.sim.world import PLAN_MARGIN, World
 from planners.arm_motion import ArmMotionPlanner, ArmMotionSettings, densify
 from planners.ik import solve_ik

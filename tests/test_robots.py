@@ -12,9 +12,11 @@ import numpy as np
 import pytest
 
 from foldenv.core.assets import REPO_ROOT
-from foldenv.model.task import load_task
 from foldenv.core.loader import ConfigError
 from foldenv.model.robots import RobotModel, load_robot
+from foldenv.model.task import load_task
+from foldenv.model.gripper import calibration_of
+from foldenv.model.grasp_generation import gripper_geometry
 
 PR2_FILE = REPO_ROOT / "configs" / "robots" / "pr2.yaml"
 
@@ -108,10 +110,10 @@ def test_a_toy_robot_of_other_arms_and_dof(toy):
     assert m.home_q() == (0.0, 0.3, 0.0, 0.0, 0.3, -0.2, 0.0)
     assert [n for n, _, _ in m.arm("port").gripper.linkage()] == ["port_finger_a", "port_finger_b"]
     # Prismatic fingers on box pads: the measured gap is the boxes' (10 mm + 2 x the joint value).
-    cal = m.arm("port").gripper.calibration
+    cal = calibration_of(m.arm("port").gripper)
     for q in (0.0, 0.01, 0.02, 0.03):
         assert cal.gap(q) == pytest.approx(0.01 + 2 * q, abs=1e-6)
-    geo = m.arm("starboard").gripper.geometry
+    geo = gripper_geometry(m.arm("starboard").gripper)
     assert geo.max_opening == pytest.approx(0.07, abs=1e-6)
     assert geo.pad(geo.max_opening)[0] == pytest.approx((-0.02, 0.0195), abs=6e-4)
 
@@ -126,7 +128,7 @@ def test_fingers_that_open_toward_the_lower_limit(tmp_path):
     assert urdf.count('axis xyz="0 -1 0"') == 4
     (tmp_path / "toy.urdf").write_text(urdf)
     (tmp_path / "toy.yaml").write_text(TOY_FILE)
-    cal = load_robot(tmp_path / "toy.yaml").arm("port").gripper.calibration
+    cal = calibration_of(load_robot(tmp_path / "toy.yaml").arm("port").gripper)
     assert cal.open == 0.0 and cal.gap(0.0) == pytest.approx(0.07, abs=1e-6) and cal.gap(0.03) == pytest.approx(0.01, abs=1e-6)
     assert cal.angle_for_gap(0.03) == pytest.approx(0.02, abs=1e-6)
 

@@ -8,8 +8,8 @@ from dataclasses import replace
 import pytest
 
 from foldenv.cli.main import main
-from foldenv.model.task import load_task, load_tasks
 from foldenv.core.loader import ConfigError
+from foldenv.model.task import load_task, load_tasks
 from training.evaluate import family_tables, load_eval_config, summarize
 from training.suite import draw_valid_suite, invalid_task, load_suite_specs
 from training.tasks import TaskRanges, draw_tasks, family, task_document

@@ -19,11 +19,11 @@ import pytest
 import yaml
 
 from foldenv.cli.main import main
-from foldenv.model.task import DEFAULT_TASK, load_task
 from foldenv.model.grasps import grasp_entries
+from foldenv.model.robots import load_robot
+from foldenv.model.task import DEFAULT_TASK, load_task
 from foldenv.planning.plan_io import plan_document
 from foldenv.planning.plan_task import plan_task
-from foldenv.model.robots import load_robot
 
 PR2 = load_robot()
 HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}

@@ -8,8 +8,19 @@ from typing import Annotated
 
 from pydantic import Field
 
-from foldenv.core.loader import (FORBID, Bool, Fraction, Name, NonNegativeFloat, NonNegativeInt, PositiveFloat, PositiveInt,
-                            Seed, read_yaml, validate)
+from foldenv.core.loader import (
+    FORBID,
+    Bool,
+    Fraction,
+    Name,
+    NonNegativeFloat,
+    NonNegativeInt,
+    PositiveFloat,
+    PositiveInt,
+    Seed,
+    read_yaml,
+    validate,
+)
 from training.tasks import TaskRanges
 
 

@@ -20,9 +20,16 @@ from typing import Annotated
 import numpy as np
 import yaml
 from pydantic import Field
+from tqdm import tqdm
 
-from foldenv.model.task import load_tasks
 from foldenv.core.loader import FORBID, ConfigError, Name, PositiveFloat, PositiveInt, load
+from foldenv.learning.heuristic import DEFAULT_MODEL
+from foldenv.model.task import load_tasks, task_from_dict
+from foldenv.planning.plan_io import plan_document
+from foldenv.planning.plan_task import PLANNERS, plan_task
+from foldenv.validate.replay import validate_plan
+from training.sweep import JobFailure, run_jobs
+from training.tasks import family, task_document
 
 COLUMNS = ["task", "family", "planner", "solved", "found", "valid", "steps", "reachability_checks", "ik_solves",
            "collision_checks", "wall_s", "status", "reason"]
@@ -49,8 +56,6 @@ class EvalConfig:
 
 
 def check_planners(planners, where: str) -> tuple[str, ...]:
-    from foldenv.planning.plan_task import PLANNERS
-
     planners = tuple(planners)
     bad = [p for p in planners if p not in PLANNERS]
     if bad or not planners:
@@ -77,11 +82,6 @@ class PlanJob:
 
 def plan_and_validate(job: PlanJob) -> dict:
     """Plan, then validate the plan (here, on the worker): one results.csv row."""
-    from foldenv.model.task import task_from_dict
-    from foldenv.planning.plan_io import plan_document
-    from foldenv.planning.plan_task import plan_task
-    from foldenv.validate.replay import validate_plan
-    from training.tasks import family
 
     task = task_from_dict(job.task, f"task {job.task.get('name')}")
     r = plan_task(task, job.planner, model=job.model, time_limit=job.time_limit, max_checks=job.max_checks)
@@ -147,10 +147,7 @@ def _running_medians(rows: list[dict], planners) -> str:
 def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None = None,
              out: str | None = None, log=print, address: str | None = None, resume: bool = False) -> dict:
     """Plan every (task, planner) pair of the suite; with `resume`, keep the rows `out` has."""
-    from tqdm import tqdm
 
-    from training.sweep import JobFailure, run_jobs
-    from training.tasks import family, task_document
 
     if not isinstance(cfg.workers, int) or isinstance(cfg.workers, bool) or cfg.workers < 1:
         raise ConfigError(f"workers must be an integer >= 1, got {cfg.workers!r}")
@@ -166,7 +163,6 @@ def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None =
     if len(set(names)) != len(names):
         raise ConfigError(f"{cfg.tasks}: task names repeat; results are keyed by (task, planner)")
     if "learned" in planners:  # once here, not as a failed job per task
-        from foldenv.learning.heuristic import DEFAULT_MODEL
 
         if not Path(cfg.model or DEFAULT_MODEL).is_file():
             raise ConfigError(f"model not found: {cfg.model or DEFAULT_MODEL}")
@@ -213,7 +209,6 @@ def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None =
     by_key = {(r["task"], r["planner"]): r for r in rows}
     # The summary shows every planner recorded on every task of the suite, so a resumed run that
     # adds one planner (--planners learned) is compared with the baselines already there.
-    from foldenv.planning.plan_task import PLANNERS
 
     complete = {p for p in (r["planner"] for r in rows) if all((n, p) in by_key for n in names)}
     shown = tuple(sorted(set(planners) | complete, key=lambda p: (PLANNERS.index(p) if p in PLANNERS else 99, p)))
@@ -337,10 +332,10 @@ def family_tables(rows: list[dict], planners) -> dict:
 
 
 def plot(rows: list[dict], planners, path: Path) -> None:
-    import matplotlib
+    import matplotlib  # plotting only
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # plotting only
 
     tasks = list(dict.fromkeys(r["task"] for r in rows))
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))

@@ -15,8 +15,10 @@ from typing import Annotated
 import numpy as np
 from pydantic import Field
 
-from foldenv.model.task import Task, load_task
 from foldenv.core.loader import FORBID, ConfigError, Name, PositiveInt, Seed, Str, load
+from foldenv.core.stance import Configuration, Stance
+from foldenv.model.task import Task, load_task
+from foldenv.sim.world import World
 from training.tasks import TaskRanges, draw_task, family, write_suite
 
 
@@ -91,8 +93,6 @@ def invalid_task(task: Task, world=None) -> str | None:
     """Why a drawn task is no fair test, or None: its start already at its goal, or the robot at
     home (nothing held) in collision at the start (with the object, itself or the floor), which
     no plan could leave (`foldenv validate` replays from there)."""
-    from foldenv.core.stance import Configuration, Stance
-    from foldenv.sim.world import World
 
     if np.all(np.abs(np.subtract(task.start, task.goal)) <= Configuration(Stance(), task.start).resolution / 2):
         return "its start is its goal"

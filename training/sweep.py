@@ -77,7 +77,7 @@ def _run_here(fn, payload, retries: int):
 def ray_module():
     """Ray, or a clear error naming the extra to install."""
     try:
-        import ray
+        import ray  # optional extra [ray]
     except ImportError:
         raise ValueError("Ray is not installed: pip install 'foldenv[ray]' (or run with --workers 1)") from None
     return ray

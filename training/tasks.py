@@ -12,8 +12,8 @@ object is the generated chair.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
 import xml.etree.ElementTree as ET
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Annotated
 
@@ -22,9 +22,9 @@ import yaml
 from pydantic import AfterValidator
 
 from foldenv.core.assets import REPO_ROOT
+from foldenv.core.loader import FORBID, Bool, Float
 from foldenv.model.chair import TRAINING_PROBLEMS
 from foldenv.model.task import JointValues, Task, load_task
-from foldenv.core.loader import FORBID, Bool, Float
 
 
 def _ordered(r: tuple[float, float]) -> tuple[float, float]:

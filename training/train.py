@@ -18,10 +18,17 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+from gymnasium.wrappers import TimeLimit
+from tqdm import tqdm
 
-from foldenv.model.task import Task, load_task
+from foldenv.envs.candidates import CheckHistory, as_rows
+from foldenv.envs.fold_candidates import FoldCandidatesEnv
+from foldenv.model.task import Task, load_task, task_from_dict
+from foldenv.planning.plan_task import plan_task
+from planners.search import Success
 from training.config import TrainConfig
-from training.tasks import draw_tasks
+from training.sweep import JobFailure, run_jobs
+from training.tasks import draw_tasks, task_document
 
 STEP_COST, GOAL_BONUS = 1.0, 50.0  # the environment's rewards, for the value head's targets
 
@@ -45,7 +52,6 @@ def expert_data(env, task: Task, result, checks: list) -> tuple[list, np.ndarray
     at the moment the search checked the step), read the history as the learned planner's
     features will. Depth is the step's index in the plan.
     """
-    from foldenv.envs.candidates import CheckHistory, as_rows
 
     features = env.context(task)[1]
     steps = {(step.state_before.key(), step.action): depth for depth, step in enumerate(result.plan)}
@@ -79,7 +85,6 @@ def expert_task(cfg: TrainConfig, task: Task) -> Task:
 
 def check_label(edge, outcome) -> float:
     """What a reachability check found: 1 passed to its target, 0.5 a fold that stopped short, 0 refused."""
-    from planners.search import Success
 
     if not isinstance(outcome, Success):
         return 0.0
@@ -93,8 +98,6 @@ def expert_plan(job: tuple[dict, float, int]):
     Returns the plan result and every check the search made, as (state, action, next state,
     depth of state, check_label): the failed checks teach the feasibility head what not to try.
     """
-    from foldenv.model.task import task_from_dict
-    from foldenv.planning.plan_task import plan_task
 
     doc, time_limit, max_checks = job
     checks: list = []
@@ -105,12 +108,6 @@ def expert_plan(job: tuple[dict, float, int]):
 
 
 def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print, workers: int = 1, address: str | None = None):
-    from tqdm import tqdm
-
-    from foldenv.envs.fold_candidates import FoldCandidatesEnv
-    from training.sweep import JobFailure, run_jobs
-    from training.tasks import task_document
-
     bar = tqdm(total=len(tasks), desc="expert BFS plans", unit="task")
     results = run_jobs(expert_plan, [(task_document(expert_task(cfg, t)), cfg.expert.time_limit, cfg.expert.max_checks)
                                        for t in tasks],
@@ -153,11 +150,9 @@ def collect_expert(cfg: TrainConfig, tasks: list[Task], log=print, workers: int 
 
 
 def make_vec_env(cfg: TrainConfig, tasks: list[Task]):
-    from gymnasium.wrappers import TimeLimit
-    from stable_baselines3.common.monitor import Monitor
-    from stable_baselines3.common.vec_env import DummyVecEnv
+    from stable_baselines3.common.monitor import Monitor  # torch and SB3 load only where a model is used
+    from stable_baselines3.common.vec_env import DummyVecEnv  # torch and SB3 load only where a model is used
 
-    from foldenv.envs.fold_candidates import FoldCandidatesEnv
 
     def make(i):
         def thunk():
@@ -176,7 +171,7 @@ def cloned_log_probs(policy, obs, acts, masks):
     SB3's `evaluate_actions` reads all `max_candidates` slots; past the largest candidate set
     every slot is padding, and the shared scorer gives the same answer without them.
     """
-    import torch
+    import torch  # torch loads only where a model is used
 
     scores, context = policy.mlp_extractor(policy.extract_features(obs))
     logits = torch.where(torch.as_tensor(masks), scores, torch.full_like(scores, -1e8))
@@ -185,9 +180,8 @@ def cloned_log_probs(policy, obs, acts, masks):
 
 
 def behaviour_clone(model, data, cfg: TrainConfig, writer=None) -> float:
-    import torch
-    import torch.nn.functional as F
-    from tqdm import tqdm
+    import torch  # torch loads only where a model is used
+    import torch.nn.functional as F  # torch loads only where a model is used
 
     obs, acts, masks, rets, c_rows, c_labels = data
     if len(acts) == 0:
@@ -239,8 +233,7 @@ class _TqdmCallback:
     """A progress bar for model.learn (SB3's own needs `rich`)."""
 
     def __new__(cls, total: int):
-        from stable_baselines3.common.callbacks import BaseCallback
-        from tqdm import tqdm
+        from stable_baselines3.common.callbacks import BaseCallback  # torch and SB3 load only where a model is used
 
         class Bar(BaseCallback):
             def _on_training_start(self):
@@ -263,10 +256,10 @@ def train(cfg: TrainConfig, resume: str | None = None, log=print, workers: int =
     The expert solutions are planned `workers` at a time (Ray tasks when more than one, or on
     the cluster at `address`); the data is assembled in task order, so the model is the same.
     """
-    import torch
-    from sb3_contrib import MaskablePPO
-    from stable_baselines3.common.callbacks import CheckpointCallback
-    from torch.utils.tensorboard import SummaryWriter
+    import torch  # torch loads only where a model is used
+    from sb3_contrib import MaskablePPO  # torch and SB3 load only where a model is used
+    from stable_baselines3.common.callbacks import CheckpointCallback  # torch and SB3 load only where a model is used
+    from torch.utils.tensorboard import SummaryWriter  # torch loads only where a model is used
 
     t0 = time.monotonic()
     torch.manual_seed(cfg.seed)
@@ -274,7 +267,7 @@ def train(cfg: TrainConfig, resume: str | None = None, log=print, workers: int =
     out = Path(cfg.out)
     (out / "checkpoints").mkdir(parents=True, exist_ok=True)
     (out / "config.yaml").write_text(yaml.safe_dump(cfg.to_dict(), sort_keys=False))
-    from foldenv.learning.set_policy import SetPolicy
+    from foldenv.learning.set_policy import SetPolicy  # imports torch: only where a model is loaded
 
     tasks = training_tasks(cfg)
     venv = make_vec_env(cfg, tasks)

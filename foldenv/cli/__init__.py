@@ -1,3 +1,1 @@
-"""The `foldenv` console script: one module per subcommand, `main` in foldenv.cli.main."""
-
-from foldenv.cli.main import main  # noqa: F401
+"""The `foldenv` console script: one module per subcommand; the entry point is foldenv.cli.main:main."""

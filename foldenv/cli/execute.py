@@ -9,13 +9,20 @@ from dataclasses import replace
 from pathlib import Path
 
 from foldenv.cli import flags
+from foldenv.cli.common import EXIT_FAIL
+from foldenv.cli.common import output_dir as _output_dir
+from foldenv.core.loader import ConfigError
+from foldenv.execution.executor import ExecSettings, Perturbation, plan_duration, run_trial
+from foldenv.model.task import DEFAULT_TASK, load_task
+from foldenv.planning.plan_io import plan_document, read_plan, task_of_plan
+from foldenv.planning.plan_task import plan_task
+from foldenv.sim.animation import write_gif
+from foldenv.validate.replay import validate_plan
 
 OUTPUTS = ("results.csv", "summary.md", "run.json")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    from foldenv.model.task import DEFAULT_TASK
-
     p.add_argument("--task", default=None, help=f"task file (default: the plan's embedded task, else {DEFAULT_TASK})")
     p.add_argument("--plan", default=None, help="plan.json to execute (default: plan the task first)")
     p.add_argument("--seed", type=flags.seed, default=0, help="seed of trial 0; trial k uses seed+k (default: 0)")
@@ -45,10 +52,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _load(args):
-    from foldenv.model.task import load_task
-    from foldenv.core.loader import ConfigError
-    from foldenv.planning.plan_io import read_plan, task_of_plan
-
     if args.plan is None:
         return (load_task(args.task) if args.task else load_task()), None
     doc = read_plan(args.plan)
@@ -61,13 +64,6 @@ def _load(args):
 
 
 def run(args) -> int:
-    from foldenv.sim.animation import write_gif
-    from foldenv.cli.main import EXIT_FAIL, _output_dir
-    from foldenv.execution.executor import ExecSettings, Perturbation, plan_duration, run_trial
-    from foldenv.planning.plan_io import plan_document
-    from foldenv.planning.plan_task import plan_task
-    from foldenv.validate.replay import validate_plan
-
     task, doc = _load(args)
     out = _output_dir(Path(args.out))
     for name in OUTPUTS:
@@ -119,7 +115,7 @@ def run(args) -> int:
         f"# foldenv execute: {task.name}", "",
         f"- perturbations: base {pert.base_offset} m, {pert.base_yaw} deg; joints {pert.joint_offset} deg; "
         f"marker noise {pert.noise_deg} deg / {pert.marker_mm} mm; push {pert.push} N; extra friction {pert.friction} Nm",
-        f"- replanning: " + (f"on (joint tolerance {settings.replan_tol_deg} deg, base {settings.base_tol * 1000:.0f} mm"
+        "- replanning: " + (f"on (joint tolerance {settings.replan_tol_deg} deg, base {settings.base_tol * 1000:.0f} mm"
                              f" / {settings.base_yaw_tol_deg} deg; the base "
                              f"{'drives to the plan placement' if settings.move_base else 'fixed'})"
                              if settings.replan else "off"),

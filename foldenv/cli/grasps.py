@@ -12,12 +12,21 @@ import argparse
 import time
 from pathlib import Path
 
+import numpy as np
+from tqdm import tqdm
+
 from foldenv.cli import flags
+from foldenv.core.loader import ConfigError
+from foldenv.graph.grasp_validity import check_grasps, validity_figure
+from foldenv.graph.reachability import Reachability
+from foldenv.model.grasp_generation import Generated, gripper_geometry, robot_gripper
+from foldenv.model.grasps import write_grasps
+from foldenv.model.gripper import calibration_of, fit_grasps
+from foldenv.model.task import DEFAULT_TASK, generated_grasps, load_task
+from foldenv.sim.world import World
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from foldenv.model.task import DEFAULT_TASK
-
     parser.add_argument("--task", default=str(DEFAULT_TASK), help="task file (default: %(default)s)")
     parser.add_argument("--out", type=flags.output_file, default="runs/grasps/grasps.yaml",
                         help="grasp file to write (default: %(default)s)")
@@ -33,22 +42,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from foldenv.model.task import generated_grasps, load_task
-    from foldenv.model.grasp_generation import Generated, robot_gripper
-    from foldenv.model.grasps import write_grasps
-    from foldenv.model.gripper import fit_grasps
-
     task = load_task(args.task)
     configs = _configurations(task, args.at)
     spec = task.scene.object
     gripper = robot_gripper(task.scene.robot_model)
     if args.listed:
         grasps = task.scene.grasps
-        fits = fit_grasps(grasps, spec.urdf_text(), gripper.calibration, gripper, base=spec.urdf_dir)
+        fits = fit_grasps(grasps, spec.urdf_text(), calibration_of(gripper), gripper, base=spec.urdf_dir)
         generated = [Generated(g, "", fits[gid].width) for gid, g in grasps.items()]
         print(f"the task's {len(generated)} grasps ({spec.grasps_file or 'generated'})")
     else:
-        gripper.geometry  # measured on the meshes once per process (cached): not generation's time
+        gripper_geometry(gripper)  # measured on the meshes once per process (cached): not generation's time
         t0 = time.perf_counter()
         generated = generated_grasps(task.scene, fresh=True)  # the task's own list (its robot's side, its settings)
         gen_s = time.perf_counter() - t0
@@ -67,9 +71,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _configurations(task, at: str) -> list[tuple[str, tuple[float, ...]]]:
     """--at's names as (name, object joint values): start, half-way, goal or a named configuration."""
-    import numpy as np
 
-    from foldenv.core.loader import ConfigError
 
     start, goal = np.array(task.start), np.array(task.goal)
     known = {"start": tuple(start), "half-way": tuple((start + goal) / 2), "goal": tuple(goal),
@@ -84,13 +86,6 @@ def _configurations(task, at: str) -> list[tuple[str, tuple[float, ...]]]:
 
 
 def _image(task, generated, configs, path: Path, seed: int) -> None:
-    from tqdm import tqdm
-
-    from foldenv.model.grasp_generation import robot_gripper
-    from foldenv.graph.grasp_validity import check_grasps, validity_figure
-    from foldenv.graph.reachability import Reachability
-    from foldenv.sim.world import World
-
     grasps = {g.grasp.id: g.grasp for g in generated}
     # The world of the task with the generated grasps (whatever grasp list the task names).
     with World(task.scene.with_grasps(grasps)) as world:  # the generated grasps, whatever the task lists
@@ -102,8 +97,8 @@ def _image(task, generated, configs, path: Path, seed: int) -> None:
             panels.append((title, q, verdicts))
         bar.close()
         widths = {g.grasp.id: g.width for g in generated}
-        image = validity_figure(world, robot_gripper(task.scene.robot_model).geometry, grasps, widths, panels)
-    import imageio.v2 as imageio
+        image = validity_figure(world, gripper_geometry(robot_gripper(task.scene.robot_model)), grasps, widths, panels)
+    import imageio.v2 as imageio  # only when writing images
 
     path.parent.mkdir(parents=True, exist_ok=True)
     imageio.imwrite(path, image)

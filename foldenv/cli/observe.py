@@ -12,8 +12,8 @@ import math
 import sys
 
 from foldenv.cli import flags
-from foldenv.model.task import DEFAULT_TASK, load_task
 from foldenv.execution.perception import PerceptionError, observe
+from foldenv.model.task import DEFAULT_TASK, load_task
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -10,14 +10,18 @@ import argparse
 import sys
 from pathlib import Path
 
-from foldenv.cli import flags
+import gymnasium as gym
 
-EXIT_FAIL = 2
+import foldenv  # noqa: F401  registers the environment
+from foldenv.cli import flags
+from foldenv.cli.common import EXIT_FAIL  # noqa: E402
+from foldenv.envs.fold_chair import resolve_tasks
+from foldenv.graph.transition_cache import TransitionCache
+from foldenv.model.task import DEFAULT_TASK
+from foldenv.sim.animation import write_gif
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    from foldenv.model.task import DEFAULT_TASK
-
     p.add_argument("--task", default=str(DEFAULT_TASK), help="task file or config name (default: %(default)s)")
     p.add_argument("--seed", type=flags.seed, default=None,
                    help="seed of the reachability checks and of reset (default: the task file's)")
@@ -81,12 +85,6 @@ def _show_outcome(env, i: int, reward: float, info: dict, out) -> None:
 
 
 def run(args, stdin=None, out=None) -> int:
-    import gymnasium as gym
-
-    import foldenv  # noqa: F401  registers the environment
-    from foldenv.envs.fold_chair import resolve_tasks
-    from foldenv.graph.transition_cache import TransitionCache
-
     stdin = stdin or sys.stdin
     out = out or sys.stdout
     task = resolve_tasks(args.task)[0]
@@ -139,7 +137,6 @@ def run(args, stdin=None, out=None) -> int:
         if not done:
             print(f"stopped after {u.steps} steps, goal not reached (return {total:+.1f})", file=out)
         if args.record:
-            from foldenv.sim.animation import write_gif
 
             write_gif(frames, Path(args.record))
             print(f"wrote {args.record} ({len(frames)} frames)", file=out)

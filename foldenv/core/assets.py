@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import ctypes
 import os
+import sys
 import sysconfig
 from functools import lru_cache
 from pathlib import Path
@@ -25,8 +27,6 @@ def erd_share() -> Path:
 
 @lru_cache(maxsize=1)
 def _libc():
-    import ctypes
-
     return ctypes.CDLL(None)
 
 
@@ -42,8 +42,6 @@ class suppress_stdout:
         self._fds = (1, 2) if stderr else (1,)
 
     def __enter__(self):
-        import sys
-
         sys.stdout.flush()
         sys.stderr.flush()
         self._saved = [os.dup(fd) for fd in self._fds]

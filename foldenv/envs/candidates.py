@@ -31,9 +31,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from foldenv.model.rules import links_to_hold, may_move
 from foldenv.core.stance import WorldState
 from foldenv.graph.stance_graph import Action, StanceGraph
+from foldenv.model.geometry import link_shapes
+from foldenv.model.kinematics import arm_kinematics
+from foldenv.model.rules import links_to_hold, may_move
 
 # The feature vector's fields, in order (one name per column).
 FEATURES = (
@@ -118,15 +120,13 @@ class CandidateFeatures:
     """
 
     def __init__(self, graph: StanceGraph):
-        from foldenv.model.geometry import link_shapes
-
         self.graph = graph
         task = graph.task
         scene = task.scene
         self.obj = graph.obj
         self.robot = graph.robot
         self.arms = list(self.robot.arm_names)
-        self.kin = {arm: self.robot.kinematics(arm, scene.robot) for arm in self.arms}
+        self.kin = {arm: arm_kinematics(self.robot, arm, scene.robot) for arm in self.arms}
         self.base_inv = next(iter(self.kin.values())).base_inv
         self.shoulder = {a: (self.base_inv @ np.append(k.shoulder, 1.0))[:3] for a, k in self.kin.items()}
         self.reach = {a: float(k.reach) for a, k in self.kin.items()}

@@ -16,12 +16,12 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from foldenv.envs.candidates import FEATURE_BOUND, N_FEATURES, CandidateFeatures, CheckHistory, as_rows
-from foldenv.model.task import Task
-from foldenv.envs.fold_chair import WorldOwner, _LazyReachability, resolve_tasks
 from foldenv.core.loader import ConfigError
 from foldenv.core.stance import WorldState
+from foldenv.envs.candidates import FEATURE_BOUND, N_FEATURES, CandidateFeatures, CheckHistory, as_rows
+from foldenv.envs.fold_chair import WorldOwner, _LazyReachability, resolve_tasks
 from foldenv.graph.stance_graph import StanceGraph
+from foldenv.model.task import Task
 from planners.search import Failure
 
 DEFAULT_MAX_CANDIDATES = 128

@@ -18,12 +18,12 @@ import numpy as np
 from gymnasium import spaces
 
 from foldenv.core.assets import CONFIG_DIR
-from foldenv.model.task import Task, chair_dims, load_task, load_tasks, start_is_goal
 from foldenv.core.loader import FORBID, ConfigError, NonNegativeFloat, NonNegativeInt, read_yaml, validate
-from foldenv.graph.reachability import Reachability
 from foldenv.core.stance import Stance, WorldState
+from foldenv.graph.reachability import Reachability
 from foldenv.graph.stance_graph import Action, StanceGraph
 from foldenv.graph.transition_cache import CachedTransition, TransitionCache, entry_problem, reach_identity
+from foldenv.model.task import Task, chair_dims, load_task, load_tasks, start_is_goal
 from foldenv.sim.world import World
 from planners.search import Failure
 

@@ -32,18 +32,36 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field, replace
+from dataclasses import replace as dc_replace
 
 import numpy as np
+import toppra as ta
+import toppra.algorithm as algo
+import toppra.constraint as constraint
 
 from foldenv.core.assets import suppress_stdout
-from foldenv.sim.visuals import renderable_urdf
-from foldenv.core.bullet import BulletClient, body_names, pybullet as p
-from foldenv.model.task import Task
-from foldenv.execution.perception import (default_markers, estimate_joints, joint_frames, links_from_markers, perturb,
-                                wrap_angle)
+from foldenv.core.bullet import BulletClient, body_names
+from foldenv.core.bullet import pybullet as p
+from foldenv.core.stance import Configuration, Stance, WorldState
+from foldenv.execution.perception import (
+    default_markers,
+    estimate_joints,
+    joint_frames,
+    links_from_markers,
+    perturb,
+    quaternion_from_rotation,
+    wrap_angle,
+)
+from foldenv.graph.reachability import Reachability
+from foldenv.graph.stance_graph import Action, GraspSeed
+from foldenv.model import gripper
 from foldenv.model.robot import base_transform
 from foldenv.model.robots import load_robot
-from foldenv.sim.world import bullet_pose, load_object, object_filters
+from foldenv.model.task import Task, start_is_goal
+from foldenv.planning.plan_io import plan_document
+from foldenv.planning.plan_task import plan_task, repair_plan
+from foldenv.sim.visuals import renderable_urdf
+from foldenv.sim.world import World, bullet_pose, load_object, object_filters
 
 SIM_HZ = 240.0
 GRAVITY = 9.81
@@ -251,10 +269,6 @@ def step_phases(step: dict, vlim: np.ndarray, alim: np.ndarray, finger_speed: fl
 
 
 def _timed_path(robot, fingers, objq, vlim, alim) -> Phase:
-    import toppra as ta
-    import toppra.algorithm as algo
-    import toppra.constraint as constraint
-
     # Densify so the cubic spline through the waypoints stays within millimetres of the checked
     # straight segments between them (its overshoot is a fraction of the spacing).
     rows = [np.hstack([robot[0], fingers[0], objq[0]])]
@@ -333,14 +347,13 @@ class PhysicsExecutor(BulletClient):
                 self.efforts[j] = max(float(info[10]), 1.0)
         model, arms = self.model, self.arms
         self.arm_joints = [joints[n] for n in model.joint_names]
-        from foldenv.model import gripper
 
         self.finger_joints = {arm: [(joints[n], m, o) for n, m, o in model.arm(arm).gripper.linkage()] for arm in arms}
         self.pad_links = {arm: [self.links[n] for n in model.arm(arm).gripper.pad_links] for arm in arms}
         self.palm = {arm: self.links[model.arm(arm).gripper.palm_link] for arm in arms}
         self.tool = {arm: self.links[model.arm(arm).tool_frame] for arm in arms}
         self._tool_in_link = {arm: model.arm(arm).tool_in_link() for arm in arms}
-        self.calibration = {arm: model.arm(arm).gripper.calibration for arm in arms}
+        self.calibration = {arm: gripper.calibration_of(model.arm(arm).gripper) for arm in arms}
         self.fits = {arm: gripper.fit_grasps(scene.grasps, scene.object.urdf_text(), self.calibration[arm],
                                              model.arm(arm).gripper, base=scene.object.urdf_dir) for arm in arms}
         self.chair_links, cj = body_names(self.chair, c)
@@ -528,7 +541,6 @@ class PhysicsExecutor(BulletClient):
         Tp = self._link_T(self.robot, self.palm[arm], com=True)
         Tc = self._link_T(self.chair, li, com=True)
         T_rel = np.linalg.inv(Tp) @ Tc
-        from foldenv.execution.perception import quaternion_from_rotation
 
         w, x, y, z = quaternion_from_rotation(T_rel[:3, :3])
         cid = p.createConstraint(self.robot, self.palm[arm], self.chair, li, p.JOINT_FIXED, [0, 0, 0],
@@ -606,7 +618,6 @@ class PhysicsExecutor(BulletClient):
         T_com, T0 = bullet_pose(pos, orn), self.robot_T
         q, f = self.robot_q(), [self.fingers[a] for a in self.arms]
         n = int(math.ceil(d * SIM_HZ))
-        from foldenv.execution.perception import quaternion_from_rotation
 
         for i in range(1, n + 1):
             k = 0.5 - 0.5 * math.cos(math.pi * i / n)  # smooth start and stop
@@ -633,7 +644,7 @@ class PhysicsExecutor(BulletClient):
                                shadow=0, physicsClientId=c)
         rgb = np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3].copy()
         if self.caption:
-            from PIL import Image, ImageDraw
+            from PIL import Image, ImageDraw  # rendering only
 
             im = Image.fromarray(rgb)
             ImageDraw.Draw(im).text((4, 4), self.caption, fill=(200, 0, 0))
@@ -701,9 +712,7 @@ def current_state(ex: PhysicsExecutor, reach, task_est: Task, rng: np.random.Gen
     starts from a state that is consistent in its own world; the executor's next step takes
     the arms there. A state in collision there (or a grasp the arm cannot reach) is refused.
     """
-    from dataclasses import replace as dc_replace
 
-    from foldenv.core.stance import Configuration, Stance, WorldState
 
     robot = ex.robot_q()
     stance = Stance()
@@ -739,7 +748,6 @@ def retreat_from_failed_grasp(ex: PhysicsExecutor, step: dict, vlim, alim) -> st
 
 def plan_actions(steps: list[dict], joint_names: list[str], first: int = 0) -> list:
     """The stance-graph actions of a plan's transitions from transition `first` on."""
-    from foldenv.graph.stance_graph import Action
 
     out, seen = [], set()
     for st in steps:
@@ -760,7 +768,6 @@ def plan_actions(steps: list[dict], joint_names: list[str], first: int = 0) -> l
 
 def plan_grasp_seeds(steps: list[dict], model) -> list:
     """Where the plan's arms were as they closed on each grasp (seeds for repairing the plan)."""
-    from foldenv.graph.stance_graph import GraspSeed
 
     return [GraspSeed(st["arm"], st["stance_after"][st["arm"]], tuple(st["object_waypoints"][-1]),
                       tuple(st["robot_waypoints"][-1][model.slot(st["arm"])]))
@@ -775,9 +782,6 @@ def plan_from_here(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator
     start in the estimated world; only then do the grippers open, retreat and go HOME
     (`recover`), and the plan starts there. Returns (PlanResult, None) or (None, why not).
     """
-    from foldenv.planning.plan_task import plan_task, repair_plan
-    from foldenv.graph.reachability import Reachability
-    from foldenv.sim.world import World
 
     s = ex.settings
     task_est = task_est.with_seed(int(rng.integers(0, 2**31 - 1)))
@@ -812,8 +816,6 @@ def plan_from_here(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator
 
 def recover(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator) -> str | None:
     """Held grippers open and retreat along their approach, then both arms go HOME (OMPL). None or why not."""
-    from foldenv.graph.reachability import Reachability
-    from foldenv.sim.world import World
 
     vlim, alim = _arm_limits(ex.settings, ex.model)
     fs = ex.settings.finger_speed
@@ -904,8 +906,6 @@ def run_step(ex: PhysicsExecutor, step: dict, vlim, alim) -> tuple[StepOutcome, 
 def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, settings: ExecSettings = ExecSettings(),
               trial: int = 0, record: bool = False, log=None) -> TrialResult:
     """Execute `doc` (planned for `task`) once in physics under perturbations drawn with `seed`."""
-    from foldenv.planning.plan_io import plan_document
-    from foldenv.model.task import start_is_goal
 
     wall0, cpu0 = time.monotonic(), time.process_time()
     rng = np.random.default_rng(seed)

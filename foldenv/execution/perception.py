@@ -33,11 +33,12 @@ from typing import Iterable, Mapping
 import numpy as np
 import pinocchio as pin
 
-from foldenv.model.articulated import ArticulatedObject
 from foldenv.core.assets import REPO_ROOT, suppress_stdout
-from foldenv.core.bullet import BulletClient, body_names, pybullet as p
-from foldenv.model.grasps import pose_matrix
+from foldenv.core.bullet import BulletClient, body_names
+from foldenv.core.bullet import pybullet as p
 from foldenv.core.loader import FORBID, ConfigError, Float, load
+from foldenv.model.articulated import ArticulatedObject
+from foldenv.model.grasps import pose_matrix
 from foldenv.sim.world import bullet_pose
 
 UNIT_TOL = 1e-6  # how far from unit norm / orthonormal an input may be

@@ -13,10 +13,12 @@ from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
+import pinocchio as pin
 
-from foldenv.model.grasps import GraspPoint
-from foldenv.graph.reachability import Reachability
+from foldenv.core.bullet import pybullet as p
 from foldenv.core.stance import Configuration, Stance, WorldState
+from foldenv.graph.reachability import Reachability
+from foldenv.model.grasps import GraspPoint, pose_matrix
 from planners.search import Failure
 
 __all__ = ["Verdict", "check_grasps", "validity_figure"]
@@ -54,7 +56,6 @@ def check_grasps(reach: Reachability, object_q, grasp_ids: list[str], seed: int 
 
 def _glyph(client, gripper, width: float, rgba) -> int:
     """A gripper drawn as two pads, a palm and a stem back along the approach (visual only)."""
-    from foldenv.core.bullet import pybullet as p
 
     A = np.array(gripper.approach_axis, float)
     C = np.array(gripper.closing_axis, float)
@@ -82,10 +83,8 @@ def validity_figure(world, gripper, grasps: dict[str, GraspPoint], widths: dict[
                     panels: list[tuple[str, tuple[float, ...], dict[str, Verdict]]],
                     size=(560, 420)) -> np.ndarray:
     """One image: a panel per object configuration, each candidate a green or red gripper glyph."""
-    from PIL import Image, ImageDraw, ImageFont
+    from PIL import Image, ImageDraw, ImageFont  # rendering only
 
-    from foldenv.core.bullet import pybullet as p
-    from foldenv.model.grasps import pose_matrix
 
     c = world.client
     images = []
@@ -121,7 +120,5 @@ def world_view_yaw(world) -> float:
 
 
 def _quaternion(R: np.ndarray) -> list[float]:
-    import pinocchio as pin
-
     q = pin.Quaternion(R)
     return [q.x, q.y, q.z, q.w]

@@ -19,8 +19,9 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from foldenv.model.rules import hold_needs, may_move
 from foldenv.core.stance import Configuration, WorldState
+from foldenv.model.kinematics import arm_kinematics
+from foldenv.model.rules import hold_needs, may_move
 from foldenv.sim.world import PENETRATION_TOL, PLAN_MARGIN, World
 from planners.arm_motion import ArmMotionPlanner, ArmMotionSettings, densify
 from planners.closed_chain import ClosedChainSettings, interpolate_closed_chain
@@ -96,7 +97,7 @@ class Reachability:
         self.seed = int(seed)
         self.work = world.work
         self.robot = world.robot_model
-        self.arms = {arm: self.robot.kinematics(arm, world.scene.robot) for arm in self.robot.arm_names}
+        self.arms = {arm: arm_kinematics(self.robot, arm, world.scene.robot) for arm in self.robot.arm_names}
         self._grasp_pose = {g: gp.pose() for g, gp in self.grasps.items()}
         # A fold's waypoints are `chain.object_step` rad apart, and `chain.prismatic_step` m for a prismatic joint.
         c = settings.chain

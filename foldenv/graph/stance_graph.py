@@ -30,10 +30,10 @@ from typing import Iterator
 
 import numpy as np
 
-from foldenv.model.task import Task
+from foldenv.core.stance import Configuration, Stance, WorldState
 from foldenv.graph.reachability import Reachability, Transition
 from foldenv.model.rules import links_to_hold, may_move
-from foldenv.core.stance import Configuration, Stance, WorldState
+from foldenv.model.task import Task
 from planners.search import Failure, SearchStats, Success, summarize_failures
 
 

@@ -36,9 +36,10 @@ from pathlib import Path
 from typing import Callable, Hashable
 
 from foldenv.core.assets import PACKAGE_ROOT, REPO_ROOT
-from foldenv.model.task import Task
 from foldenv.core.stance import Configuration, Stance, WorldState
+from foldenv.graph.reachability import ReachSettings
 from foldenv.graph.stance_graph import Action
+from foldenv.model.task import Task
 from planners.search import Failure
 
 FORMAT = "foldenv-transitions-2"  # 2: stances as {arm: grasp} mappings
@@ -67,7 +68,6 @@ def code_fingerprint() -> str:
 
 def reach_identity(task: Task) -> str:
     """A short hash of what a reachability answer in `task`'s scene depends on (not start/goal)."""
-    from foldenv.graph.reachability import ReachSettings  # cheap: no pybullet client is made
 
     scene, b = task.scene, task.budget
     parts = [
@@ -152,8 +152,6 @@ def _key_to_json(key: tuple) -> list:
 
 
 def _key_from_json(data: list) -> tuple:
-    from foldenv.graph.stance_graph import Action  # here: importing it loads pybullet
-
     identity, held, obj, robot, (kind, arm, grasp, joint, target) = data
     state_key = ((_stance_from_json(held), tuple(obj)), None if robot is None else tuple(robot))
     return identity, state_key, Action(kind, arm, grasp, joint, target)

@@ -20,9 +20,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from foldenv.model.rules import links_to_hold
 from foldenv.core.stance import WorldState
 from foldenv.graph.stance_graph import StanceGraph
+from foldenv.model.rules import links_to_hold
 
 
 @dataclass(frozen=True)

@@ -11,14 +11,25 @@
 
 from __future__ import annotations
 
+import time
 from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
 from foldenv.core.assets import REPO_ROOT
-from foldenv.model.task import Task
+from foldenv.envs.candidates import (
+    HISTORY_COLUMNS,
+    N_FEATURES,
+    CandidateFeatures,
+    CheckHistory,
+    as_rows,
+    history_columns,
+)
+from foldenv.envs.fold_chair import FoldChairEnv
 from foldenv.model.grasps import ConfigError
+from foldenv.model.task import Task
+from planners.search import Success
 
 DEFAULT_MODEL = REPO_ROOT / "models" / "candidate_policy.zip"
 
@@ -26,7 +37,7 @@ DEFAULT_MODEL = REPO_ROOT / "models" / "candidate_policy.zip"
 @lru_cache(maxsize=4)
 def _load(path: str, mtime: float):
     """A model is loaded once per process (an evaluation plans many tasks with it)."""
-    from sb3_contrib import MaskablePPO
+    from sb3_contrib import MaskablePPO  # torch and SB3 load only where a model is used
 
     return MaskablePPO.load(path, device="cpu")
 
@@ -36,7 +47,7 @@ def load_model(model_path: str | Path | None = None):
     path = Path(model_path or DEFAULT_MODEL)
     if not path.is_file():
         raise ConfigError(f"model not found: {path} (train one with `foldenv train`, or pass --model)")
-    import torch
+    import torch  # torch loads only where a model is used
 
     torch.set_num_threads(1)  # small network, many tiny batches: threads only add overhead
     try:
@@ -48,7 +59,7 @@ def load_model(model_path: str | Path | None = None):
 
 def heuristic_for(graph, model_path: str | Path | None = None):
     """The heuristic the model was trained for, on the planner's stance graph."""
-    from foldenv.learning.set_policy import SetPolicy
+    from foldenv.learning.set_policy import SetPolicy  # imports torch: only where a model is loaded
 
     model = load_model(model_path)
     if isinstance(model.policy, SetPolicy):
@@ -60,8 +71,6 @@ class CandidateHeuristic:
     """log pi(candidate | state, depth) from the candidate-set network, over the state's candidates."""
 
     def __init__(self, graph, model, path: str | Path = ""):
-        from foldenv.envs.candidates import N_FEATURES, CandidateFeatures, CheckHistory, as_rows
-
         shape = model.observation_space.shape
         if len(shape) != 2 or shape[1] != 1 + N_FEATURES:
             raise ConfigError(f"{path}: the model reads {shape[-1] - 1} features per candidate, this code "
@@ -82,7 +91,6 @@ class CandidateHeuristic:
 
     def checked(self, edge, outcome) -> None:
         """A check the search made: what the features say of the same transition changes."""
-        from planners.search import Success
 
         self.history.record(edge.parent, edge.action, isinstance(outcome, Success))
 
@@ -92,9 +100,7 @@ class CandidateHeuristic:
         entry = self._cache.get(k)
         if entry is not None and entry[0] == self.history.version:
             return entry[3]
-        import time
 
-        from foldenv.envs.candidates import HISTORY_COLUMNS, history_columns
 
         t0 = time.perf_counter()
         if entry is None:
@@ -110,7 +116,7 @@ class CandidateHeuristic:
             feats = feats.copy()
             feats[:, HISTORY_COLUMNS] = hist
         self.feature_s += time.perf_counter() - t0
-        import torch
+        import torch  # torch loads only where a model is used
 
         with torch.no_grad():
             s = self.scorer.scores(torch.as_tensor(self._rows(feats)[None]))[0].numpy().astype(float)
@@ -131,8 +137,6 @@ class PolicyHeuristic:
     """log pi(action | state) from a MaskablePPO policy, over the actions the stance allows."""
 
     def __init__(self, task: Task, model_path: str | Path | None = None, model=None):
-        from foldenv.envs.fold_chair import FoldChairEnv
-
         path = Path(model_path or DEFAULT_MODEL)
         self.model = model if model is not None else load_model(path)
         self.env = FoldChairEnv(task, mask="legal", cache=False)
@@ -156,7 +160,7 @@ class PolicyHeuristic:
         k = obs.tobytes()
         out = self._cache.get(k)
         if out is None:
-            import torch
+            import torch  # torch loads only where a model is used
 
             mask = self.env.legal_mask_of(state)
             with torch.no_grad():

@@ -18,6 +18,7 @@ left, z up, origin on the ground below the middle of the back frame's feet.
 
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
@@ -240,7 +241,6 @@ def write_chair_urdf(dims: ChairDims, folder: Path) -> Path:
     """Write the URDF for `dims` into `folder` (named by its dimensions) and return its path."""
     folder.mkdir(parents=True, exist_ok=True)
     text = chair_urdf(dims)
-    import hashlib
 
     path = folder / f"chair_{hashlib.sha1(text.encode()).hexdigest()[:10]}.urdf"
     if not path.exists():

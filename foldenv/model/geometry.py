@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from foldenv.core.assets import erd_share
 from foldenv.model.grasps import pose_matrix
 
 __all__ = ["Box", "Cylinder", "Mesh", "Shape", "Sphere", "link_shapes", "resolve_mesh"]
@@ -251,7 +252,6 @@ def resolve_mesh(filename: str, base: Path | None) -> Path:
             for cand in (root / package / rest, root / rest if root.name == package else None):
                 if cand is not None and cand.is_file():
                     return cand
-        from foldenv.core.assets import erd_share
 
         cand = erd_share() / package / rest
         if cand.is_file():
@@ -266,7 +266,7 @@ def resolve_mesh(filename: str, base: Path | None) -> Path:
 
 
 def _load_mesh(path: Path, scale: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    import coal
+    import coal  # optional: only for mesh shapes
 
     m = coal.MeshLoader().load(str(path), scale)
     vertices = np.asarray(m.vertices(), dtype=float)

@@ -30,11 +30,21 @@ from pathlib import Path
 
 import numpy as np
 
+from foldenv.core.loader import (
+    FORBID,
+    Bool,
+    Float,
+    Fraction,
+    NonNegativeFloat,
+    NonNegativeInt,
+    PositiveFloat,
+    PositiveInt,
+)
 from foldenv.model.articulated import ArticulatedObject
 from foldenv.model.geometry import Box, Cylinder, Mesh, Shape, Sphere, link_shapes
 from foldenv.model.grasps import GraspPoint
-from foldenv.core.loader import (FORBID, Bool, Float, Fraction, NonNegativeFloat, NonNegativeInt, PositiveFloat,
-                            PositiveInt)
+from foldenv.model.gripper import CLEARANCE, FACE_TOL, calibration_of, fit_grasp
+from foldenv.model.robots import load_robot
 
 __all__ = ["GenerationSettings", "Generated", "GripperGeometry", "NoGraspError", "generate", "generate_grasps",
            "gripper_geometry", "robot_gripper",
@@ -107,7 +117,6 @@ class GripperGeometry:
 def robot_gripper(robot=None):
     """The gripper grasps are generated for: the robot's first arm's (`foldenv.model.robots.Gripper`;
     default robot: configs/robots/pr2.yaml). Both shipped robots carry one gripper model."""
-    from foldenv.model.robots import load_robot
 
     robot = robot or load_robot()
     return robot.arm(robot.arm_names[0]).gripper
@@ -116,11 +125,10 @@ def robot_gripper(robot=None):
 def gripper_geometry(gripper=None) -> GripperGeometry:
     """A robot's gripper (a `foldenv.model.robots.Gripper`, default `robot_gripper()`) as its robot file
     describes it and foldenv.model.gripper measures it on the meshes."""
-    from foldenv.model.gripper import CLEARANCE
 
     gripper = gripper or robot_gripper()
     axis = np.eye(3)
-    return GripperGeometry.from_calibration(gripper.calibration, gripper.hand, CLEARANCE, gripper.flip_equivalent,
+    return GripperGeometry.from_calibration(calibration_of(gripper), gripper.hand, CLEARANCE, gripper.flip_equivalent,
                                             axis[gripper.approach_axis], axis[gripper.closing_axis])
 
 
@@ -271,7 +279,6 @@ class _Generator:
     def mesh(self, mesh: Mesh, link: str) -> list[_Candidate]:
         """Antipodal pairs from surface samples: a point, the first surface across from it along its
         normal, the normals there opposed within the pads' face tolerance."""
-        from foldenv.model.gripper import FACE_TOL
 
         rng = np.random.default_rng(int.from_bytes(hashlib.sha1(f"{link}/{mesh.name}".encode()).digest()[:8], "little"))
         a_, b_, c_ = mesh.corners
@@ -386,7 +393,6 @@ def generate(urdf_text: str, gripper: GripperGeometry, settings: GenerationSetti
     NoGraspError when no grasp fits (its message starts `grasps: auto:`, for the caller to put
     after the file and section).
     """
-    from foldenv.model.gripper import fit_grasp
 
     obj = obj or ArticulatedObject(urdf_text)
     shapes = link_shapes(urdf_text, base)

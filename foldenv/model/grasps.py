@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Annotated
 
 import numpy as np
+import yaml
 from pydantic import Field
 
 from foldenv.core.loader import FORBID, ConfigError, Float, Name, Str, load, validate
@@ -101,7 +102,6 @@ def write_grasps(path: str | Path, grasps: list[tuple[GraspPoint, str]], object_
 
     `grasps`: each grasp with a note (kept in the file). `header`: comment lines for the top.
     """
-    import yaml
 
     path = Path(path)
     lines = [f"# {h}" for h in header.splitlines()]

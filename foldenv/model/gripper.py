@@ -24,9 +24,15 @@ from pathlib import Path
 
 import numpy as np
 
+from foldenv.core.assets import suppress_stdout
+from foldenv.core.bullet import body_names
+from foldenv.core.bullet import pybullet as p
+from foldenv.core.loader import ConfigError
+from foldenv.core.transforms import bullet_pose
 from foldenv.model import geometry
 from foldenv.model.geometry import Box, Shape
 from foldenv.model.grasps import GraspPoint
+from foldenv.model.robots import load_robot
 
 MIN_COVERAGE = 0.5  # the part must lie between the pads over at least this share of their area
 FACE_TOL = math.radians(10.0)  # pads closing more than this off a face's normal meet its edges
@@ -81,12 +87,6 @@ def _tool_point(a: float, c: float, t: float, approach: int, closing: int) -> li
 @lru_cache(maxsize=None)
 def calibration(robot_file: Path, arm: str) -> Calibration:
     """Measure one arm's gripper in a pybullet client of its own."""
-    from foldenv.core.bullet import body_names, pybullet as p
-
-    from foldenv.core.assets import suppress_stdout
-    from foldenv.core.loader import ConfigError
-    from foldenv.model.robots import load_robot
-    from foldenv.sim.world import bullet_pose
 
     model = load_robot(robot_file)
     grip = model.arm(arm).gripper
@@ -142,9 +142,13 @@ def calibration(robot_file: Path, arm: str) -> Calibration:
     return Calibration(thetas[keep], half[keep], px[keep], pz[keep])
 
 
+def calibration_of(grip) -> Calibration:
+    """A robot file's gripper (`foldenv.model.robots.Gripper`) as measured on its meshes; cached."""
+    return calibration(grip.robot_file, grip.arm)
+
+
 def default_calibration() -> Calibration:
     """The default robot's first gripper (for checks that name no robot)."""
-    from foldenv.model.robots import load_robot
 
     model = load_robot()
     return calibration(model.file, model.arm_names[0])

@@ -14,6 +14,7 @@ Errors name the file and the field: `configs/robots/x.yaml: arms.right.tool_fram
 from __future__ import annotations
 
 import math
+import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
@@ -21,10 +22,12 @@ from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
+import pinocchio as pin
 from pydantic import BaseModel, Field
 
 from foldenv.core.assets import CONFIG_DIR, REPO_ROOT, erd_share
 from foldenv.core.loader import FORBID, Bool, ConfigError, Float, Name, NonNegativeFloat, load
+from foldenv.model.grasps import pose_matrix
 
 DEFAULT_ROBOT = CONFIG_DIR / "robots" / "pr2.yaml"
 # Continuous joints get two turns of range, so a fold's closed chain can follow a roll past
@@ -129,8 +132,9 @@ def parse_urdf(text: str) -> tuple[dict[str, UrdfJoint], list[str]]:
 @dataclass(frozen=True)
 class Gripper:
     """A parallel gripper: one driven finger joint (which end opens is measured), the joints
-    that follow it, the two pad links, the tool frame's axes. `calibration` and `geometry`
-    (measured on the meshes) come from foldenv.model.gripper."""
+    that follow it, the two pad links, the tool frame's axes. Its calibration and geometry
+    (measured on the meshes) come from `foldenv.model.gripper.calibration_of` and
+    `foldenv.model.grasp_generation.gripper_geometry`."""
 
     arm: str
     joint: str
@@ -149,19 +153,6 @@ class Gripper:
     def linkage(self) -> list[tuple[str, float, float]]:
         """Every finger joint as (joint, multiplier, offset) of the driven value, the driven joint first."""
         return [(self.joint, 1.0, 0.0)] + list(self.followers)
-
-    @property
-    def calibration(self):
-        from foldenv.model.gripper import calibration
-
-        return calibration(self.robot_file, self.arm)
-
-    @property
-    def geometry(self):
-        """What grasp generation needs (foldenv.model.grasp_generation.GripperGeometry): opening, pads, hand, axes."""
-        from foldenv.model.grasp_generation import gripper_geometry
-
-        return gripper_geometry(self)
 
 
 @dataclass(frozen=True)
@@ -182,7 +173,6 @@ class Arm:
         """4x4 pose of the tool frame in its `tool_frame` link (identity without an offset)."""
         if self.tool_offset is None:
             return np.eye(4)
-        from foldenv.model.grasps import pose_matrix
 
         return pose_matrix(*self.tool_offset)
 
@@ -405,26 +395,13 @@ class RobotModel:
     @cached_property
     def full_model(self):
         """The whole robot in pinocchio (built once per process: ~225 ms for the PR2)."""
-        import pinocchio as pin
 
         return pin.buildModelFromUrdf(str(self.urdf))
 
-    def kinematics(self, arm: str, pose):
-        """The arm's pinocchio model (foldenv.model.robot.ArmKinematics) for a placement; cached."""
-        return _kinematics(self, arm, pose)
-
-
-@lru_cache(maxsize=64)
-def _kinematics(model: RobotModel, arm: str, pose):
-    from foldenv.model.robot import ArmKinematics
-
-    return ArmKinematics(model, arm, pose)
 
 
 @lru_cache(maxsize=8)
 def _rewritten(urdf: str) -> Path:
-    import tempfile
-
     text = Path(urdf).read_text().replace("package://", f"{erd_share()}/")
     out = Path(tempfile.mkdtemp(prefix="foldenv-robot-")) / Path(urdf).name
     out.write_text(text)

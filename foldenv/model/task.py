@@ -16,16 +16,27 @@ from typing import Annotated, Any, Callable, Literal
 import numpy as np
 from pydantic import BaseModel, Field, PlainValidator, Strict, create_model
 
-from foldenv.model.articulated import ArticulatedObject, ObjectError
 from foldenv.core.assets import CONFIG_DIR, REPO_ROOT
+from foldenv.core.loader import (
+    FORBID,
+    ConfigError,
+    Name,
+    PositiveFloat,
+    PositiveInt,
+    Seed,
+    Str,
+    field_path,
+    read_yaml,
+    validate,
+)
+from foldenv.core.stance import RESOLUTION
+from foldenv.model.articulated import ArticulatedObject, ObjectError
 from foldenv.model.chair import ChairDims, chair_facts, chair_urdf
-from foldenv.model.grasp_generation import GenerationSettings, NoGraspError
-from foldenv.model.grasps import GraspPoint, load_grasps
-from foldenv.core.loader import (FORBID, ConfigError, Name, PositiveFloat, PositiveInt, Seed, Str, field_path,
-                            read_yaml, validate)
+from foldenv.model.grasp_generation import GenerationSettings, NoGraspError, generate, gripper_geometry, robot_gripper
+from foldenv.model.grasps import GraspPoint, load_grasps, parse_grasps
+from foldenv.model.gripper import calibration_of
 from foldenv.model.robot import RobotPose
 from foldenv.model.robots import DEFAULT_ROBOT, load_robot
-from foldenv.core.stance import RESOLUTION
 
 __all__ = ["AUTO", "ConfigError", "DEFAULT_GRASPS", "DEFAULT_TASK", "ObjectSpec", "PlannerBudget", "Scene", "Task",
            "chair_dims", "load_task", "load_tasks", "start_is_goal", "task_from_dict"]
@@ -160,11 +171,10 @@ def generated_grasps(scene: Scene, fresh: bool = False) -> list:
     side = tuple(np.sign(np.round(np.linalg.solve(spec.pose_matrix(), [*base, 1.0])[:3], 9)))
     key = (spec, repr(spec.named), scene.robot.file, side)
     if fresh or key not in _AUTO_CACHE:
-        from foldenv.model.grasp_generation import generate, robot_gripper
 
         gripper = robot_gripper(scene.robot_model)
-        _AUTO_CACHE[key] = generate(spec.urdf_text(), gripper.geometry, spec.generation, obj=scene.articulated,
-                                    base=spec.urdf_dir, calib=gripper.calibration, toward=base)
+        _AUTO_CACHE[key] = generate(spec.urdf_text(), gripper_geometry(gripper), spec.generation, obj=scene.articulated,
+                                    base=spec.urdf_dir, calib=calibration_of(gripper), toward=base)
     return list(_AUTO_CACHE[key])
 
 
@@ -432,3 +442,18 @@ def load_tasks(path: str | Path) -> list[Task]:
     data = read_yaml(path)
     suite = validate(_Suite, {"tasks": data} if isinstance(data, list) else data, str(path))
     return [task_from_dict(t, str(path), path.parent, ("tasks", i)) for i, t in enumerate(suite.tasks)]
+
+
+def task_of_plan(doc: dict, where: str = "plan", task: Task | None = None) -> Task:
+    """The task a plan is checked against: its embedded task (or `task`), with the plan's
+    embedded grasps when it has them (older plans have none: their task's own grasps).
+    Raises ConfigError naming `where` and the field."""
+    if "grasps" not in doc:
+        return task or task_from_dict(doc["task"], f"{where}: task")
+
+    def embedded(link_names) -> dict[str, GraspPoint]:
+        return parse_grasps(doc["grasps"], link_names, where)
+
+    if task is None:
+        return task_from_dict(doc["task"], f"{where}: task", grasp_list=embedded)
+    return replace(task, scene=task.scene.with_grasps(embedded(task.scene.articulated.link_names)))

@@ -8,12 +8,16 @@ from typing import Callable
 
 import numpy as np
 
-from foldenv.model.task import Task
-from foldenv.graph.reachability import Reachability, ReachSettings
 from foldenv.core.stance import WorldState
+from foldenv.graph.reachability import Reachability, ReachSettings
 from foldenv.graph.stance_graph import StanceGraph
+from foldenv.learning.hand_heuristic import HandHeuristic
+from foldenv.learning.heuristic import heuristic_for
+from foldenv.model.task import Task
 from foldenv.sim.world import World
 from planners.arm_motion import ArmMotionSettings
+from planners.best_first import heuristic_frontier
+from planners.learned import policy_frontier
 from planners.search import FifoFrontier, Frontier, SearchResult, SearchStats, replay, search
 
 PLANNERS = ("bfs", "hand", "learned")
@@ -65,14 +69,10 @@ def make_frontier(planner: str, graph: StanceGraph, model: str | None = None,
     if planner == "bfs":
         return FifoFrontier()
     if planner == "hand":
-        from foldenv.learning.hand_heuristic import HandHeuristic
-        from planners.best_first import heuristic_frontier
 
         g_weight, h_weight = hand_weights
         return heuristic_frontier(HandHeuristic(graph), h_weight=h_weight, g_weight=g_weight)
     if planner == "learned":
-        from foldenv.learning.heuristic import heuristic_for
-        from planners.learned import policy_frontier
 
         heuristic = heuristic_for(graph, model)
         return policy_frontier(heuristic.log_prob, graph.key, checked=getattr(heuristic, "checked", None))

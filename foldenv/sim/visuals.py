@@ -10,9 +10,14 @@ computed from its corners, and a copy of the URDF whose visuals use them, with e
 
 from __future__ import annotations
 
+import hashlib
 import os
+import re
+import tempfile
 from functools import lru_cache
 from pathlib import Path
+
+import numpy as np
 
 from foldenv.core.assets import erd_share
 
@@ -24,7 +29,6 @@ def _stl_with_normals(src: Path, dst: Path) -> bool:
 
     False (nothing written) when src is not a binary STL or all its normals are set already.
     """
-    import numpy as np
 
     data = src.read_bytes()
     if len(data) < 84:
@@ -49,9 +53,6 @@ def _stl_with_normals(src: Path, dst: Path) -> bool:
 @lru_cache(maxsize=None)
 def renderable_urdf(urdf: Path) -> Path:
     """The URDF with its visual meshes renderable (see the module's docstring); collisions unchanged."""
-    import hashlib
-    import re
-    import tempfile
 
     text = urdf.read_text()
     share = erd_share()

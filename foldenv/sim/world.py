@@ -8,14 +8,17 @@ from __future__ import annotations
 
 import contextlib
 import math
+import tempfile
 from collections import Counter
 from pathlib import Path
-import tempfile
 
 import numpy as np
 
 from foldenv.core.assets import suppress_stdout
-from foldenv.core.bullet import BulletClient, body_names, pybullet as p
+from foldenv.core.bullet import BulletClient, body_names
+from foldenv.core.bullet import pybullet as p
+from foldenv.core.transforms import bullet_pose
+from foldenv.model import gripper
 from foldenv.model.task import Scene
 from foldenv.sim.visuals import renderable_urdf
 
@@ -26,14 +29,6 @@ PENETRATION_TOL = 1e-3  # m: contacts shallower than this are touching, not coll
 # and a mesh, a few mm for two meshes). That buffer of at least PENETRATION_TOL is what keeps
 # a denser recheck without margin from finding a graze between the planner's checks.
 PLAN_MARGIN = 3e-3
-
-
-def bullet_pose(pos, orn_xyzw) -> np.ndarray:
-    """4x4 transform from a pybullet position and (x, y, z, w) quaternion."""
-    T = np.eye(4)
-    T[:3, :3] = np.array(p.getMatrixFromQuaternion(orn_xyzw)).reshape(3, 3)
-    T[:3, 3] = pos
-    return T
 
 
 class World(BulletClient):
@@ -69,12 +64,11 @@ class World(BulletClient):
         self.chair_link_name = {i: n for n, i in self.chair_links.items()}
         self.arm_joints = {arm: [joints[n] for n in model.arm(arm).joints] for arm in self.arms}
         self._robot_joints = [j for arm in self.arms for j in self.arm_joints[arm]]
-        from foldenv.model import gripper
 
         # The finger joints as the linkage drives them: (joint, multiplier, offset) of one value.
         self.finger_joints = {arm: [(joints[n], m, o) for n, m, o in model.arm(arm).gripper.linkage()]
                               for arm in self.arms}
-        self.calibration = {arm: model.arm(arm).gripper.calibration for arm in self.arms}
+        self.calibration = {arm: gripper.calibration_of(model.arm(arm).gripper) for arm in self.arms}
         urdf_text = scene.object.urdf_text()
         # arm -> grasp id -> GraspFit: how each gripper holds each grasp
         self.fits = {arm: gripper.fit_grasps(scene.grasps, urdf_text, self.calibration[arm],

@@ -2,7 +2,7 @@
 
 The first broken rule is reported as a `Violation(step, what)`:
 
-- the plan's shape: types, sizes, finite numbers everywhere (foldenv.planning.plan_io.check_plan);
+- the plan's shape: types, sizes, finite numbers everywhere (foldenv.core.plan.check_plan);
 - it starts at the task's start: object values, every gripper free, the robot at home (its file's);
 - continuity: each step starts where the previous one ended (robot, object, stance);
 - stances change only through their steps: a grasp step adds a grasp on its arm and closes
@@ -33,11 +33,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from foldenv.core.bullet import pybullet as p
-from foldenv.model.task import Task
-from foldenv.planning.plan_io import PlanFileError, check_plan, task_of_plan
+from foldenv.core.plan import PlanFileError, check_plan
+from foldenv.core.stance import RESOLUTION, Stance
+from foldenv.model.kinematics import arm_kinematics
 from foldenv.model.robots import RobotModel
 from foldenv.model.rules import hold_needs, may_move
-from foldenv.core.stance import RESOLUTION, Stance
+from foldenv.model.task import Task, task_of_plan
 from foldenv.sim.world import World
 
 POS_TOL = 0.005  # m
@@ -229,7 +230,7 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
     robot_model: RobotModel = task.scene.robot_model
     names = robot_model.arm_names
     robot_joints = robot_model.joint_names
-    arms = {arm: robot_model.kinematics(arm, task.scene.robot) for arm in names}
+    arms = {arm: arm_kinematics(robot_model, arm, task.scene.robot) for arm in names}
     lo, hi = obj.lower, obj.upper
     prev_robot, prev_obj, prev_stance = np.array(robot_model.home_q()), np.array(task.start), {}
     prev_fingers = np.array([world.holding_angle(a, None) for a in names])  # the start: every gripper free and open
