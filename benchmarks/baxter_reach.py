@@ -19,11 +19,11 @@ from dataclasses import replace
 
 import numpy as np
 
+from foldenv.model.gripper import calibration_of
+from foldenv.model.kinematics import arm_kinematics
 from foldenv.model.robots import load_robot
 from foldenv.model.task import load_task
 from planners.ik import IKSettings, solve_ik
-from foldenv.model.kinematics import arm_kinematics
-from foldenv.model.gripper import calibration_of
 
 ROBOT = "configs/robots/baxter.yaml"
 TASKS = "configs/tasks/fold_chair.yaml,configs/tasks/baxter_bar_chair.yaml"
@@ -77,7 +77,8 @@ def main() -> None:
             counts = reachable_counts(task, pose, rng)
             reach[task.name][f"{x:+.2f},{y:+.2f}"] = counts
             print(f"  base at x={x:+.2f} y={y:+.2f}: {counts['start']:2d} / {counts['goal']:2d}")
-    print(json.dumps({"shoulder_height_m": round(shoulder, 3), "shoulder_pitch_height_m": round(pitch_z, 3), "reach_m": round(float(k.reach), 3),
+    print(json.dumps({"shoulder_height_m": round(shoulder, 3), "shoulder_pitch_height_m": round(pitch_z, 3),
+                      "reach_m": round(float(k.reach), 3),
                       "gap_mm": gaps, "reachable": reach}))
 
 

@@ -2,7 +2,8 @@
 
 For a task (default: the default task), the seat folded and the rear legs at each angle from
 `--from` to their folded value, counts per link the grasps that an arm holds from the task's
-robot placement: IK, then the world's collision check (the planner's own `sample_state`). Whether the rear legs can fold to parallel turns on the
+robot placement: IK, then the world's collision check (the planner's own `sample_state`). Whether the rear legs can fold to
+parallel turns on the
 back-frame grasps left at the last angles. Run: python benchmarks/fullfold.py [--task F].
 Last line: one JSON object {angle: {link: [held, of]}}.
 """
@@ -17,7 +18,7 @@ import numpy as np
 
 from foldenv.core.stance import Configuration, Stance, WorldState
 from foldenv.graph.reachability import Reachability
-from foldenv.model.chair import REAR_LEG_JOINT, SEAT_JOINT
+from foldenv.model.chair import REAR_LEG_JOINT
 from foldenv.model.task import DEFAULT_TASK, load_task
 from foldenv.sim.world import World
 
@@ -42,7 +43,7 @@ def main() -> None:
     with World(task.scene) as world:
         reach = Reachability(world, seed=task.budget.seed)
         obj = world.obj
-        rear, seat = obj.joint_names.index(REAR_LEG_JOINT), obj.joint_names.index(SEAT_JOINT)
+        rear = obj.joint_names.index(REAR_LEG_JOINT)
         grasps = world.scene.grasps
         of = Counter(g.link for g in grasps.values())
         table = {}

@@ -4,7 +4,8 @@ For every shipped task file's object (the chair from its dimensions, any `object
 any URDF under configs/objects/ no task names, generates the grasp candidates
 (`foldenv.model.grasp_generation`, with the task's own settings and its robot's gripper; the default
 settings and the PR2's for an object no task names) `--repeat` times
-and prints the median wall time and the grasps kept, in total and per link. Last line: one JSON object {object: {"seconds": .., "grasps": .., "per_link": {..}}}.
+and prints the median wall time and the grasps kept, in total and per link.
+Last line: one JSON object {object: {"seconds": .., "grasps": .., "per_link": {..}}}.
 """
 
 from __future__ import annotations
@@ -18,8 +19,8 @@ from pathlib import Path
 from foldenv.core.assets import CONFIG_DIR
 from foldenv.model.articulated import ArticulatedObject
 from foldenv.model.grasp_generation import GenerationSettings, NoGraspError, generate, gripper_geometry, robot_gripper
-from foldenv.model.task import load_task
 from foldenv.model.gripper import calibration_of
+from foldenv.model.task import load_task
 
 
 def objects() -> dict[str, tuple[str, ArticulatedObject, Path | None, GenerationSettings, object]]:

@@ -12,7 +12,8 @@ Knows nothing of the simulator or of the task: `h` is plugged in.
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 from planners.search import PriorityFrontier
 

@@ -13,7 +13,8 @@ plugged in (depth: the transitions from the start to `state`).
 from __future__ import annotations
 
 import inspect
-from typing import Any, Callable, Hashable
+from collections.abc import Callable, Hashable
+from typing import Any
 
 from planners.search import PriorityFrontier
 

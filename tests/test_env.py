@@ -353,7 +353,7 @@ def test_fuzz_random_actions_keep_the_model_invariants():
     rng = np.random.default_rng(7)
     obs, _ = env.reset(seed=7)
     folds = 0
-    for k in range(2500):
+    for _ in range(2500):
         before = u.state
         a = masked_random(env, rng) if rng.random() < 0.5 else int(rng.integers(env.action_space.n))
         obs, reward, term, trunc, info = env.step(a)

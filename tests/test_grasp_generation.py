@@ -66,7 +66,8 @@ def test_box_wider_than_the_opening_gives_none(gripper, tmp_path):
     urdf = one_link(collision('<box size="0.12 0.2 0.4"/>'))
     assert part_grasps(urdf, gripper) == {}  # the base plate (20 mm) is still graspable
     thick = urdf.replace('size="0.3 0.3 0.02"', 'size="0.3 0.3 0.1"')
-    with pytest.raises(NoGraspError, match="no grasp generated: no part fits between the pads.*gripper opens 90 mm.*thinnest part is 100 mm"):
+    with pytest.raises(NoGraspError, match="no grasp generated: no part fits between the pads"
+                       ".*gripper opens 90 mm.*thinnest part is 100 mm"):
         generate(thick, gripper)
     # In a task file: a one-line error naming the file and the field.
     (tmp_path / "wide.urdf").write_text(thick)

@@ -8,7 +8,6 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from foldenv.model import gripper
 from foldenv.model.chair import ChairDims, chair_urdf
 from foldenv.model.grasps import GraspPoint
 from foldenv.model.gripper import fit_grasp, grasp_problems, link_shapes
@@ -17,9 +16,9 @@ from foldenv.model.task import load_task
 
 PR2 = load_robot()
 HOME = {arm: PR2.arm(arm).home for arm in PR2.arm_names}
+from foldenv.model.grasp_generation import gripper_geometry
 from foldenv.sim.world import PENETRATION_TOL
 from foldenv.validate.replay import max_penetration
-from foldenv.model.grasp_generation import gripper_geometry
 
 
 def pad_gap(world, arm: str) -> float:

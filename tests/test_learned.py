@@ -153,7 +153,7 @@ def test_tiny_training_is_deterministic(tiny_model, tmp_path):
     assert main(["train", "--config", "configs/train/tiny.yaml", "--out", str(tmp_path)]) == 0
     first, again = _weights(tiny_model), _weights(tmp_path / "model.zip")
     assert first[0] == again[0] and _same(first[1], again[1])
-    status = lambda d: [(t["task"], t["status"]) for t in json.loads((d / "expert.json").read_text())]
+    status = lambda d: [(t["task"], t["status"]) for t in json.loads((d / "expert.json").read_text())]  # noqa: E731
     assert status(tiny_model.parent) == status(tmp_path) and ("train_1_000", "solved") in status(tmp_path)
 
 
@@ -442,7 +442,6 @@ def test_cloning_teaches_the_feasibility_head_which_checks_fail():
 
 @pytest.mark.slow
 def test_expert_data_holds_every_check_of_the_searches_with_its_outcome(tmp_path):
-    import numpy as np
 
     from foldenv.model.task import load_tasks
     from training.config import TrainConfig

@@ -15,7 +15,6 @@ import pytest
 from foldenv.core.assets import CONFIG_DIR, REPO_ROOT
 from foldenv.core.bullet import pybullet as p
 from foldenv.graph.stance_graph import StanceGraph
-from foldenv.model.chair import chair_urdf
 from foldenv.model.task import ConfigError, load_task, load_tasks
 from foldenv.sim.world import World
 from foldenv.validate.replay import validate_plan

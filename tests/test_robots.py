@@ -13,10 +13,10 @@ import pytest
 
 from foldenv.core.assets import REPO_ROOT
 from foldenv.core.loader import ConfigError
+from foldenv.model.grasp_generation import gripper_geometry
+from foldenv.model.gripper import calibration_of
 from foldenv.model.robots import RobotModel, load_robot
 from foldenv.model.task import load_task
-from foldenv.model.gripper import calibration_of
-from foldenv.model.grasp_generation import gripper_geometry
 
 PR2_FILE = REPO_ROOT / "configs" / "robots" / "pr2.yaml"
 

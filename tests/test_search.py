@@ -275,7 +275,7 @@ def test_adversarial_heuristic_is_still_complete():
         lambda: dict_graph(DETOUR, "S", {"G"}, rejected=[("A", "G"), ("C", "D")]),
         lambda: grid(5, 3, (4, 2), walls=[(2, 0), (2, 1), (2, 2)]),
     ]
-    away = lambda parent, action, nxt, depth: -depth  # deepest first, like DFS
+    away = lambda parent, action, nxt, depth: -depth  # deepest first, like DFS  # noqa: E731
     for make in problems:
         bfs = search(make())
         problem = make()

@@ -16,8 +16,9 @@ and payloads and results picklable.
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Callable, Sequence
+from typing import Any
 
 RETRIES = 2  # attempts after the first, for a job that raises or whose worker dies
 
@@ -66,7 +67,7 @@ def run_jobs(fn: Callable[[Any], Any], payloads: Sequence, workers: int = 1, add
 
 
 def _run_here(fn, payload, retries: int):
-    for attempt in range(retries + 1):
+    for _attempt in range(retries + 1):
         try:
             return fn(payload)
         except Exception as exc:  # noqa: BLE001 - a failed job is a value with its reason

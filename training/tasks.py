@@ -67,7 +67,7 @@ def default_problems(task: Task) -> tuple:
     return tuple(out)
 
 
-def problems_for(task: Task, ranges: "TaskRanges") -> tuple:
+def problems_for(task: Task, ranges: TaskRanges) -> tuple:
     if ranges.problems:
         return ranges.problems
     return TRAINING_PROBLEMS if task.scene.object.urdf_file is None else default_problems(task)

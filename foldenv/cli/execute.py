@@ -38,7 +38,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--push", type=flags.nonnegative, default=0.0, metavar="N",
                    help="push the folding link with N newtons (random horizontal direction, 0.2 s) mid first fold")
     p.add_argument("--friction", type=flags.nonnegative, default=0.0, metavar="NM",
-                   help="extra hinge friction in Nm, on top of the chair's own (foldenv.execution.executor.ExecSettings.hinge_friction, 8 Nm)")
+                   help="extra hinge friction in Nm, on top of the chair's own "
+                        "(foldenv.execution.executor.ExecSettings.hinge_friction, 8 Nm)")
     p.add_argument("--tol-deg", type=flags.nonnegative, default=None,
                    help="replan when a joint estimate is this far off the plan (default: 1.5; an estimate from 30 "
                         "frames at 2 deg marker noise is within 0.85 deg)")

@@ -10,8 +10,8 @@ All three are frozen and hashable. Joint values are compared on a declared resol
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import Iterable, Mapping
 
 RESOLUTION = 1e-3  # rad (or m): values closer than this are the same for dedup
 
@@ -58,7 +58,7 @@ class Stance:
     def grasp(self, arm: str) -> str | None:
         return dict(self._held).get(arm)
 
-    def with_grasp(self, arm: str, grasp: str | None) -> "Stance":
+    def with_grasp(self, arm: str, grasp: str | None) -> Stance:
         return Stance({**dict(self._held), arm: grasp})
 
     def held(self, arms: Iterable[str] | None = None) -> dict[str, str]:
@@ -69,7 +69,7 @@ class Stance:
     def holds(self, grasp: str) -> bool:
         return any(g == grasp for _, g in self._held)
 
-    def changed_arms(self, other: "Stance", arms: Iterable[str]) -> list[str]:
+    def changed_arms(self, other: Stance, arms: Iterable[str]) -> list[str]:
         return [arm for arm in arms if self.grasp(arm) != other.grasp(arm)]
 
     def spelled(self, arms: Iterable[str]) -> str:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import operator
 from collections import Counter
-from typing import Sequence
+from collections.abc import Sequence
 
 import gymnasium as gym
 import numpy as np
@@ -100,7 +100,7 @@ class FoldCandidatesEnv(gym.Env, WorldOwner):
 
     metadata = {"render_modes": []}
 
-    def __init__(self, tasks: "str | Task | Sequence[str | Task]" = "fold_chair", *,
+    def __init__(self, tasks: str | Task | Sequence[str | Task] = "fold_chair", *,
                  max_candidates: int = DEFAULT_MAX_CANDIDATES, step_cost: float = 1.0,
                  unreachable_penalty: float = 1.0, goal_bonus: float = 50.0):
         self.tasks = resolve_tasks(tasks)

@@ -9,9 +9,10 @@ from __future__ import annotations
 import operator
 import os
 from collections import Counter
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -32,7 +33,7 @@ MASK_KINDS = ("reachable", "legal")
 
 
 # Tasks -------------------------------------------------------------------------------
-def resolve_tasks(spec: "str | Path | Task | Sequence[str | Path | Task]") -> list[Task]:
+def resolve_tasks(spec: str | Path | Task | Sequence[str | Path | Task]) -> list[Task]:
     """Tasks from a task file, a task-suite file (a YAML list), a config name, or a list of those.
 
     A config name is a file of configs/tasks/ without its suffix: "fold_chair".
@@ -95,7 +96,7 @@ class TaskDistribution:
     Every draw comes from the `np_random` passed to `sample`.
     """
 
-    def __init__(self, tasks: "str | Path | Task | Sequence[str | Path | Task]" = "fold_chair",
+    def __init__(self, tasks: str | Path | Task | Sequence[str | Path | Task] = "fold_chair",
                  start_steps: int = 0, goal_steps: int = 0,
                  base_jitter: Sequence[float] | None = None,
                  chair_variants: Sequence[dict] | None = None):
@@ -196,7 +197,7 @@ class _LazyReachability:
     from the transition cache therefore never opens a pybullet client.
     """
 
-    def __init__(self, env: "FoldChairEnv", task: Task):
+    def __init__(self, env: FoldChairEnv, task: Task):
         self.obj = task.scene.articulated
         self.grasps = task.scene.grasps
         self.robot = task.scene.robot_model
@@ -231,7 +232,7 @@ class WorldOwner:
     """One pybullet World at a time, rebuilt when the scene changes, and a Reachability per seed
     on it: what an environment over stance graphs needs to check transitions."""
 
-    _world: "World | None" = None
+    _world: World | None = None
     _reaches: dict
     render_mode: str | None = None
 
@@ -371,14 +372,14 @@ class FoldChairEnv(gym.Env, WorldOwner):
 
     metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 4}
 
-    def __init__(self, tasks: "str | Sequence[str]" = "fold_chair", *,
+    def __init__(self, tasks: str | Sequence[str] = "fold_chair", *,
                  start_steps: int = 0, goal_steps: int = 0,
                  base_jitter: Sequence[float] | None = None,
                  chair_variants: Sequence[dict] | None = None,
                  distribution: TaskDistribution | None = None,
                  grasps: Sequence[str] | None = None,
                  mask: str = "reachable", mask_in_info: bool = False,
-                 cache: "TransitionCache | bool | None" = None, cache_file: str | None = None,
+                 cache: TransitionCache | bool | None = None, cache_file: str | None = None,
                  step_cost: float = 1.0, unreachable_penalty: float = 1.0, goal_bonus: float = 50.0,
                  horizon: int | None = None, render_mode: str | None = None):
         # The class lists every mode; an instance lists those this machine can show, so a
@@ -531,7 +532,7 @@ class FoldChairEnv(gym.Env, WorldOwner):
                              f"0..{self.action_space.n - 1}")
         return i
 
-    def _graph_action(self, ctx: _TaskContext, state: WorldState, i: int) -> "Action | Failure":
+    def _graph_action(self, ctx: _TaskContext, state: WorldState, i: int) -> Action | Failure:
         """The stance-graph Action for index i in `state`, or why the stance does not allow it."""
         kind, a, b = self._table[i]
         graph = ctx.graph

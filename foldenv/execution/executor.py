@@ -156,7 +156,7 @@ class Perturbation:
     def marker_mm(self) -> float:
         return self.noise_deg if self.noise_mm is None else self.noise_mm
 
-    def draw(self, task: Task, rng: np.random.Generator) -> "Drawn":
+    def draw(self, task: Task, rng: np.random.Generator) -> Drawn:
         a = rng.uniform(0, 2 * math.pi)
         yaw = math.radians(self.base_yaw) * rng.choice([-1.0, 1.0])
         offsets = []
@@ -217,7 +217,8 @@ class TrialResult:
 
     def row(self) -> dict:
         return {"trial": self.trial, "seed": self.seed, "success": int(self.success), "replans": self.replans,
-                "wall_s": round(self.wall_s, 2), "cpu_s": round(self.cpu_s, 2), "sim_s": round(self.sim_s, 2), "plan_s": round(self.plan_s, 2),
+                "wall_s": round(self.wall_s, 2), "cpu_s": round(self.cpu_s, 2), "sim_s": round(self.sim_s, 2),
+                "plan_s": round(self.plan_s, 2),
                 "final_error_deg": round(self.final_error_deg, 3), "track_error_deg": round(self.track_error_deg, 3),
                 "final_error_mm": round(self.final_error_mm, 2), "track_error_mm": round(self.track_error_mm, 2),
                 "max_contact_n": round(self.max_contact_n, 1), "reason": self.reason,
@@ -335,7 +336,8 @@ class PhysicsExecutor(BulletClient):
         self.plan_T = base_transform(x, y, yaw)
         real = _planar(self.plan_T @ base_transform(drawn.dx, drawn.dy, drawn.dyaw))
         with suppress_stdout():
-            self.robot = p.loadURDF(str(renderable_urdf(self.model.bullet_urdf())), scene.robot_base_position(), scene.robot_base_orientation(),
+            self.robot = p.loadURDF(str(renderable_urdf(self.model.bullet_urdf())),
+                                    scene.robot_base_position(), scene.robot_base_orientation(),
                                     useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c)
             self.chair = load_object(c, scene, (real[0], real[1], z, real[2]), flags=p.URDF_USE_INERTIA_FROM_FILE)
         self.links, joints = body_names(self.robot, c)
@@ -704,7 +706,7 @@ def estimated_task(task: Task, obs: Observation, robot_T: np.ndarray | None = No
     return replace(task, scene=scene, start=start, name=f"{task.name}-replan")
 
 
-def current_state(ex: PhysicsExecutor, reach, task_est: Task, rng: np.random.Generator) -> "WorldState | str":
+def current_state(ex: PhysicsExecutor, reach, task_est: Task, rng: np.random.Generator) -> WorldState | str:
     """The robot's stance and joints now, as a start state in the estimated world, or why not.
 
     Each held arm's joints are moved to its grasp point on the *estimated* chair (IK from where
@@ -918,7 +920,7 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
     noise = (perturbation.noise_deg, perturbation.marker_mm)
     replan_log: list[str] = []
     track = np.zeros(len(joints))
-    reason, dropped = "", False
+    reason = ""
     with PhysicsExecutor(task, drawn, s) as ex:
         ex.held, ex.pushed, ex.push_from, ex.replan_notes = {}, False, -1.0, []
         if record:
@@ -973,7 +975,7 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
             track = np.maximum(track, worst)
             if out.failure:
                 if out.dropped or not s.replan:
-                    reason, dropped = out.failure, out.dropped
+                    reason = out.failure
                     break
                 obs = ex.observe(rng, *noise)
                 why, redo = out.failure, steps[i]["transition"]

@@ -2,7 +2,8 @@
 
 The chair is perceived like another robot: markers fixed to its links at known offsets
 give the links' world poses, and each revolute joint's angle is read off the rotation
-between its two links (a prismatic joint's travel off their offset along its axis, below). That rotation, taken relative to the joint frame at zero angle,
+between its two links (a prismatic joint's travel off their offset along its axis, below).
+That rotation, taken relative to the joint frame at zero angle,
 
     R_rel = R_origin^T R_parent^T R_child,
 
@@ -26,9 +27,9 @@ from __future__ import annotations
 import math
 import numbers
 import tempfile
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable, Mapping
 
 import numpy as np
 import pinocchio as pin
@@ -60,7 +61,7 @@ class UnknownLinkError(PerceptionError):
 class UnobservedJointError(PerceptionError):
     """A joint whose parent or child link was not observed; its angle is not guessed."""
 
-    def __init__(self, message: str, report: "ObservationReport | None" = None):
+    def __init__(self, message: str, report: ObservationReport | None = None):
         super().__init__(message)
         self.report = report
 

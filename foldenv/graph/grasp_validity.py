@@ -9,8 +9,8 @@ red where neither arm can. The checks are the planner's own (`Reachability`), co
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 import pinocchio as pin

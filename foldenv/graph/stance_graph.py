@@ -5,7 +5,8 @@ environment steps it: both go through `StanceGraph.step`, so there is one copy o
 transition logic.
 
 - Regrasps change one gripper at a time: release, or grasp a point the other gripper is
-  not holding, on a link some joint's hold rule needs (`foldenv.model.rules.links_to_hold`). World states valid in both stances of a regrasp are sampled (IK for the
+  not holding, on a link some joint's hold rule needs (`foldenv.model.rules.links_to_hold`).
+  World states valid in both stances of a regrasp are sampled (IK for the
   new grasp, the rest of the robot unchanged) and kept in an `IntersectionIndex`.
 - Fold motions move one object joint while it is held as its rule says (`foldenv.model.rules`:
   both its links, or its child link). Object values live on a lattice of the joint's
@@ -25,8 +26,8 @@ from __future__ import annotations
 
 import hashlib
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass, replace
-from typing import Iterator
 
 import numpy as np
 
@@ -95,7 +96,7 @@ class IntersectionIndex:
     def full(self, key: tuple) -> bool:
         return self._tries.get(key, 0) >= self.limit
 
-    def add(self, key: tuple, arm_q: "tuple[float, ...] | Failure") -> None:
+    def add(self, key: tuple, arm_q: tuple[float, ...] | Failure) -> None:
         """Record one sampling attempt: the arm's joints, or why it produced none."""
         self._tries[key] = self._tries.get(key, 0) + 1
         if isinstance(arm_q, Failure):
@@ -111,7 +112,7 @@ class StanceGraph:
     """The stance graph of a task, with reachability checks by `Reachability`."""
 
     def __init__(self, task: Task, reach: Reachability, start: WorldState | None = None,
-                 grasp_seeds: "list[GraspSeed] | None" = None, max_cap: int | None = None):
+                 grasp_seeds: list[GraspSeed] | None = None, max_cap: int | None = None):
         self.task = task
         # Where the search starts: the task's start (robot at HOME, nothing held) unless given,
         # e.g. an executor replanning from the stance and joints the robot is in.
@@ -158,7 +159,7 @@ class StanceGraph:
             if target is not None:
                 yield action, target
 
-    def reachable(self, state: WorldState, action: Action, target: WorldState) -> "Success | Failure":
+    def reachable(self, state: WorldState, action: Action, target: WorldState) -> Success | Failure:
         out = self.transition(state, action, target)
         return out if isinstance(out, Failure) else Success(out, out.end)
 
@@ -251,14 +252,14 @@ class StanceGraph:
         return None
 
     # Transitions ---------------------------------------------------------------------
-    def transition(self, state: WorldState, action: Action, target: WorldState) -> "Transition | Failure":
+    def transition(self, state: WorldState, action: Action, target: WorldState) -> Transition | Failure:
         if action.kind == "grasp":
             return self._grasp(state, action, target)
         if action.kind == "fold":
             return self._fold(state, action, target)
         return self.reach.reachable(state, target)
 
-    def _grasp(self, state: WorldState, action: Action, target: WorldState) -> "Transition | Failure":
+    def _grasp(self, state: WorldState, action: Action, target: WorldState) -> Transition | Failure:
         """Try the intersection's sampled grasp solutions, sampling more up to the index's limit."""
         arm = action.arm
         slot = self.robot.slot(arm)
@@ -302,7 +303,7 @@ class StanceGraph:
         near = min(seeds, key=lambda gs: float(np.abs(np.subtract(gs.object_q, object_q)).max()))
         return np.array(near.arm_q)
 
-    def _fold(self, state: WorldState, action: Action, target: WorldState) -> "Transition | Failure":
+    def _fold(self, state: WorldState, action: Action, target: WorldState) -> Transition | Failure:
         """Fold toward the target; a chain that cannot get there stops at the last lattice value it passed."""
         j = self.obj.joint_names.index(action.joint)
         v = state.object_q[j]
@@ -317,7 +318,7 @@ class StanceGraph:
         return self.reach.reachable(state, target, stops=stops)
 
     # For the environment -------------------------------------------------------------
-    def step(self, state: WorldState, action: Action) -> "Transition | Failure":
+    def step(self, state: WorldState, action: Action) -> Transition | Failure:
         """One environment step: the action's transition from state, or why not."""
         target = self.target(state, action)
         if target is None:

@@ -30,10 +30,10 @@ import hashlib
 import json
 import math
 import zlib
+from collections.abc import Callable, Hashable
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import Callable, Hashable
 
 from foldenv.core.assets import PACKAGE_ROOT, REPO_ROOT
 from foldenv.core.stance import Configuration, Stance, WorldState
@@ -205,7 +205,7 @@ class TransitionCache:
     def __contains__(self, key) -> bool:
         return key in self._mem
 
-    def get(self, key, check: "Callable[[object], str | None] | None" = None):
+    def get(self, key, check: Callable[[object], str | None] | None = None):
         """The cached outcome (`CachedTransition` or `Failure`), or None.
 
         `check(outcome)` says why an entry loaded from the file is wrong (None: it is fine);
@@ -224,7 +224,7 @@ class TransitionCache:
             self.hits += 1
         return out
 
-    def put(self, key, outcome) -> "CachedTransition | Failure":
+    def put(self, key, outcome) -> CachedTransition | Failure:
         """Record an outcome (a reachability `Transition` is stored as a `CachedTransition`)."""
         if not isinstance(outcome, Failure) and not isinstance(outcome, CachedTransition):
             outcome = CachedTransition(outcome.kind, outcome.end)

@@ -84,7 +84,7 @@ class ChairDims:
         return out
 
     @classmethod
-    def from_dict(cls, data: dict | None, where: str = "chair") -> "ChairDims":
+    def from_dict(cls, data: dict | None, where: str = "chair") -> ChairDims:
         if data is not None and not isinstance(data, dict):
             raise ValueError(f"{where}: expected a mapping of chair dimension to value, got {data!r}")
         data = dict(data or {})

@@ -103,7 +103,7 @@ class GripperGeometry:
 
     @classmethod
     def from_calibration(cls, calib, hand, clearance: float, flip_equivalent: bool = False,
-                         approach_axis=(1.0, 0.0, 0.0), closing_axis=(0.0, 1.0, 0.0)) -> "GripperGeometry":
+                         approach_axis=(1.0, 0.0, 0.0), closing_axis=(0.0, 1.0, 0.0)) -> GripperGeometry:
         """From a `foldenv.model.gripper.Calibration` (pad gap and spans per finger value, measured on the meshes)."""
         widths = 2 * np.asarray(calib.half_gap, float)
         return cls(max_opening=float(widths[-1]), clearance=float(clearance), widths=tuple(float(w) for w in widths),

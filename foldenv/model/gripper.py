@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -84,7 +84,7 @@ def _tool_point(a: float, c: float, t: float, approach: int, closing: int) -> li
     return out
 
 
-@lru_cache(maxsize=None)
+@cache
 def calibration(robot_file: Path, arm: str) -> Calibration:
     """Measure one arm's gripper in a pybullet client of its own."""
 
@@ -114,7 +114,7 @@ def calibration(robot_file: Path, arm: str) -> Calibration:
                 pts = np.array([_tool_point(x, 0.0, z, ax, cl) for x, z in points])
                 ends = pts.copy()
                 ends[:, cl] = SEARCH_GAP
-                hits = p.rayTestBatch((pts @ T.T)[:, :3].tolist(), (ends @ T.T)[:, :3].tolist(), physicsClientId=c)
+                hits = p.rayTestBatch((pts @ T.T)[:, :3].tolist(), (ends @ T.T)[:, :3].tolist(), physicsClientId=c)  # noqa: B023  (called in this iteration)
                 return np.array([h[2] * SEARCH_GAP if h[0] == robot and h[1] in pads and h[2] > 0 else np.inf
                                  for h in hits])
 

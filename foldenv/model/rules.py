@@ -10,7 +10,7 @@ An object joint moves only while it is held as its `hold` rule (the task's `obje
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 from foldenv.model.articulated import ObjectJoint
 from foldenv.model.grasps import GraspPoint

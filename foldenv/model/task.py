@@ -8,10 +8,11 @@ file and the field.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, fields, replace
 from functools import cached_property
 from pathlib import Path
-from typing import Annotated, Any, Callable, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, Field, PlainValidator, Strict, create_model
@@ -146,7 +147,7 @@ class Scene:
             return auto_grasps(self)
         return load_grasps(self.object.grasps_file, self.articulated.link_names)
 
-    def with_grasps(self, grasps: dict[str, GraspPoint]) -> "Scene":
+    def with_grasps(self, grasps: dict[str, GraspPoint]) -> Scene:
         """This scene with these grasps instead of its own list (a plan's embedded list,
         candidates to check and draw): not loaded or generated again."""
         out = Scene(self.object, self.robot)
@@ -198,7 +199,7 @@ class Task:
         b = self.budget
         return tuple(j.fold_step or (b.prismatic_fold_step if j.prismatic else b.fold_step) for j in obj.joints)
 
-    def with_seed(self, seed: int) -> "Task":
+    def with_seed(self, seed: int) -> Task:
         return replace(self, budget=replace(self.budget, seed=seed))
 
     def to_dict(self) -> dict[str, Any]:
@@ -388,7 +389,7 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc
     if grasp_list is not None:
         scene.__dict__["grasps"] = grasp_list(obj.link_names)  # the cached property, set: not loaded or generated
     try:
-        scene.grasps  # validate (or generate) now, not mid-search
+        scene.grasps  # validate (or generate) now, not mid-search  # noqa: B018
     except NoGraspError as exc:
         raise ConfigError(f"{at}: object.{exc}") from None
     except ConfigError:

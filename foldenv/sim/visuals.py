@@ -14,7 +14,7 @@ import hashlib
 import os
 import re
 import tempfile
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -50,7 +50,7 @@ def _stl_with_normals(src: Path, dst: Path) -> bool:
     return True
 
 
-@lru_cache(maxsize=None)
+@cache
 def renderable_urdf(urdf: Path) -> Path:
     """The URDF with its visual meshes renderable (see the module's docstring); collisions unchanged."""
 

@@ -237,7 +237,7 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
     dense_step = dense_steps(robot_model, obj)
     for i, s in enumerate(steps):
         def fail(what: str):
-            raise _Broken(i, what)
+            raise _Broken(i, what)  # noqa: B023  (called in this iteration)
 
         kind, arm = s["kind"], s.get("arm")
         robot = [np.array(q, float) for q in s["robot_waypoints"]]
