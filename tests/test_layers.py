@@ -45,7 +45,9 @@ def _module_name(path: Path) -> str:
 
 
 def _modules() -> dict[str, Path]:
-    return {_module_name(p): p for pkg in PACKAGES for p in sorted((ROOT / pkg).rglob("*.py"))}
+    # foldenv/configs is package data (its make_urdfs.py is a script), not a module of the layers.
+    return {_module_name(p): p for pkg in PACKAGES for p in sorted((ROOT / pkg).rglob("*.py"))
+            if "configs" not in p.relative_to(ROOT).parts}
 
 
 def _imports(name: str, path: Path):

@@ -21,7 +21,7 @@ import numpy as np
 import yaml
 from pydantic import AfterValidator
 
-from foldenv.core.assets import REPO_ROOT
+from foldenv.core.assets import DATA_ROOT
 from foldenv.core.loader import FORBID, Bool, Float
 from foldenv.model.chair import TRAINING_PROBLEMS
 from foldenv.model.task import JointValues, Task, load_task
@@ -125,8 +125,8 @@ def task_document(task: Task) -> dict:
     d = task.to_dict()
     for section, key in (("object", "grasps"), ("object", "urdf"), ("robot", "file")):
         p = d[section][key]
-        if p and Path(p).is_absolute() and REPO_ROOT in Path(p).parents:
-            d[section][key] = str(Path(p).relative_to(REPO_ROOT))
+        if p and Path(p).is_absolute() and DATA_ROOT in Path(p).parents:
+            d[section][key] = str(Path(p).relative_to(DATA_ROOT))
     return d
 
 

@@ -1,4 +1,12 @@
-"""Where files live: the repository, its configs, example-robot-data's share folder (robot models)."""
+"""Where files live: the package's data (configs/, models/), example-robot-data's share folder.
+
+The shipped task, object, robot, marker, training and evaluation files (configs/) and the
+trained models (models/) are package data inside foldenv/, found with importlib.resources, so
+an installed wheel finds them from any folder. In a checkout, top-level `configs` and `models`
+are symlinks to them: users keep reading and editing configs/ where the guide says.
+A relative path inside a file (`grasps: configs/grasps/folding_chair.yaml`) is looked up beside
+the file first, then under DATA_ROOT.
+"""
 
 from __future__ import annotations
 
@@ -7,11 +15,14 @@ import os
 import sys
 import sysconfig
 from functools import lru_cache
+from importlib import resources
 from pathlib import Path
 
-PACKAGE_ROOT = Path(__file__).resolve().parent.parent
-REPO_ROOT = PACKAGE_ROOT.parent
-CONFIG_DIR = REPO_ROOT / "configs"
+PACKAGE_ROOT = Path(str(resources.files("foldenv"))).resolve()
+DATA_ROOT = PACKAGE_ROOT  # holds configs/ and models/
+CONFIG_DIR = DATA_ROOT / "configs"
+MODEL_DIR = DATA_ROOT / "models"
+REPO_ROOT = PACKAGE_ROOT.parent  # the checkout (in an installed wheel: site-packages); tests and benchmarks only
 
 
 @lru_cache(maxsize=1)

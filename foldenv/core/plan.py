@@ -1,17 +1,32 @@
-"""plan.json on disk: its shape (types, sizes, finite numbers) and reading it back.
+"""The plan: typed steps, the versioned plan.json schema, reading and writing it.
 
-The file holds the task, the grasp list it was planned with, the search stats and the steps,
-each with every robot waypoint. Building the document from a search result is
-foldenv.planning.plan_io's job; checking the plan against physics is foldenv.validate's.
+A plan file (schema version PLAN_VERSION) is a JSON object:
+
+    version        2 (files written before versions existed, up to 7c15d1f, have none: version 1,
+                   the same fields; both load)
+    task           the task as `Task.to_dict` writes it (foldenv.model.task)
+    grasps         the grasp list it was planned with (absent in older files)
+    object_joints  the object's joint names: the order of every object waypoint
+    robot_joints   the robot's arm joints, arm by arm: the order of every robot waypoint
+    stats          the search's figures (`PlanResult.stats`): steps, reachability checks, work
+    steps          a list of PlanStep fields, in order
+
+`Plan` and `PlanStep` are that schema as frozen dataclasses; `Plan.from_dict(doc)` checks the
+shape first (`check_plan`: types, sizes, finite numbers; a PlanFileError names the field).
+Building a plan from a search result is foldenv.planning.plan_io's job; checking it against
+physics is foldenv.validate's.
 """
 
 from __future__ import annotations
 
 import json
 import math
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 STEP_KINDS = ("grasp", "release", "move", "fold")
+PLAN_VERSION = 2
+READS_VERSIONS = (1, 2)  # 1: no "version" field (written up to 7c15d1f), same fields as 2
 
 
 class PlanFileError(ValueError):
@@ -84,6 +99,10 @@ def check_plan(doc, where: str = "plan") -> None:
     """
     if not isinstance(doc, dict):
         raise PlanFileError(f"{where}: a plan must be a JSON object, got {_type(doc)}")
+    version = doc.get("version", 1)
+    if version not in READS_VERSIONS:
+        raise PlanFileError(f"{where}: plan.json version {version!r}: this foldenv reads versions "
+                            f"{', '.join(map(str, READS_VERSIONS))} (written by a newer foldenv?)")
     for key in ("task", "object_joints", "robot_joints", "steps"):
         if key not in doc:
             raise PlanFileError(f"{where}: missing '{key}'")
@@ -159,3 +178,87 @@ def read_plan(path: str | Path) -> dict:
         raise PlanFileError(f"{path}: nested too deeply to be a plan") from None
     check_plan(doc, str(path))
     return doc
+
+
+@dataclass(frozen=True)
+class PlanStep:
+    """One step: a free-arm move, a grasp or release (approach or retreat), or a two-arm fold.
+
+    Stances and grippers map every arm (the robot file's names, in its order) to a grasp id or
+    None, and to "open" or "closed"; waypoints are lists in object_joints / robot_joints order,
+    and each gripper's finger value (arm order) at each robot waypoint.
+    """
+
+    index: int
+    kind: str  # one of STEP_KINDS
+    arm: str | None  # None in a fold (both arms take part)
+    stance_before: dict
+    stance_after: dict
+    robot_waypoints: list
+    object_waypoints: list  # one waypoint (the object stays) or one per robot waypoint
+    transition: int = 0  # which stance-graph transition the step belongs to
+    label: str = ""
+    gripper_action: str | None = None  # "close" at the end of a grasp's approach, "open" before a release
+    gripper_before: dict | None = None
+    gripper_after: dict | None = None
+    finger_waypoints: list | None = None
+
+    def to_dict(self) -> dict:
+        out = {"index": self.index, "transition": self.transition, "kind": self.kind, "label": self.label,
+               "arm": self.arm, "stance_before": self.stance_before, "stance_after": self.stance_after,
+               "gripper_action": self.gripper_action, "gripper_before": self.gripper_before,
+               "gripper_after": self.gripper_after, "object_waypoints": self.object_waypoints,
+               "robot_waypoints": self.robot_waypoints, "finger_waypoints": self.finger_waypoints}
+        return {k: v for k, v in out.items() if v is not None or k in ("arm", "gripper_action")}
+
+
+_STEP_FIELDS = {f.name for f in fields(PlanStep)}
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A plan file's content, typed (see the module docstring for the schema)."""
+
+    task: dict
+    object_joints: list
+    robot_joints: list
+    steps: tuple[PlanStep, ...]
+    grasps: list | None = None
+    stats: dict = field(default_factory=dict)
+    version: int = PLAN_VERSION
+
+    @classmethod
+    def from_dict(cls, doc, where: str = "plan") -> Plan:
+        """A plan document (version 1 or 2), shape-checked; PlanFileError names the field."""
+        check_plan(doc, where)
+        steps = tuple(PlanStep(**{k: v for k, v in s.items() if k in _STEP_FIELDS}) for s in doc["steps"])
+        return cls(task=doc["task"], object_joints=list(doc["object_joints"]), robot_joints=list(doc["robot_joints"]),
+                   steps=steps, grasps=doc.get("grasps"), stats=doc.get("stats", {}), version=doc.get("version", 1))
+
+    def to_dict(self) -> dict:
+        """The plan.json document, written at PLAN_VERSION (an older plan read in is written as the current one)."""
+        out = {"version": PLAN_VERSION, "task": self.task}
+        if self.grasps is not None:
+            out["grasps"] = self.grasps
+        out |= {"object_joints": self.object_joints, "robot_joints": self.robot_joints, "stats": self.stats,
+                "steps": [s.to_dict() for s in self.steps]}
+        return out
+
+    def write(self, path: str | Path) -> None:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(self.to_dict(), indent=1))
+
+    @classmethod
+    def read(cls, path: str | Path) -> Plan:
+        """A plan file, parsed and shape-checked (`read_plan`), as a Plan."""
+        return cls.from_dict(read_plan(path), str(path))
+
+
+def as_plan_dict(plan) -> dict:
+    """A Plan or a plan document, as the document (what the validator and the executor walk)."""
+    return plan.to_dict() if isinstance(plan, Plan) else plan
+
+
+__all__ = ["PLAN_VERSION", "READS_VERSIONS", "STEP_KINDS", "Plan", "PlanFileError", "PlanStep", "as_plan_dict",
+           "check_plan", "read_plan"]

@@ -33,9 +33,10 @@ import zlib
 from collections.abc import Callable, Hashable
 from dataclasses import dataclass
 from functools import lru_cache
+from importlib import resources
 from pathlib import Path
 
-from foldenv.core.assets import PACKAGE_ROOT, REPO_ROOT
+from foldenv.core.assets import PACKAGE_ROOT
 from foldenv.core.stance import Configuration, Stance, WorldState
 from foldenv.graph.reachability import ReachSettings
 from foldenv.graph.stance_graph import Action
@@ -45,7 +46,8 @@ from planners.search import Failure
 FORMAT = "foldenv-transitions-2"  # 2: stances as {arm: grasp} mappings
 # What the answers depend on besides the task: edits to these files change the identity.
 CODE_FILES = ("graph/reachability.py", "graph/stance_graph.py", "sim/world.py", "model/robot.py", "model/robots.py",
-              "core/stance.py", "model/gripper.py", "model/rules.py", "model/geometry.py", "model/grasp_generation.py")
+              "model/kinematics.py", "core/stance.py", "core/transforms.py", "model/gripper.py", "model/rules.py",
+              "model/geometry.py", "model/grasp_generation.py")
 
 
 @dataclass(frozen=True)
@@ -59,7 +61,7 @@ class CachedTransition:
 @lru_cache(maxsize=1)
 def code_fingerprint() -> str:
     h = hashlib.sha1(FORMAT.encode())
-    paths = [PACKAGE_ROOT / f for f in CODE_FILES] + sorted((REPO_ROOT / "planners").glob("*.py"))
+    paths = [PACKAGE_ROOT / f for f in CODE_FILES] + sorted(Path(str(resources.files("planners"))).glob("*.py"))
     for path in paths:
         h.update(path.name.encode())
         h.update(path.read_bytes() if path.is_file() else b"<missing>")

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from foldenv.core.assets import REPO_ROOT
+from foldenv.core.assets import MODEL_DIR
 from foldenv.envs.candidates import (
     HISTORY_COLUMNS,
     N_FEATURES,
@@ -31,7 +31,7 @@ from foldenv.model.grasps import ConfigError
 from foldenv.model.task import Task
 from planners.search import Success
 
-DEFAULT_MODEL = REPO_ROOT / "models" / "candidate_policy.zip"
+DEFAULT_MODEL = MODEL_DIR / "candidate_policy.zip"
 
 
 @lru_cache(maxsize=4)

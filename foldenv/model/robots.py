@@ -25,7 +25,7 @@ import numpy as np
 import pinocchio as pin
 from pydantic import BaseModel, Field
 
-from foldenv.core.assets import CONFIG_DIR, REPO_ROOT, erd_share
+from foldenv.core.assets import CONFIG_DIR, DATA_ROOT, erd_share
 from foldenv.core.loader import FORBID, Bool, ConfigError, Float, Name, NonNegativeFloat, load
 from foldenv.model.grasps import pose_matrix
 
@@ -410,7 +410,7 @@ def _rewritten(urdf: str) -> Path:
 
 def _find(name: str, file: Path, where: str, field: str) -> Path:
     p = Path(name)
-    roots = [file.parent, REPO_ROOT]
+    roots = [file.parent, DATA_ROOT]
     try:
         roots.append(erd_share())
     except FileNotFoundError:
@@ -418,7 +418,7 @@ def _find(name: str, file: Path, where: str, field: str) -> Path:
     for root in [Path("/")] if p.is_absolute() else roots:
         if (root / p).is_file():
             return (root / p).resolve()
-    raise ConfigError(f"{where}: {field}: file not found: {name} (looked beside the file, in the repository "
+    raise ConfigError(f"{where}: {field}: file not found: {name} (looked beside the file, in the package's data "
                       f"and in example-robot-data's share folder)")
 
 
@@ -430,8 +430,8 @@ def _load(path: Path) -> RobotModel:
 def load_robot(path: str | Path | None = None) -> RobotModel:
     """The robot described by `path` (default configs/robots/pr2.yaml), loaded once per process."""
     p = Path(DEFAULT_ROBOT if path is None else path)
-    if not p.is_absolute() and not p.is_file() and (REPO_ROOT / p).is_file():
-        p = REPO_ROOT / p
+    if not p.is_absolute() and not p.is_file() and (DATA_ROOT / p).is_file():
+        p = DATA_ROOT / p
     if not p.is_file():
         raise ConfigError(f"robot file not found: {p}")
     return _load(p.resolve())

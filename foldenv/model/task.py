@@ -17,7 +17,7 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import BaseModel, Field, PlainValidator, Strict, create_model
 
-from foldenv.core.assets import CONFIG_DIR, REPO_ROOT
+from foldenv.core.assets import CONFIG_DIR, DATA_ROOT
 from foldenv.core.loader import (
     FORBID,
     ConfigError,
@@ -236,9 +236,12 @@ class Task:
 
 
 def _in_repo(path: Path) -> str:
-    """A path inside the repository relative to it (so a plan or suite loads in another checkout)."""
+    """A path among the package's data relative to it (so a plan or suite loads in another checkout)."""
     path = Path(path)
-    return str(path.relative_to(REPO_ROOT)) if REPO_ROOT in path.parents else str(path)
+    for p in (path, path.resolve()):
+        if DATA_ROOT in p.parents:
+            return str(p.relative_to(DATA_ROOT))
+    return str(path)
 
 
 def start_is_goal(start, goal) -> bool:
@@ -345,13 +348,13 @@ def _resolve(path: str, base: Path) -> Path:
     p = Path(path)
     if p.is_absolute():
         return p
-    for root in (base, REPO_ROOT):
+    for root in (base, DATA_ROOT):
         if (root / p).exists():
             return root / p
-    return REPO_ROOT / p
+    return DATA_ROOT / p
 
 
-def task_from_dict(data: Any, where: str = "<task>", base: Path = REPO_ROOT, loc: tuple = (),
+def task_from_dict(data: Any, where: str = "<task>", base: Path = DATA_ROOT, loc: tuple = (),
                    grasp_list: Callable[[frozenset[str]], dict[str, GraspPoint]] | None = None) -> Task:
     """A Task from a task file's contents; ConfigError names `where` and the field.
 

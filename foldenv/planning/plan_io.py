@@ -8,7 +8,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from foldenv.core.plan import STEP_KINDS, PlanFileError, check_plan, read_plan  # noqa: F401  (old path)
+from foldenv.core.plan import STEP_KINDS, Plan, PlanFileError, PlanStep, check_plan, read_plan  # noqa: F401  (old path)
 from foldenv.core.stance import Stance
 from foldenv.model.grasps import grasp_entries
 from foldenv.model.task import task_of_plan  # noqa: F401  (old path)
@@ -62,18 +62,23 @@ def plan_steps(result: PlanResult) -> list[dict]:
     return steps
 
 
-def plan_document(result: PlanResult) -> dict:
-    """The plan as JSON-safe data. `grasps` pins the plan to the grasp list it was planned with
-    (generated or hand-written): the validator replays against it, not a list regenerated or
+def plan_of(result: PlanResult) -> Plan:
+    """The search result as a typed Plan. `grasps` pins the plan to the grasp list it was planned
+    with (generated or hand-written): the validator replays against it, not a list regenerated or
     re-read from a file that may have changed since."""
-    return {
-        "task": result.task.to_dict(),
-        "grasps": grasp_entries(result.task.scene.grasps),
-        "object_joints": result.task.scene.articulated.joint_names,
-        "robot_joints": result.task.scene.robot_model.joint_names,
-        "stats": result.stats(),
-        "steps": plan_steps(result),
-    }
+    return Plan(
+        task=result.task.to_dict(),
+        grasps=grasp_entries(result.task.scene.grasps),
+        object_joints=result.task.scene.articulated.joint_names,
+        robot_joints=result.task.scene.robot_model.joint_names,
+        stats=result.stats(),
+        steps=tuple(PlanStep(**s) for s in plan_steps(result)),
+    )
+
+
+def plan_document(result: PlanResult) -> dict:
+    """The plan as JSON-safe data: the plan.json document (foldenv.core.plan describes it)."""
+    return plan_of(result).to_dict()
 
 
 def write_plan(result: PlanResult, path: Path) -> dict:
