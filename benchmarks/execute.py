@@ -15,7 +15,7 @@ import csv
 import json
 from pathlib import Path
 
-from foldenv.execution.executor import ExecSettings, Perturbation, run_trial
+from foldenv.execution import ExecSettings, Perturbation, run_trial
 from foldenv.model.task import DEFAULT_TASK, load_task
 from foldenv.planning.plan_io import plan_document
 from foldenv.planning.plan_task import plan_task

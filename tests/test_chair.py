@@ -29,7 +29,7 @@ from foldenv.sim.world import World
 
 def aabb(world: World, link: str) -> np.ndarray:
     """(min, max) corners of a chair link's collision boxes (pybullet pads them by ~1 mm)."""
-    return np.array(p.getAABB(world.chair, world.chair_links[link], physicsClientId=world.client))
+    return np.array(p.getAABB(world.object_body, world.object_links[link], physicsClientId=world.client))
 
 
 def test_default_dimensions(world):
@@ -57,8 +57,8 @@ def test_two_revolute_joints_with_limits(world):
     assert children[SEAT_JOINT] == ("back_frame", "seat")
     assert children[REAR_LEG_JOINT] == ("back_frame", "rear_legs")
     dims = ChairDims()
-    for j, name in zip(world.chair_joints, obj.joint_names):
-        info = p.getJointInfo(world.chair, j, physicsClientId=world.client)
+    for j, name in zip(world.object_joints, obj.joint_names):
+        info = p.getJointInfo(world.object_body, j, physicsClientId=world.client)
         assert info[1].decode() == name
         assert info[2] == p.JOINT_REVOLUTE
         lo, hi = info[8], info[9]
@@ -111,8 +111,8 @@ def test_folded_is_fully_folded(world):
     assert float(legs_up @ frame_up) == pytest.approx(1.0, abs=1e-6)
     c = world.client
     for link in ("seat", "rear_legs"):
-        gap = min(pt[8] for pt in p.getClosestPoints(world.chair, world.chair, 0.1, world.chair_links["back_frame"],
-                                                     world.chair_links[link], physicsClientId=c))
+        gap = min(pt[8] for pt in p.getClosestPoints(world.object_body, world.object_body, 0.1, world.object_links["back_frame"],
+                                                     world.object_links[link], physicsClientId=c))
         assert 0.005 < gap < 0.02, (link, gap)
 
 
@@ -123,7 +123,7 @@ def test_pinocchio_link_poses_match_pybullet(world, rng):
         world.set_object(q)
         poses = obj.link_poses(q)
         for link in obj.link_names:
-            assert np.abs(world.chair_link_pose(link) - poses[link]).max() < 1e-6, link
+            assert np.abs(world.object_link_pose(link) - poses[link]).max() < 1e-6, link
 
 
 def test_variants_change_the_geometry(tmp_path):
@@ -215,7 +215,7 @@ def test_masses_and_centres_of_mass_from_the_geometry(world):
 
     d = ChairDims()
     c = world.client
-    mass = {n: p.getDynamicsInfo(world.chair, i, physicsClientId=c)[0] for n, i in world.chair_links.items()}
+    mass = {n: p.getDynamicsInfo(world.object_body, i, physicsClientId=c)[0] for n, i in world.object_links.items()}
     seat = WOOD_DENSITY * d.seat_depth * d.seat_width * d.seat_thickness
     assert mass["seat"] == pytest.approx(seat, rel=1e-4)
     tube_per_m = STEEL_DENSITY * (d.tube ** 2 - (d.tube - 2 * STEEL_WALL) ** 2)
@@ -240,14 +240,14 @@ def test_masses_and_centres_of_mass_from_the_geometry(world):
     assert 3.0 < sum(mass.values()) < 9.0, mass
     # Gravity torques at rest (inverse dynamics): each hinge carries its link's weight times the
     # horizontal lever of its centre of mass, which now lies off the hinge axis.
-    q = [0.0] * len(world.chair_joints)
+    q = [0.0] * len(world.object_joints)
     p.setGravity(0, 0, -9.81, physicsClientId=c)
     try:
-        tau = p.calculateInverseDynamics(world.chair, q, q, q, physicsClientId=c)
+        tau = p.calculateInverseDynamics(world.object_body, q, q, q, physicsClientId=c)
     finally:
         p.setGravity(0, 0, 0, physicsClientId=c)
     seat_com_x = d.seat_depth / 2 + 0.01  # the panel's middle, in front of the hinge
-    names = [p.getJointInfo(world.chair, j, physicsClientId=c)[1].decode() for j in sorted(world.chair_joints)]
+    names = [p.getJointInfo(world.object_body, j, physicsClientId=c)[1].decode() for j in sorted(world.object_joints)]
     seat_tau = abs(tau[names.index(SEAT_JOINT)])
     assert seat_tau == pytest.approx(seat * 9.81 * seat_com_x, rel=0.02)
     assert abs(tau[names.index(REAR_LEG_JOINT)]) > 0.5

@@ -1,11 +1,11 @@
-"""foldenv.execution.executor: a plan run in pybullet dynamics, the chair watched through markers, replans."""
+"""foldenv.execution: a plan run in pybullet dynamics, the chair watched through markers, replans."""
 
 import math
 
 import numpy as np
 import pytest
 
-from foldenv.execution.executor import (
+from foldenv.execution import (
     ExecSettings,
     Observation,
     Perturbation,
@@ -60,7 +60,7 @@ def test_chair_base_off_drives_the_base_and_the_chair_tracks_the_plan(short):
     task, doc, _ = short
     r = run_trial(task, doc, Perturbation(base_offset=0.02, base_yaw=3.0, noise_deg=2.0), seed=0)
     assert r.success, r.reason
-    assert r.replans == 1 and "chair base 20 mm" in r.replan_log[0] and "the base drives" in r.replan_log[0]
+    assert r.replans == 1 and "object base 20 mm" in r.replan_log[0] and "the base drives" in r.replan_log[0]
     assert r.track_error_deg < 1.0  # from 300 frames the base is seen to about 0.1 deg of yaw
 
 
@@ -172,13 +172,13 @@ def test_a_fixed_base_replans_for_where_the_robot_stands(short):
     r = run_trial(task, doc, Perturbation(base_offset=0.02, base_yaw=3.0, noise_deg=2.0), seed=0,
                   settings=ExecSettings(move_base=False))
     assert r.success, r.reason
-    assert r.replans == 1 and "chair base 20 mm" in r.replan_log[0] and "the base drives" not in r.replan_log[0]
+    assert r.replans == 1 and "object base 20 mm" in r.replan_log[0] and "the base drives" not in r.replan_log[0]
     assert "replay: goal reached in 3 replayed steps" in r.replan_log[0], r.replan_log[0]
     assert r.final_error_deg < 1.0
 
 
 def test_a_drawer_is_judged_in_millimetres_and_a_hinge_in_degrees():
-    from foldenv.execution.executor import _deviation, on_plan
+    from foldenv.execution import _deviation, on_plan
     from foldenv.model.task import load_task
 
     s, plan_T = ExecSettings(), np.eye(4)

@@ -37,7 +37,7 @@ def test_grasp_points_lie_on_their_link(world):
     grasps = world.scene.grasps
     for gid, g in grasps.items():
         T = world.obj.link_pose(world.get_object(), g.link) @ g.pose()
-        lo, hi = p.getAABB(world.chair, world.chair_links[g.link], physicsClientId=world.client)
+        lo, hi = p.getAABB(world.object_body, world.object_links[g.link], physicsClientId=world.client)
         d = np.maximum(0, np.maximum(np.array(lo) - T[:3, 3], T[:3, 3] - np.array(hi)))
         assert np.linalg.norm(d) < 0.03, f"{gid} is {np.linalg.norm(d):.3f} m off {g.link}"
 

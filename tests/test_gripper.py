@@ -77,9 +77,9 @@ def test_pads_close_on_the_part_surface(world, shared_reach, task, gid, arm, wid
     world.set_grasped({arm: gid})
     assert world.fingers[arm] == pytest.approx(fit.closed)
     assert world.collision() is None
-    link = world.chair_links[task.scene.grasps[gid].link]
+    link = world.object_links[task.scene.grasps[gid].link]
     depth = [pt[8] for pad in world.pad_links[arm]
-             for pt in p.getClosestPoints(world.robot, world.chair, 0.01, pad, link, physicsClientId=world.client)]
+             for pt in p.getClosestPoints(world.robot, world.object_body, 0.01, pad, link, physicsClientId=world.client)]
     assert len(depth) >= 2 and max(abs(d) for d in depth) < 5e-4, "both pads on the part's surface"
     world.set_fingers(arm, world.calibration[arm].angle_for_gap(width - 2 * 1.5e-3))  # 1.5 mm into each face
     r = world.collision()

@@ -183,7 +183,7 @@ def test_continuous_and_prismatic_joints_forward_kinematics(tmp_path):
         for x in (q(obj, spin=0.7, slide=0.25, flap_hinge=1.0), q(obj, spin=-2.5, slide=0.4, flap_hinge=0.3)):
             world.set_object(x)
             for link in obj.link_names:
-                assert np.allclose(world.chair_link_pose(link), obj.link_pose(x, link), atol=1e-6), (link, x)
+                assert np.allclose(world.object_link_pose(link), obj.link_pose(x, link), atol=1e-6), (link, x)
 
 
 def test_the_fold_lattice_steps_by_joint_type_and_per_joint(tmp_path, shared_reach):
@@ -323,7 +323,7 @@ def test_a_urdf_is_loaded_where_it_lies_with_meshes_relative_to_it(tmp_path):
     path.write_text("object:\n  urdf: objects/toy/toy.urdf\n  grasps: grasps.yaml\nstart: {spin: 0.0}\ngoal: {spin: 1.0}\n")
     task = load_task(path)
     with World(task.scene) as world:
-        lo, hi = (np.array(v) for v in p.getAABB(world.chair, world.chair_links["shell"], physicsClientId=world.client))
+        lo, hi = (np.array(v) for v in p.getAABB(world.object_body, world.object_links["shell"], physicsClientId=world.client))
         assert 0.05 < (hi - lo).max() < 0.2, (lo, hi)  # the palm mesh's size, not an empty shape
         assert world.collision() is None
 

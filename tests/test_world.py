@@ -226,7 +226,7 @@ def test_set_grasped_takes_grasps_or_links(world):
     world.set_fingers("left", 0.2)
     world.set_grasped({"left": "back_frame"})
     assert world.fingers == {"right": pytest.approx(world.calibration["right"].open), "left": pytest.approx(0.2)}
-    with pytest.raises(ValueError, match="unknown grasp or chair link 'armrest'"):
+    with pytest.raises(ValueError, match="unknown grasp or object link 'armrest'"):
         world.set_grasped({"left": "armrest"})
     with pytest.raises(ValueError, match="unknown arm 'middle'"):
         world.set_grasped({"middle": "seat"})

@@ -12,7 +12,7 @@ from foldenv.cli import flags
 from foldenv.cli.common import EXIT_FAIL
 from foldenv.cli.common import output_dir as _output_dir
 from foldenv.core.loader import ConfigError
-from foldenv.execution.executor import ExecSettings, Perturbation, plan_duration, run_trial
+from foldenv.execution import ExecSettings, Perturbation, plan_duration, run_trial
 from foldenv.model.task import DEFAULT_TASK, load_task
 from foldenv.planning.plan_io import plan_document, read_plan, task_of_plan
 from foldenv.planning.plan_task import plan_task
@@ -28,24 +28,24 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=flags.seed, default=0, help="seed of trial 0; trial k uses seed+k (default: 0)")
     p.add_argument("--trials", type=flags.positive_int, default=1, help="number of trials (default: 1)")
     p.add_argument("--base-offset", type=flags.nonnegative, default=0.0, metavar="M",
-                   help="the chair's real base this many metres off the planned one, in a random direction")
+                   help="the object's real base this many metres off the planned one, in a random direction")
     p.add_argument("--base-yaw", type=flags.nonnegative, default=0.0, metavar="DEG",
-                   help="the chair's real base turned this many degrees off the planned one (random sign)")
+                   help="the object's real base turned this many degrees off the planned one (random sign)")
     p.add_argument("--joint-offset", type=flags.nonnegative, default=0.0, metavar="DEG",
-                   help="each chair joint starts this many degrees off its planned start (into its range)")
+                   help="each object joint starts this many degrees off its planned start (into its range)")
     p.add_argument("--noise-deg", type=flags.nonnegative, default=0.0, metavar="D",
                    help="marker noise: D degrees of rotation and D mm of position per marker frame")
     p.add_argument("--push", type=flags.nonnegative, default=0.0, metavar="N",
                    help="push the folding link with N newtons (random horizontal direction, 0.2 s) mid first fold")
     p.add_argument("--friction", type=flags.nonnegative, default=0.0, metavar="NM",
-                   help="extra hinge friction in Nm, on top of the chair's own "
-                        "(foldenv.execution.executor.ExecSettings.hinge_friction, 8 Nm)")
+                   help="extra hinge friction in Nm, on top of the object's own "
+                        "(foldenv.execution.ExecSettings.hinge_friction, 8 Nm)")
     p.add_argument("--tol-deg", type=flags.nonnegative, default=None,
                    help="replan when a joint estimate is this far off the plan (default: 1.5; an estimate from 30 "
                         "frames at 2 deg marker noise is within 0.85 deg)")
     p.add_argument("--no-replan", action="store_true", help="execute blind: never replan; a failed step ends the trial")
     p.add_argument("--fixed-base", action="store_true",
-                   help="never drive the robot's base: a chair base seen off the plan's is met by replanning from "
+                   help="never drive the robot's base: a object base seen off the plan's is met by replanning from "
                         "where the robot stands (default: with nothing held, the base drives to the plan's placement)")
     p.add_argument("--out", type=flags.output_dir, default="runs/execute", help="output folder (default: %(default)s)")
     p.add_argument("--record", type=flags.output_file, default=None, metavar="GIF",

@@ -7,253 +7,36 @@ logic, so the environment and the planner agree on what is reachable.
 from __future__ import annotations
 
 import operator
-import os
 from collections import Counter
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
-from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from foldenv.core.assets import CONFIG_DIR
-from foldenv.core.loader import FORBID, ConfigError, NonNegativeFloat, NonNegativeInt, read_yaml, validate
-from foldenv.core.stance import Stance, WorldState
+from foldenv.core.loader import ConfigError
+from foldenv.core.stance import WorldState
+from foldenv.envs.fold_chair_encoding import FoldChairEncoding
+from foldenv.envs.task_distribution import (
+    DEFAULT_MAX_EPISODE_STEPS,
+    MASK_KINDS,
+    DistributionOptions,  # noqa: F401  (re-exported)
+    TaskDistribution,
+    render_modes,
+    resolve_tasks,
+)
+from foldenv.envs.world_owner import WorldOwner, _LazyReachability, _TaskContext
 from foldenv.graph.reachability import Reachability
 from foldenv.graph.stance_graph import Action, StanceGraph
 from foldenv.graph.transition_cache import CachedTransition, TransitionCache, entry_problem, reach_identity
-from foldenv.model.task import Task, chair_dims, load_task, load_tasks, start_is_goal
+from foldenv.model.task import Task
 from foldenv.sim.world import World
 from planners.search import Failure
 
-DEFAULT_MAX_EPISODE_STEPS = 60
-MASK_KINDS = ("reachable", "legal")
-
-
-# Tasks -------------------------------------------------------------------------------
-def resolve_tasks(spec: str | Path | Task | Sequence[str | Path | Task]) -> list[Task]:
-    """Tasks from a task file, a task-suite file (a YAML list), a config name, or a list of those.
-
-    A config name is a file of configs/tasks/ without its suffix: "fold_chair".
-    """
-    if isinstance(spec, (str, Path, Task)):
-        spec = [spec]
-    out: list[Task] = []
-    for item in spec:
-        if isinstance(item, Task):
-            out.append(item)
-            continue
-        path = Path(item)
-        if not path.is_file():
-            named = CONFIG_DIR / "tasks" / f"{item}.yaml"
-            if not named.is_file():
-                known = sorted(p.stem for p in (CONFIG_DIR / "tasks").glob("*.yaml"))
-                raise ConfigError(f"task {item!r}: no such file, nor a config name (known: {known})")
-            path = named
-        data = read_yaml(path)
-        suite = isinstance(data, list) or (isinstance(data, dict) and "tasks" in data)
-        out += load_tasks(path) if suite else [load_task(path)]
-    if not out:
-        raise ConfigError("no tasks given")
-    return out
-
-
-def _named_as(task: Task, values: tuple[float, ...]) -> str | None:
-    """Which named configuration of the task's object `values` is, if any."""
-    for name, q in task.scene.articulated.named.items():
-        if np.allclose(q, values, atol=1e-6):
-            return name
-    return None
-
-
-@dataclass(frozen=True)
-class DistributionOptions:
-    """The variations a TaskDistribution draws (see its docstring), checked like a config file."""
-
-    __pydantic_config__ = FORBID
-    start_steps: NonNegativeInt = 0
-    goal_steps: NonNegativeInt = 0
-    base_jitter: tuple[NonNegativeFloat, NonNegativeFloat, NonNegativeFloat] | None = None  # dx, dy, dyaw
-    chair_variants: tuple[dict, ...] = ()
-
-
-class TaskDistribution:
-    """Tasks to draw episodes from: a list of base tasks and optional variations of each.
-
-    - `start_steps` / `goal_steps`: each object joint's start (goal) value moves by a
-      whole number of fold steps drawn uniformly from [-n, n] among those inside its
-      limits, so starts stay on the task's lattice; a draw with start == goal is redrawn;
-    - `base_jitter` (dx, dy, dyaw): the robot's base moves by one of {-d, 0, +d} per
-      component (a finite set of scenes, so cached transitions are reused across episodes);
-    - `chair_variants`: a list of ChairDims overrides ({"seat_depth": 0.38}); one is drawn
-      per episode. A start or goal given by name ("unfolded", "folded") follows the
-      variant's own configuration of that name.
-
-    All tasks must share the object's joint names and grasp ids, and the robot's arms and
-    joints (the action and observation spaces).
-    Every draw comes from the `np_random` passed to `sample`.
-    """
-
-    def __init__(self, tasks: str | Path | Task | Sequence[str | Path | Task] = "fold_chair",
-                 start_steps: int = 0, goal_steps: int = 0,
-                 base_jitter: Sequence[float] | None = None,
-                 chair_variants: Sequence[dict] | None = None):
-        self.tasks = resolve_tasks(tasks)
-        opts = validate(DistributionOptions, {"start_steps": start_steps, "goal_steps": goal_steps,
-                                              "base_jitter": base_jitter, "chair_variants": chair_variants or ()},
-                        "FoldChairEnv")
-        self.start_steps, self.goal_steps, self.base_jitter = opts.start_steps, opts.goal_steps, opts.base_jitter
-        self.chair_variants = [dict(v) for v in opts.chair_variants]
-        first = self.tasks[0]
-        self.joint_names = list(first.scene.articulated.joint_names)
-        self.grasp_ids = list(first.scene.grasps)
-        self.robot = first.scene.robot_model
-        for t in self.tasks:
-            r = t.scene.robot_model
-            if (r.arm_names, r.joint_names) != (self.robot.arm_names, self.robot.joint_names):
-                raise ConfigError(f"{t.source}: robot {r.name}'s arms {r.arm_names} differ from {first.source}'s "
-                                  f"{self.robot.arm_names}: one environment needs one action space")
-            if list(t.scene.articulated.joint_names) != self.joint_names:
-                raise ConfigError(f"{t.source}: object joints {t.scene.articulated.joint_names} differ from "
-                                  f"{first.source}'s {self.joint_names}: one environment needs one action space")
-            if list(t.scene.grasps) != self.grasp_ids:
-                raise ConfigError(f"{t.source}: its grasp list differs from {first.source}'s")
-            if self.chair_variants and t.scene.object.urdf_file is not None:
-                raise ConfigError(f"{t.source}: chair_variants need a chair built from dims, not object.urdf")
-        for i, v in enumerate(self.chair_variants):
-            chair_dims({**first.scene.object.dims.to_dict(), **v}, "FoldChairEnv", ("chair_variants", i))
-        self._memo: dict[tuple, Task] = {}
-        if not self.start_steps and not self.goal_steps:
-            for t in self.tasks:
-                if start_is_goal(t.start, t.goal):
-                    raise ConfigError(f"{t.source}: start equals goal: an episode would begin at its end")
-
-    def _scene_variant(self, i: int, variant: int | None, jitter: tuple[int, int, int]) -> Task:
-        """Base task i with a chair variant and a base offset; memoized so scenes are reused."""
-        key = (i, variant, jitter)
-        if key in self._memo:
-            return self._memo[key]
-        task = self.tasks[i]
-        scene = task.scene
-        if variant is not None:
-            dims = replace(scene.object.dims, **{k: float(v) for k, v in self.chair_variants[variant].items()})
-            scene = replace(scene, object=replace(scene.object, dims=dims))
-        if any(jitter):
-            dx, dy, dyaw = (k * d for k, d in zip(jitter, self.base_jitter))
-            r = scene.robot
-            scene = replace(scene, robot=replace(r, x=r.x + dx, y=r.y + dy, yaw=r.yaw + dyaw))
-        if scene is not task.scene:
-            start, goal = task.start, task.goal
-            if variant is not None:
-                obj = scene.articulated
-                lo, hi = obj.lower, obj.upper
-                sn, gn = _named_as(task, start), _named_as(task, goal)
-                start = obj.named[sn] if sn in obj.named else tuple(np.clip(start, lo, hi))
-                goal = obj.named[gn] if gn in obj.named else tuple(np.clip(goal, lo, hi))
-            task = replace(task, scene=scene, start=tuple(start), goal=tuple(goal),
-                           name=f"{task.name}[chair={variant},base={jitter}]")
-        self._memo[key] = task
-        return task
-
-    @staticmethod
-    def _shift(values, n: int, steps, lower, upper, rng: np.random.Generator) -> tuple[float, ...]:
-        out = []
-        for v, step, lo, hi in zip(values, steps, lower, upper):
-            ks = [k for k in range(-n, n + 1) if lo - 1e-9 <= v + k * step <= hi + 1e-9]
-            k = ks[int(rng.integers(len(ks)))] if len(ks) > 1 else 0
-            out.append(float(min(max(v + k * step, lo), hi)))
-        return tuple(out)
-
-    def sample(self, np_random: np.random.Generator) -> Task:
-        i = int(np_random.integers(len(self.tasks))) if len(self.tasks) > 1 else 0
-        variant = int(np_random.integers(len(self.chair_variants))) if self.chair_variants else None
-        jitter = tuple(int(k) for k in np_random.integers(-1, 2, size=3)) if self.base_jitter else (0, 0, 0)
-        task = self._scene_variant(i, variant, jitter)
-        if not self.start_steps and not self.goal_steps:
-            return task
-        obj, steps = task.scene.articulated, task.fold_steps()  # per joint (rad or m)
-        for _ in range(100):
-            start = self._shift(task.start, self.start_steps, steps, obj.lower, obj.upper, np_random)
-            goal = self._shift(task.goal, self.goal_steps, steps, obj.lower, obj.upper, np_random)
-            if not np.allclose(start, goal, atol=1e-3):
-                return replace(task, start=start, goal=goal)
-        raise ConfigError(f"{task.source}: could not draw a start different from the goal")
-
-
-def render_modes() -> list[str]:
-    """The render modes this machine can show: 'human' (pybullet's GUI) needs a display."""
-    return ["human", "rgb_array"] if os.environ.get("DISPLAY") else ["rgb_array"]
-
-
-# Observation helpers -----------------------------------------------------------------
-class _LazyReachability:
-    """Stands in for `Reachability` until a check needs pybullet.
-
-    The stance graph's cheap queries (actions, lattice, targets, which links a grasp
-    holds) read only `obj`, `grasps`, `robot` and `seed`; anything else builds the world (once per
-    scene) and the real `Reachability`, to which every later call goes. A step answered
-    from the transition cache therefore never opens a pybullet client.
-    """
-
-    def __init__(self, env: FoldChairEnv, task: Task):
-        self.obj = task.scene.articulated
-        self.grasps = task.scene.grasps
-        self.robot = task.scene.robot_model
-        self.seed = int(task.budget.seed)
-        self._env = env
-        self._task = task
-
-    def real(self) -> Reachability:
-        return self._env._reachability(self._task)
-
-    def __getattr__(self, name: str):
-        if name.startswith("_"):
-            raise AttributeError(name)
-        return getattr(self.real(), name)
-
-
-@dataclass
-class _TaskContext:
-    """What one task needs per step, built once: its graph, normalizers and mask cache."""
-
-    task: Task
-    identity: str
-    graph: StanceGraph
-    lower: np.ndarray
-    span: np.ndarray
-    goal_obs: np.ndarray
-    masks: dict = field(default_factory=dict)  # state key -> reachable-action mask
-    stance_obs: dict = field(default_factory=dict)  # stance -> its part of the observation
-
-
-class WorldOwner:
-    """One pybullet World at a time, rebuilt when the scene changes, and a Reachability per seed
-    on it: what an environment over stance graphs needs to check transitions."""
-
-    _world: World | None = None
-    _reaches: dict
-    render_mode: str | None = None
-
-    def _reachability(self, task: Task) -> Reachability:
-        """The real Reachability for the task's scene; builds the World when the scene changes."""
-        if self._world is None or self._world.scene != task.scene:
-            self._close_world()
-            self._world = World(task.scene, gui=self.render_mode == "human")
-        seed = int(task.budget.seed)
-        if seed not in self._reaches:
-            self._reaches[seed] = Reachability(self._world, seed=seed)
-        return self._reaches[seed]
-
-    def _close_world(self) -> None:
-        if self._world is not None:
-            self._world.close()
-        self._world, self._reaches = None, {}
-
 
 # The environment ---------------------------------------------------------------------
-class FoldChairEnv(gym.Env, WorldOwner):
+class FoldChairEnv(FoldChairEncoding, gym.Env, WorldOwner):
     """
     ## Description
 
@@ -598,87 +381,6 @@ class FoldChairEnv(gym.Env, WorldOwner):
                     raise ValueError(f"{a.label()}: {end:.3f} is not on {a.joint}'s lattice")
                 out.append(self._index_of[("fold", j, d)])
         return out
-
-    # For planners that score states with a learned network ---------------------------
-    def observation_of(self, state: WorldState, steps: int = 0) -> np.ndarray:
-        """The observation this env would give in `state` of the current task after `steps` steps."""
-        self._require_reset()
-        saved = self._state, self._steps
-        self._state, self._steps = state, steps
-        try:
-            return self._obs()
-        finally:
-            self._state, self._steps = saved
-
-    def legal_mask_of(self, state: WorldState) -> np.ndarray:
-        """`legal_mask` for any world state of the current task (no reachability work)."""
-        self._require_reset()
-        ctx = self._ctx
-        return np.array([not isinstance(self._graph_action(ctx, state, i), Failure)
-                         for i in range(self.action_space.n)], dtype=bool)
-
-    def action_index(self, state: WorldState, action: Action) -> int:
-        """The index of a stance-graph Action; a fold maps to its first lattice step's direction."""
-        if action.kind != "fold":
-            return self._index_of[(action.kind, action.arm, action.grasp if action.kind == "grasp" else None)]
-        j = self._ctx.graph.obj.joint_names.index(action.joint)
-        return self._index_of[("fold", j, 1 if action.target > state.object_q[j] else -1)]
-
-    def legal_mask(self) -> np.ndarray:
-        """Actions the current stance allows, unchecked (no reachability work)."""
-        self._require_reset()
-        ctx, state = self._ctx, self._state
-        return np.array([not isinstance(self._graph_action(ctx, state, i), Failure)
-                         for i in range(self.action_space.n)], dtype=bool)
-
-    def action_masks(self) -> np.ndarray:
-        """Actions reachable from the current state (or only allowed, with mask="legal"); cached per state."""
-        self._require_reset()
-        ctx, state = self._ctx, self._state
-        key = (self.mask_kind, state.key())
-        mask = ctx.masks.get(key)
-        if mask is None:
-            mask = np.zeros(self.action_space.n, dtype=bool)
-            for i in range(self.action_space.n):
-                action = self._graph_action(ctx, state, i)
-                if isinstance(action, Failure):
-                    continue
-                mask[i] = self.mask_kind == "legal" or not isinstance(self._check(ctx, state, action), Failure)
-            ctx.masks[key] = mask
-        return mask.copy()
-
-    def _require_reset(self) -> None:
-        if self._state is None:
-            raise RuntimeError("call reset() before step(), action_masks() or render()")
-
-    # Observation ---------------------------------------------------------------------
-    def _stance_obs(self, ctx: _TaskContext, stance: Stance) -> np.ndarray:
-        part = ctx.stance_obs.get(stance)
-        if part is None:
-            J, G = len(self.joint_names), len(self.grasp_ids)
-            arms = self.robot.arm_names
-            part = np.zeros(J + len(arms) * (G + 1), np.float32)
-            for j in range(J):
-                part[j] = ctx.graph.may_move(stance, j)
-            for k, arm in enumerate(arms):
-                g = stance.grasp(arm)
-                part[J + k * (G + 1) + self._grasp_slot.get(g, G)] = 1.0
-            ctx.stance_obs[stance] = part
-        return part
-
-    def _obs(self) -> np.ndarray:
-        ctx, state = self._ctx, self._state
-        J = len(self.joint_names)
-        q = np.asarray(state.object_q)
-        obs = np.empty(self._n_obs, np.float32)
-        obs[:J] = np.clip((q - ctx.lower) / ctx.span, 0.0, 1.0)
-        obs[J:2 * J] = ctx.goal_obs
-        obs[2 * J:3 * J] = np.abs(q - ctx.graph.goal) <= ctx.graph.resolution / 2
-        n = 4 * J + len(self.robot.arm_names) * (len(self.grasp_ids) + 1)
-        obs[3 * J:n] = self._stance_obs(ctx, state.stance)
-        obs[n:n + self.robot.dof] = np.clip((np.asarray(state.robot_q) - self._arm_lo) / self._arm_span, 0.0, 1.0)
-        obs[-1] = min(1.0, self._steps / self._horizon())
-        return obs
 
     def _horizon(self) -> int:
         if self.horizon is not None:

@@ -13,10 +13,10 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
 
 from foldenv.core.bullet import pybullet as p
 from foldenv.core.stance import Configuration, Stance, WorldState
+from foldenv.core.transforms import bullet_quaternion
 from foldenv.graph.reachability import Reachability
 from foldenv.model.grasps import GraspPoint, pose_matrix
 from planners.search import Failure
@@ -92,9 +92,9 @@ def validity_figure(world, gripper, grasps: dict[str, GraspPoint], widths: dict[
         world.set_object(q)
         bodies = []
         for gid, g in grasps.items():
-            T = world.chair_link_pose(g.link) @ pose_matrix(g.xyz, g.rpy)
+            T = world.object_link_pose(g.link) @ pose_matrix(g.xyz, g.rpy)
             body = _glyph(c, gripper, widths.get(gid, 0.03), GREEN if verdicts[gid].arm else RED)
-            quat = _quaternion(T[:3, :3])
+            quat = bullet_quaternion(T[:3, :3])
             p.resetBasePositionAndOrientation(body, T[:3, 3].tolist(), quat, physicsClientId=c)
             bodies.append(body)
         rgb = world.render(*size, yaw=world_view_yaw(world), pitch=-25.0, distance=1.7, target=(0.0, 0.0, 0.42))
@@ -119,6 +119,3 @@ def world_view_yaw(world) -> float:
     return float(camera + 90.0)
 
 
-def _quaternion(R: np.ndarray) -> list[float]:
-    q = pin.Quaternion(R)
-    return [q.x, q.y, q.z, q.w]

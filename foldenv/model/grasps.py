@@ -5,7 +5,6 @@ Because a pose is stored in its link's frame it stays valid as the object moves.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated
@@ -15,6 +14,7 @@ import yaml
 from pydantic import Field
 
 from foldenv.core.loader import FORBID, ConfigError, Float, Name, Str, load, validate
+from foldenv.core.transforms import pose_matrix  # noqa: F401  (grasps.pose_matrix, the old path)
 
 __all__ = ["ConfigError", "GraspPoint", "grasp_entries", "load_grasps", "parse_grasps", "pose_matrix", "write_grasps"]
 
@@ -29,20 +29,6 @@ class GraspPoint:
     def pose(self) -> np.ndarray:
         """4x4 tool-frame pose in the link frame."""
         return pose_matrix(self.xyz, self.rpy)
-
-
-def pose_matrix(xyz, rpy) -> np.ndarray:
-    r, p, y = rpy
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-    T = np.eye(4)
-    # URDF convention: R = Rz(yaw) Ry(pitch) Rx(roll)
-    T[:3, :3] = [
-        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-        [-sp, cp * sr, cp * cr],
-    ]
-    T[:3, 3] = xyz
-    return T
 
 
 Vector3 = Annotated[list[Float], Field(min_length=3, max_length=3)]

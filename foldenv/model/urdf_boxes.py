@@ -6,10 +6,11 @@ their links from these, so every box-made object gets honest masses and inertias
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from foldenv.core.transforms import pose_matrix
 
 
 @dataclass(frozen=True)
@@ -32,11 +33,8 @@ class Box:
 
 
 def rotation(rpy) -> np.ndarray:
-    r, p, y = rpy
-    rx = np.array([[1, 0, 0], [0, math.cos(r), -math.sin(r)], [0, math.sin(r), math.cos(r)]])
-    ry = np.array([[math.cos(p), 0, math.sin(p)], [0, 1, 0], [-math.sin(p), 0, math.cos(p)]])
-    rz = np.array([[math.cos(y), -math.sin(y), 0], [math.sin(y), math.cos(y), 0], [0, 0, 1]])
-    return rz @ ry @ rx
+    """The URDF rotation of roll, pitch, yaw (foldenv.core.transforms.pose_matrix)."""
+    return pose_matrix((0.0, 0.0, 0.0), rpy)[:3, :3]
 
 
 def inertial(boxes: list[Box]) -> tuple[float, np.ndarray, np.ndarray]:

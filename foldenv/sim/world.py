@@ -57,11 +57,11 @@ class World(BulletClient):
                 str(renderable_urdf(model.bullet_urdf())), scene.robot_base_position(), scene.robot_base_orientation(),
                 useFixedBase=True, flags=p.URDF_USE_SELF_COLLISION, physicsClientId=c,
             )
-            self.chair = self._load_object(scene)
+            self.object_body = self._load_object(scene)
         self.robot_links, joints = body_names(self.robot, c)
-        self.chair_links, cj = body_names(self.chair, c)
+        self.object_links, cj = body_names(self.object_body, c)
         self.robot_link_name = {i: n for n, i in self.robot_links.items()}
-        self.chair_link_name = {i: n for n, i in self.chair_links.items()}
+        self.object_link_name = {i: n for n, i in self.object_links.items()}
         self.arm_joints = {arm: [joints[n] for n in model.arm(arm).joints] for arm in self.arms}
         self._robot_joints = [j for arm in self.arms for j in self.arm_joints[arm]]
 
@@ -73,7 +73,7 @@ class World(BulletClient):
         # arm -> grasp id -> GraspFit: how each gripper holds each grasp
         self.fits = {arm: gripper.fit_grasps(scene.grasps, urdf_text, self.calibration[arm],
                                              model.arm(arm).gripper, base=scene.object.urdf_dir) for arm in self.arms}
-        self.chair_joints = [cj[n] for n in self.obj.joint_names]
+        self.object_joints = [cj[n] for n in self.obj.joint_names]
         self.pad_links = {arm: frozenset(self.robot_links[n] for n in model.arm(arm).gripper.pad_links)
                           for arm in self.arms}
         self.tool_links = {arm: self.robot_links[model.arm(arm).tool_frame] for arm in self.arms}
@@ -90,14 +90,14 @@ class World(BulletClient):
         self.fingers: dict[str, float] = {}
         for arm in self.arms:
             self.set_fingers(arm, self.calibration[arm].open)
-        self.grasped: dict[str, str] = {}  # arm -> what it holds (a grasp id or a chair link), from set_grasped
-        self._pads_on: frozenset = frozenset()  # (pad link, held chair link) index pairs that may touch
+        self.grasped: dict[str, str] = {}  # arm -> what it holds (a grasp id or a object link), from set_grasped
+        self._pads_on: frozenset = frozenset()  # (pad link, held object link) index pairs that may touch
 
     def _load_object(self, scene: Scene) -> int:
         return load_object(self.client, scene)
 
     def _object_filters(self) -> None:
-        object_filters(self.client, self.chair, self.chair_links, self.obj, self.floor)
+        object_filters(self.client, self.object_body, self.object_links, self.obj, self.floor)
 
     def _apply_srdf(self) -> None:
         """Turn off the robot's self-collision pairs its SRDF disables (kept in `disabled_pairs`)."""
@@ -122,7 +122,7 @@ class World(BulletClient):
         self._set(self.robot, self._robot_joints, robot_q)
 
     def set_object(self, object_q) -> None:
-        self._set(self.chair, self.chair_joints, object_q)
+        self._set(self.object_body, self.object_joints, object_q)
 
     def set_fingers(self, arm: str, angle: float) -> None:
         """Set a gripper's driven finger joint (`calibration[arm].open` fully open) and the joints
@@ -140,7 +140,7 @@ class World(BulletClient):
     def set_grasped(self, grasped: dict[str, str]) -> None:
         """What each gripper holds: only its pads may touch that link (no deeper than PENETRATION_TOL).
 
-        A value is a grasp id (the fingers close to that grasp's width) or a chair link (the
+        A value is a grasp id (the fingers close to that grasp's width) or a object link (the
         fingers are left as they are: set them with set_fingers). A free gripper opens fully.
         """
         links = {}
@@ -149,22 +149,22 @@ class World(BulletClient):
                 raise ValueError(f"set_grasped: unknown arm {arm!r}; arms are {self.arms}")
             if held in self.scene.grasps:
                 links[arm] = self.scene.grasps[held].link
-            elif held in self.chair_links:
+            elif held in self.object_links:
                 links[arm] = held
             else:
-                raise ValueError(f"set_grasped: unknown grasp or chair link {held!r}; links are {sorted(self.chair_links)}")
+                raise ValueError(f"set_grasped: unknown grasp or object link {held!r}; links are {sorted(self.object_links)}")
         for arm in self.arms:
             held = grasped.get(arm)
             if held is None or held in self.scene.grasps:
                 self.set_fingers(arm, self.holding_angle(arm, held))
         self.grasped = dict(grasped)
-        self._pads_on = frozenset((pad, self.chair_links[link]) for arm, link in links.items() for pad in self.pad_links[arm])
+        self._pads_on = frozenset((pad, self.object_links[link]) for arm, link in links.items() for pad in self.pad_links[arm])
 
     def get_robot(self) -> tuple[float, ...]:
         return tuple(s[0] for s in p.getJointStates(self.robot, self._robot_joints, physicsClientId=self.client))
 
     def get_object(self) -> tuple[float, ...]:
-        return tuple(s[0] for s in p.getJointStates(self.chair, self.chair_joints, physicsClientId=self.client))
+        return tuple(s[0] for s in p.getJointStates(self.object_body, self.object_joints, physicsClientId=self.client))
 
     @contextlib.contextmanager
     def saved(self):
@@ -185,10 +185,10 @@ class World(BulletClient):
 
         `margin` (m): the robot's contacts count when closer than margin - PENETRATION_TOL
         (see PLAN_MARGIN; pybullet reports positive distances only up to a few mm, so a
-        margin is a buffer of that order, not a clearance guarantee). The chair's own
+        margin is a buffer of that order, not a clearance guarantee). The object's own
         contacts (its links, the floor) are checked without it, and so are a holding
         gripper's pads on the link it holds: they touch it by design, but no deeper than
-        PENETRATION_TOL. Any other contact with the chair (palm, finger links, a pad on
+        PENETRATION_TOL. Any other contact with the object (palm, finger links, a pad on
         another link) is a collision.
         When several contacts penetrate, the name is the same whatever pybullet's order.
         """
@@ -200,10 +200,10 @@ class World(BulletClient):
         hits = []
         for pt in p.getContactPoints(bodyA=self.robot, physicsClientId=c):
             other, la, lb = pt[2], pt[3], pt[4]
-            if pt[8] >= (-PENETRATION_TOL if other == self.chair and (la, lb) in pads_on else limit):
+            if pt[8] >= (-PENETRATION_TOL if other == self.object_body and (la, lb) in pads_on else limit):
                 continue
-            if other == self.chair:
-                hits.append(f"robot {self.robot_link_name[la]} hits object {self.chair_link_name[lb]}"
+            if other == self.object_body:
+                hits.append(f"robot {self.robot_link_name[la]} hits object {self.object_link_name[lb]}"
                             + (f" ({-pt[8] * 1000:.1f} mm deep)" if (la, lb) in pads_on else ""))
             elif other == self.robot:
                 a, b = sorted((self.robot_link_name[la], self.robot_link_name[lb]))
@@ -212,16 +212,16 @@ class World(BulletClient):
                 hits.append(f"robot {self.robot_link_name[la]} hits {self._body_name(other)}")
         if hits:
             return min(hits)
-        for pt in p.getContactPoints(bodyA=self.chair, physicsClientId=c):
+        for pt in p.getContactPoints(bodyA=self.object_body, physicsClientId=c):
             if pt[8] > -PENETRATION_TOL or pt[2] == self.robot:
                 continue
-            if pt[2] == self.chair:
-                a, b = sorted((self.chair_link_name[pt[3]], self.chair_link_name[pt[4]]))
+            if pt[2] == self.object_body:
+                a, b = sorted((self.object_link_name[pt[3]], self.object_link_name[pt[4]]))
                 hits.append(f"object self-collision {a} / {b}")
             elif pt[2] == self.floor:
-                hits.append(f"object {self.chair_link_name[pt[3]]} below the floor ({-pt[8] * 1000:.1f} mm)")
+                hits.append(f"object {self.object_link_name[pt[3]]} below the floor ({-pt[8] * 1000:.1f} mm)")
             else:
-                hits.append(f"object {self.chair_link_name[pt[3]]} hits {self._body_name(pt[2])}")
+                hits.append(f"object {self.object_link_name[pt[3]]} hits {self._body_name(pt[2])}")
         return min(hits) if hits else None
 
     def _body_name(self, body: int) -> str:
@@ -236,16 +236,16 @@ class World(BulletClient):
         s = p.getLinkState(self.robot, i, computeForwardKinematics=True, physicsClientId=self.client)
         return bullet_pose(s[4], s[5]) @ self._tool_in_link[arm]
 
-    def chair_link_pose(self, link: str) -> np.ndarray:
-        i = self.chair_links[link]
+    def object_link_pose(self, link: str) -> np.ndarray:
+        i = self.object_links[link]
         c = self.client
         if i == -1:
             # pybullet gives the base's inertial frame; step back to the URDF link frame.
-            pos, orn = p.getBasePositionAndOrientation(self.chair, physicsClientId=c)
-            lpos, lorn = p.getDynamicsInfo(self.chair, -1, physicsClientId=c)[3:5]
+            pos, orn = p.getBasePositionAndOrientation(self.object_body, physicsClientId=c)
+            lpos, lorn = p.getDynamicsInfo(self.object_body, -1, physicsClientId=c)[3:5]
             pos, orn = p.multiplyTransforms(pos, orn, *p.invertTransform(lpos, lorn))
         else:
-            s = p.getLinkState(self.chair, i, computeForwardKinematics=True, physicsClientId=c)
+            s = p.getLinkState(self.object_body, i, computeForwardKinematics=True, physicsClientId=c)
             pos, orn = s[4], s[5]
         return bullet_pose(pos, orn)
 

@@ -347,7 +347,7 @@ def max_penetration(world, doc) -> tuple[float, str, float]:
     worst, where, pad_worst = 0.0, "", 0.0
     for s in doc["steps"]:
         held = {a: g for a, g in s["stance_before"].items() if g and s["stance_after"].get(a) == g}
-        pads = {(pad, world.chair_links[grasps[g].link]) for a, g in held.items() for pad in world.pad_links[a]}
+        pads = {(pad, world.object_links[grasps[g].link]) for a, g in held.items() for pad in world.pad_links[a]}
         robot, objq, fingers = s["robot_waypoints"], s["object_waypoints"], s["finger_waypoints"]
         rows = [np.array(r + f + (objq[k] if len(objq) == len(robot) else objq[0]))
                 for k, (r, f) in enumerate(zip(robot, fingers))]
@@ -361,11 +361,11 @@ def max_penetration(world, doc) -> tuple[float, str, float]:
                     world.set_fingers(arm, float(v))
                 world.set_object(x[nr + nf:])
                 p.performCollisionDetection(physicsClientId=world.client)
-                for pt in p.getContactPoints(world.robot, world.chair, physicsClientId=world.client):
+                for pt in p.getContactPoints(world.robot, world.object_body, physicsClientId=world.client):
                     depth = -pt[8]
                     if (pt[3], pt[4]) in pads:
                         pad_worst = max(pad_worst, depth)
                     elif depth > worst:
                         worst, where = depth, (f"step {s['index']} ({s['kind']}): {world.robot_link_name[pt[3]]} "
-                                               f"in {world.chair_link_name[pt[4]]}")
+                                               f"in {world.object_link_name[pt[4]]}")
     return worst, where, pad_worst
