@@ -66,9 +66,10 @@ def _imports(name: str, path: Path):
                 mod = ".".join(base + ([node.module] if node.module else []))
             else:
                 mod = node.module or ""
-            targets = [mod]
-            # `from foldenv.x import y` where y is a module imports foldenv.x.y
-            targets += [f"{mod}.{a.name}" for a in node.names]
+            # `from foldenv.x import y` imports the module foldenv.x.y where there is one (as
+            # import-linter reads it), else a name of foldenv.x.
+            subs = [f"{mod}.{a.name}" for a in node.names]
+            targets = [s for s in subs if s in MODULES] if all(s in MODULES for s in subs) else [mod] + subs
         else:
             continue
         for t in targets:

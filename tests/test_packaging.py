@@ -26,6 +26,7 @@ def test_the_checkouts_top_level_configs_and_models_are_the_packages():
 
 
 def test_old_import_paths_still_work():
+    from foldenv.cli import main  # noqa: F401
     from foldenv.config import DEFAULT_TASK, load_task, task_from_dict  # noqa: F401
     from foldenv.plan_io import read_plan  # noqa: F401
     from foldenv.planning import plan_task, repair_plan  # noqa: F401

@@ -1,1 +1,3 @@
-"""The `foldenv` console script: one module per subcommand; the entry point is foldenv.cli.main:main."""
+"""The `foldenv` console script: one module per subcommand (add_arguments, run), `main` in main."""
+
+from foldenv.cli.main import main  # noqa: F401  (`from foldenv.cli import main`, the old path)

@@ -21,11 +21,10 @@ from foldenv.execution.perception import (
 )
 from foldenv.execution.settings import GRAVITY, SIM_HZ, Drawn, ExecSettings, Observation, StepOutcome
 from foldenv.execution.timing import Phase
-from foldenv.model import gripper
 from foldenv.model.robot import base_transform
 from foldenv.model.task import Task
-from foldenv.sim.visuals import renderable_urdf
-from foldenv.sim.world import bullet_pose, load_object, object_filters
+from foldenv.sim import scene as scene_builder
+from foldenv.sim.world import bullet_pose
 
 
 # The physics world ----------------------------------------------------------------------
@@ -45,18 +44,14 @@ class PhysicsExecutor(BulletClient):
         self.client = c = p.connect(p.DIRECT)
         p.setGravity(0, 0, -GRAVITY, physicsClientId=c)
         p.setTimeStep(1.0 / SIM_HZ, physicsClientId=c)
-        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[3, 3, 0.05], physicsClientId=c)
-        vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[3, 3, 0.05], rgbaColor=[0.85, 0.85, 0.8, 1], physicsClientId=c)
-        self.floor = p.createMultiBody(0, col, vis, [0, 0, -0.05], physicsClientId=c)
+        self.floor = scene_builder.add_floor(c, thickness=0.1)
         # Where the plan has the object's root (the task's pose, planar) and where it really is.
         x, y, z, yaw = scene.object.pose
         self.plan_T = base_transform(x, y, yaw)
         real = _planar(self.plan_T @ base_transform(drawn.dx, drawn.dy, drawn.dyaw))
         with suppress_stdout():
-            self.robot = p.loadURDF(str(renderable_urdf(self.model.bullet_urdf())),
-                                    scene.robot_base_position(), scene.robot_base_orientation(),
-                                    useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c)
-            self.object_body = load_object(c, scene, (real[0], real[1], z, real[2]), flags=p.URDF_USE_INERTIA_FROM_FILE)
+            self.robot = scene_builder.load_robot_body(c, scene, flags=p.URDF_USE_INERTIA_FROM_FILE)
+            self.object_body = scene_builder.load_object(c, scene, (real[0], real[1], z, real[2]), flags=p.URDF_USE_INERTIA_FROM_FILE)
         self.links, joints = body_names(self.robot, c)
         self.efforts, self.movable = {}, []
         for j in joints.values():
@@ -67,25 +62,20 @@ class PhysicsExecutor(BulletClient):
         model, arms = self.model, self.arms
         self.arm_joints = [joints[n] for n in model.joint_names]
 
-        self.finger_joints = {arm: [(joints[n], m, o) for n, m, o in model.arm(arm).gripper.linkage()] for arm in arms}
+        self.finger_joints = scene_builder.finger_linkages(scene, joints)
         self.pad_links = {arm: [self.links[n] for n in model.arm(arm).gripper.pad_links] for arm in arms}
         self.palm = {arm: self.links[model.arm(arm).gripper.palm_link] for arm in arms}
         self.tool = {arm: self.links[model.arm(arm).tool_frame] for arm in arms}
         self._tool_in_link = {arm: model.arm(arm).tool_in_link() for arm in arms}
-        self.calibration = {arm: gripper.calibration_of(model.arm(arm).gripper) for arm in arms}
-        self.fits = {arm: gripper.fit_grasps(scene.grasps, scene.object.urdf_text(), self.calibration[arm],
-                                             model.arm(arm).gripper, base=scene.object.urdf_dir) for arm in arms}
+        self.calibration, self.fits = scene_builder.gripper_fits(scene)
         self.object_links, cj = body_names(self.object_body, c)
         self.object_joints = [cj[n] for n in self.obj.joint_names]
         # The base and torso rest on the floor by design; the object's base stands on it.
         arm_links = {self.links[n] for n in model.arm_links() if n in self.links}
-        for i in self.links.values():
-            if i not in arm_links:
-                p.setCollisionFilterPair(self.robot, self.floor, i, -1, 0, physicsClientId=c)
-        object_filters(c, self.object_body, self.object_links, self.obj, self.floor)
+        scene_builder.robot_floor_filters(c, self.robot, self.floor, self.links, arm_links)
+        scene_builder.object_filters(c, self.object_body, self.object_links, self.obj, self.floor)
         # Start: the robot at HOME with open fingers, the object at its (perturbed) start.
-        for name, value in model.locked_values(scene.robot).items():
-            p.resetJointState(self.robot, joints[name], value, physicsClientId=c)
+        scene_builder.set_locked_joints(c, self.robot, joints, scene)
         self._reset(self.arm_joints, list(model.home_q()))
         self.fingers = {arm: self.calibration[arm].open for arm in arms}
         for arm in arms:

@@ -7,10 +7,7 @@ for IK come from pinocchio (foldenv.model.robot); a test checks the two agree.
 from __future__ import annotations
 
 import contextlib
-import math
-import tempfile
 from collections import Counter
-from pathlib import Path
 
 import numpy as np
 
@@ -18,9 +15,9 @@ from foldenv.core.assets import suppress_stdout
 from foldenv.core.bullet import BulletClient, body_names
 from foldenv.core.bullet import pybullet as p
 from foldenv.core.transforms import bullet_pose
-from foldenv.model import gripper
 from foldenv.model.task import Scene
-from foldenv.sim.visuals import renderable_urdf
+from foldenv.sim import scene as scene_builder
+from foldenv.sim.scene import load_object, object_filters  # noqa: F401  (their old home)
 
 PENETRATION_TOL = 1e-3  # m: contacts shallower than this are touching, not colliding
 # For planners that check states a step apart: `collision(margin=PLAN_MARGIN)` counts every
@@ -48,15 +45,10 @@ class World(BulletClient):
         if self.client < 0:
             raise RuntimeError("pybullet could not open a GUI: is there a display? (use render_mode='rgb_array')")
         c = self.client
-        # The floor: a slab whose top is z = 0, thick enough that no link can pass below it unseen.
-        plane_col = p.createCollisionShape(p.GEOM_BOX, halfExtents=[3, 3, 0.5], physicsClientId=c)
-        plane_vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[3, 3, 0.5], rgbaColor=[0.85, 0.85, 0.8, 1], physicsClientId=c)
-        self.floor = p.createMultiBody(0, plane_col, plane_vis, [0, 0, -0.5], physicsClientId=c)
+        # The scene as foldenv.sim.scene builds it (the executor's too): floor, robot, object.
+        self.floor = scene_builder.add_floor(c, thickness=1.0)
         with suppress_stdout():
-            self.robot = p.loadURDF(  # visual meshes the renderer can shade (foldenv.sim.visuals)
-                str(renderable_urdf(model.bullet_urdf())), scene.robot_base_position(), scene.robot_base_orientation(),
-                useFixedBase=True, flags=p.URDF_USE_SELF_COLLISION, physicsClientId=c,
-            )
+            self.robot = scene_builder.load_robot_body(c, scene, flags=p.URDF_USE_SELF_COLLISION)
             self.object_body = self._load_object(scene)
         self.robot_links, joints = body_names(self.robot, c)
         self.object_links, cj = body_names(self.object_body, c)
@@ -66,13 +58,9 @@ class World(BulletClient):
         self._robot_joints = [j for arm in self.arms for j in self.arm_joints[arm]]
 
         # The finger joints as the linkage drives them: (joint, multiplier, offset) of one value.
-        self.finger_joints = {arm: [(joints[n], m, o) for n, m, o in model.arm(arm).gripper.linkage()]
-                              for arm in self.arms}
-        self.calibration = {arm: gripper.calibration_of(model.arm(arm).gripper) for arm in self.arms}
-        urdf_text = scene.object.urdf_text()
+        self.finger_joints = scene_builder.finger_linkages(scene, joints)
         # arm -> grasp id -> GraspFit: how each gripper holds each grasp
-        self.fits = {arm: gripper.fit_grasps(scene.grasps, urdf_text, self.calibration[arm],
-                                             model.arm(arm).gripper, base=scene.object.urdf_dir) for arm in self.arms}
+        self.calibration, self.fits = scene_builder.gripper_fits(scene)
         self.object_joints = [cj[n] for n in self.obj.joint_names]
         self.pad_links = {arm: frozenset(self.robot_links[n] for n in model.arm(arm).gripper.pad_links)
                           for arm in self.arms}
@@ -80,13 +68,9 @@ class World(BulletClient):
         self._tool_in_link = {arm: model.arm(arm).tool_in_link() for arm in self.arms}
         self.arm_links = frozenset(self.robot_links[n] for n in model.arm_links() if n in self.robot_links)
         self._apply_srdf()
-        # The base and the body rest on the floor by design; only the arms are checked against it.
-        for n, i in self.robot_links.items():
-            if i not in self.arm_links:
-                p.setCollisionFilterPair(self.robot, self.floor, i, -1, 0, physicsClientId=c)
+        scene_builder.robot_floor_filters(c, self.robot, self.floor, self.robot_links, self.arm_links)
         self._object_filters()
-        for name, value in model.locked_values(scene.robot).items():
-            p.resetJointState(self.robot, joints[name], value, physicsClientId=c)
+        scene_builder.set_locked_joints(c, self.robot, joints, scene)
         self.fingers: dict[str, float] = {}
         for arm in self.arms:
             self.set_fingers(arm, self.calibration[arm].open)
@@ -260,34 +244,3 @@ class World(BulletClient):
                                lightDirection=[1, -1, 2], lightAmbientCoeff=0.6, lightDiffuseCoeff=0.5,
                                shadow=0, physicsClientId=c)
         return np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
-
-
-def load_object(client: int, scene: Scene, pose: tuple[float, float, float, float] | None = None,
-                flags: int = 0) -> int:
-    """The object's body, its root fixed at `pose` (x, y, z, yaw; default the task's). A URDF file is
-    loaded where it lies (pybullet finds its meshes from there); the generated chair through a
-    temporary file. `flags` are added to pybullet's (the executor's inertia from the file)."""
-    x, y, z, yaw = scene.object.pose if pose is None else pose
-    orn = [0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2)]
-    # Every pair of links is checked (parent-child too); object_filters allows the ones that may touch.
-    flags |= p.URDF_USE_SELF_COLLISION | p.URDF_USE_SELF_COLLISION_INCLUDE_PARENT
-    with contextlib.ExitStack() as stack:
-        path = scene.object.urdf_file
-        if path is None:
-            path = Path(stack.enter_context(tempfile.TemporaryDirectory())) / "object.urdf"
-            path.write_text(scene.object.urdf_text())
-        try:
-            return p.loadURDF(str(path), [x, y, z], orn, useFixedBase=True, flags=flags, physicsClientId=client)
-        except p.error as exc:
-            raise ValueError(f"pybullet cannot load the object's URDF {path}: {exc}") from None
-
-
-def object_filters(client: int, body: int, links: dict[str, int], obj, floor: int) -> None:
-    """Object contacts that are not collisions: pairs of its links that may touch (the task's
-    `may_touch`), and links not in `on_floor` against the floor (the root, by default)."""
-    for pair in obj.may_touch:
-        a, b = sorted(pair)
-        p.setCollisionFilterPair(body, body, links[a], links[b], 0, physicsClientId=client)
-    for name, i in links.items():
-        if name not in obj.on_floor:
-            p.setCollisionFilterPair(body, floor, i, -1, 0, physicsClientId=client)
