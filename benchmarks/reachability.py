@@ -1,10 +1,13 @@
 """Timings of the continuous planner's parts on the default task.
 
-Medians of: one IK solve, one collision check, one free-arm OMPL plan (simplified), one
+Medians of: one IK solve, one free-arm OMPL plan (simplified), one
 fold check (the seat 0.5 rad, both grippers holding), and reachable() calls per second over
-a mix of queries (grasps, releases and folds; ok, IK failures, collisions, illegal).
+a mix of queries (grasps, releases and folds; ok, IK failures, collisions, illegal); the mean
+cost of one state check as the planner makes it (collision_us: sphere model, pybullet where it
+is unsure) beside pybullet's alone (collision_exact_us).
 
-Last line: one JSON object {ik_ms, collision_us, arm_plan_ms, fold_ms, reachable_per_s}.
+Last line: one JSON object {ik_ms, collision_us, arm_plan_ms, fold_ms, reachable_per_s,
+collision_exact_us, collision_sure}.
 Run: python benchmarks/reachability.py [--profile]   (about 10 s)
 """
 
@@ -15,6 +18,7 @@ import cProfile
 import json
 import pstats
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -23,8 +27,8 @@ from foldenv.config import load_task
 from foldenv.reachability import Reachability, Transition
 from foldenv.robots import load_robot
 from foldenv.stance import Configuration, Stance, WorldState
-from foldenv.world import PLAN_MARGIN, World
-from planners.arm_motion import ArmMotionPlanner, ArmMotionSettings
+from foldenv.world import World
+from planners.arm_motion import ArmMotionSettings
 from planners.ik import solve_ik
 
 ROBOT = load_robot()  # the default task's
@@ -53,22 +57,35 @@ def bench_ik(r: Reachability, n: int = 150) -> tuple[float, float]:
     return median_ms(times), ok / n
 
 
-def bench_collision(w: World, r: Reachability, n: int = 2000) -> tuple[float, float]:
-    """Random poses of one arm (about a third collide). Returns (check, set + check) in us."""
+def bench_collision(w: World, r: Reachability, task, n: int = 4000) -> dict:
+    """Random poses of one arm (about a third collide), checked as the planner checks them
+    (`Reachability.arm_free`: the sphere model, pybullet where it is unsure) and by pybullet
+    alone (set the arm, `World.collision`). Times in us: medians and means."""
     rng = np.random.default_rng(1)
-    check, both = [], []
+    planner, exact = [], []
+    ctx = {}
+    for arm in ARMS:
+        w.set_robot(HOME_Q)
+        w.set_object(task.start)
+        w.set_grasped({})
+        ctx[arm] = r.moving_context(arm)
+    before = r.work["collision_checks_fast"]
     for i in range(n):
         arm = ARMS[i % 2]
         q = r.arms[arm].sample(rng)
         t0 = time.perf_counter()
-        w.set_arm(arm, q)
+        r.arm_free(ctx[arm], arm, q)
         t1 = time.perf_counter()
+        w.set_arm(arm, q)
         w.collision()
         t2 = time.perf_counter()
-        check.append(t2 - t1)
-        both.append(t2 - t0)
+        planner.append(t1 - t0)
+        exact.append(t2 - t1)
     w.set_robot(HOME_Q)
-    return float(np.median(check) * 1e6), float(np.median(both) * 1e6)
+    us = 1e6
+    return {"planner_median": float(np.median(planner) * us), "planner_mean": float(np.mean(planner) * us),
+            "exact_median": float(np.median(exact) * us), "exact_mean": float(np.mean(exact) * us),
+            "sure": (r.work["collision_checks_fast"] - before) / n}
 
 
 def bench_arm_plans(w: World, r: Reachability, task, simplify: bool, seeds=range(1, 5)) -> list[float]:
@@ -88,16 +105,8 @@ def bench_arm_plans(w: World, r: Reachability, task, simplify: bool, seeds=range
         w.set_object(task.start)
         w.set_grasped({})
 
-        def valid(q, arm=arm) -> bool:
-            w.set_arm(arm, q)
-            return w.collision() is None
-
-        def clear(q, arm=arm) -> bool:
-            w.set_arm(arm, q)
-            return w.collision(margin=PLAN_MARGIN) is None
-
-        k = r.arms[arm]
-        planner = ArmMotionPlanner(k.lower, k.upper, valid, ArmMotionSettings(simplify=simplify), is_clear=clear)
+        own = Reachability(w, seed=0, settings=replace(r.settings, arm=ArmMotionSettings(simplify=simplify)))
+        planner = own.arm_planner(arm, HOME_Q, task.start, {})  # the planner's own checks
         for a, goal in goals:
             if a != arm:
                 continue
@@ -198,8 +207,11 @@ def main() -> None:
 
     ik_ms, ik_ok = bench_ik(r)
     print(f"IK solve: median {ik_ms:.2f} ms ({ik_ok:.0%} of sampled targets solved)")
-    col_us, set_col_us = bench_collision(w, r)
-    print(f"collision check: median {col_us:.1f} us ({set_col_us:.1f} us with setting the arm)")
+    col = bench_collision(w, r, task)
+    col_us = col["planner_mean"]
+    print(f"state check as the planner makes it: mean {col_us:.1f} us, median {col['planner_median']:.1f} us "
+          f"({col['sure']:.0%} answered by the sphere model); pybullet alone (set the arm, check): "
+          f"mean {col['exact_mean']:.1f} us, median {col['exact_median']:.1f} us")
     raw = bench_arm_plans(w, r, task, simplify=False)
     simp = bench_arm_plans(w, r, task, simplify=True)
     print(f"free-arm OMPL plan, HOME to {len(simp)} pre-grasps x seeds: median {median_ms(simp):.1f} ms simplified "
@@ -213,7 +225,8 @@ def main() -> None:
         prof.disable()
         pstats.Stats(prof).sort_stats("tottime").print_stats(15)
     out = {"ik_ms": round(ik_ms, 3), "collision_us": round(col_us, 1), "arm_plan_ms": round(median_ms(simp), 1),
-           "fold_ms": round(fold_ms, 1), "reachable_per_s": round(per_s, 1)}
+           "fold_ms": round(fold_ms, 1), "reachable_per_s": round(per_s, 1),
+           "collision_exact_us": round(col["exact_mean"], 1), "collision_sure": round(col["sure"], 3)}
     missed = [k for k, v in TARGETS.items() if out[k] > v]
     print("targets met" if not missed else f"targets missed: {missed} (targets {TARGETS})")
     print(json.dumps(out))

@@ -20,11 +20,13 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from foldenv.rules import hold_needs, may_move
+from foldenv.sphere_model import CLEAR, HIT, Context, SphereModel, sphere_model
 from foldenv.stance import Configuration, WorldState
 from foldenv.world import PENETRATION_TOL, PLAN_MARGIN, World
 from planners.arm_motion import ArmMotionPlanner, ArmMotionSettings, densify
 from planners.closed_chain import ClosedChainSettings, interpolate_closed_chain
 from planners.ik import IKSettings, solve_ik
+from planners.serial_chain import tool_pose
 from planners.search import Failure
 
 FINGER_STEP = 0.02  # rad between collision checks as the fingers open or close
@@ -101,6 +103,23 @@ class Reachability:
         # A fold's waypoints are `chain.object_step` rad apart, and `chain.prismatic_step` m for a prismatic joint.
         c = settings.chain
         self._chain_scale = np.array([c.object_step / c.prismatic_step if j.prismatic else 1.0 for j in self.obj.joints])
+        # The fast collision model; None where the scene has shapes it cannot fit (then every
+        # state goes to pybullet).
+        self.spheres: SphereModel | None = sphere_model(world)
+        self._contexts: dict = {}
+        self._check_kinematics()
+
+    def _check_kinematics(self, n: int = 3, tol: float = 1e-6) -> None:
+        """The planner's kinematics (pinocchio's chains) put each tool where pybullet does."""
+        rng = np.random.default_rng(0)
+        with self.world.saved():
+            for arm, k in self.arms.items():
+                for _ in range(n):
+                    q = k.sample(rng)
+                    self.world.set_arm(arm, q)
+                    err = np.abs(self.world.tool_pose(arm) - k.base @ tool_pose(k.chain, q)).max()
+                    if err > tol:
+                        raise RuntimeError(f"{arm} arm: pinocchio and pybullet place the tool {err:.2e} apart")
 
     # Building blocks ---------------------------------------------------------------
     def grasp_target(self, grasp: str, object_q) -> np.ndarray:
@@ -109,15 +128,16 @@ class Reachability:
 
     def ik(self, arm: str, target: np.ndarray, seed, rng: np.random.Generator,
            settings: IKSettings | None = None) -> np.ndarray | None:
-        """IK on pinocchio, then checked in pybullet: the tool frame really is at the target."""
+        """IK on the arm's chain (pinocchio's model), its tool position checked against the target.
+
+        The chain is the model pybullet moves: `_check_kinematics` compared them once."""
         self.work["ik_solves"] += 1
-        q = solve_ik(self.arms[arm], target, seed, rng, settings or self.settings.ik)
+        k = self.arms[arm]
+        q = solve_ik(k, target, seed, rng, settings or self.settings.ik)
         if q is None:
             self.work["ik_failures"] += 1
             return None
-        with self.world.saved():
-            self.world.set_arm(arm, q)
-            err = np.linalg.norm(self.world.tool_pose(arm)[:3, 3] - target[:3, 3])
+        err = np.linalg.norm((k.base @ tool_pose(k.chain, q))[:3, 3] - target[:3, 3])
         if err > self.settings.grasp_tol:
             self.work["ik_failures"] += 1
             return None
@@ -257,6 +277,38 @@ class Reachability:
                 return reason
         return None
 
+    def moving_context(self, arm: str) -> Context | None:
+        """The sphere model's context for `arm` moving in the world as it stands now (cached)."""
+        if self.spheres is None:
+            return None
+        w = self.world
+        robot_q = w.get_robot()
+        slot = self.robot.slot(arm)
+        held = {a: (self.grasps[h].link if h in self.grasps else h) for a, h in w.grasped.items()}
+        pads = frozenset((pad, link) for a, link in held.items() for pad in self.robot.arm(a).gripper.pad_links)
+        key = (arm, robot_q[:slot.start] + robot_q[slot.stop:], w.get_object(), tuple(sorted(w.fingers.items())), pads)
+        ctx = self._contexts.get(key)
+        if ctx is None:
+            if len(self._contexts) >= 512:
+                self._contexts.clear()
+            ctx = self._contexts[key] = self.spheres.context(arm, robot_q, w.get_object(), dict(w.fingers), pads)
+        return ctx
+
+    def arm_free(self, ctx: Context | None, arm: str, q, margin: float = 0.0) -> bool:
+        """No collision with `arm` at q in the context's world (see foldenv.sphere_model):
+        the sphere model answers where it is sure, pybullet where it is not. Counted."""
+        if ctx is not None:
+            v = ctx.check(q, margin)
+            if v == HIT or (v == CLEAR and margin <= ctx.static_margin):
+                self.work["collision_checks"] += 1
+                self.work["collision_checks_fast"] += 1
+                return v == CLEAR
+        self.world.set_arm(arm, q)
+        free = self.world.collision(margin=margin) is None
+        if free and ctx is not None:
+            ctx.static_margin = max(ctx.static_margin, margin)  # the fixed pairs are clear at this margin
+        return free
+
     def arm_planner(self, arm: str, robot_q, object_q, grasped: dict[str, str]) -> ArmMotionPlanner:
         """Collision checks for `arm` moving freely (fingers fully open), the other arms where
         `robot_q` has them; `grasped`: arm -> grasp id."""
@@ -264,19 +316,25 @@ class Reachability:
         world.set_object(object_q)
         world.set_robot(robot_q)
         world.set_grasped(grasped)
+        ctx = self.moving_context(arm)
 
         def valid(q) -> bool:
-            world.set_arm(arm, q)
-            return world.collision() is None
+            return self.arm_free(ctx, arm, q)
 
         # Clear by a margin away from the ends, so that no path grazes an obstacle between
         # two of its checks (the validator replays paths far more densely).
         def clear(q) -> bool:
-            world.set_arm(arm, q)
-            return world.collision(margin=PLAN_MARGIN) is None
+            return self.arm_free(ctx, arm, q, PLAN_MARGIN)
+
+        def sure(Q) -> np.ndarray:  # the sphere model's sure answers of `clear`
+            if ctx is None or PLAN_MARGIN > ctx.static_margin:
+                return np.full(len(Q), -1)
+            v = ctx.check_many(Q, PLAN_MARGIN)
+            return np.where(v == CLEAR, 1, np.where(v == HIT, 0, -1))
 
         k = self.arms[arm]
-        return ArmMotionPlanner(k.lower, k.upper, valid, self.settings.arm, is_clear=clear, work=self.work)
+        return ArmMotionPlanner(k.lower, k.upper, valid, self.settings.arm, is_clear=clear, work=self.work,
+                                sure=sure)
 
     def approach_line(self, arm: str, g: str, object_q, q_grasp, rng) -> "list[np.ndarray] | None":
         """Arm joints from the pre-grasp pose to the grasp, the tool on a straight line along its
@@ -308,11 +366,20 @@ class Reachability:
         self.world.set_fingers(arm, fingers)
         # No penetration at all here (the validator allows PENETRATION_TOL): it replays the line
         # more densely, and pybullet's reported depth of a graze varies with what it checked before.
+        ctx = self.moving_context(arm)
         for q in densify([np.asarray(q) for q in line], LINE_CHECK_STEP):
-            self.world.set_arm(arm, q)
+            if ctx is not None:
+                v = ctx.check(q, PENETRATION_TOL)
+                if v == CLEAR and PENETRATION_TOL <= ctx.static_margin:
+                    self.work["collision_checks"] += 1
+                    self.work["collision_checks_fast"] += 1
+                    continue
+            self.world.set_arm(arm, q)  # the reason is pybullet's, also where the spheres are sure it hits
             reason = self.world.collision(margin=PENETRATION_TOL)
             if reason:
                 return reason
+            if ctx is not None:
+                ctx.static_margin = max(ctx.static_margin, PENETRATION_TOL)
         return None
 
     def _grasp(self, a: WorldState, b: WorldState, arm: str, rng) -> "Transition | Failure":

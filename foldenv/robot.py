@@ -101,8 +101,30 @@ class ArmKinematics:
         shoulder = self.model.getFrameId(spec.shoulder_link)
         pin.framesForwardKinematics(self.model, self.data, self.to_pin(np.zeros(self.dof)))
         self.shoulder = (self.base @ self.data.oMf[shoulder].homogeneous)[:3, 3].copy()
+        self.chain = self._chain(ids)
         rng = np.random.default_rng(0)
         self.reach = 1.02 * max(np.linalg.norm(self.fk(self.sample(rng))[:3, 3] - self.shoulder) for _ in range(500))
+
+    def _chain(self, ids: list[int]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The arm as arrays for planners.serial_chain: each joint's placement in its parent's
+        frame, its axis in its own frame (read off pinocchio's motion subspace), prismatic or not,
+        and the tool frame in the last joint's frame."""
+        m, data = self.model, self.model.createData()
+        for k, j in enumerate(ids):
+            if m.parents[j] != (ids[k - 1] if k else 0):
+                raise ValueError(f"{self.arm} arm: joints {self.spec.joints} are not a serial chain from the base")
+        if m.frames[self.frame_id].parentJoint != ids[-1]:
+            raise ValueError(f"{self.arm} arm: the tool frame does not hang from the last arm joint")
+        q = pin.neutral(m)
+        placements, axes, prismatic = [], [], []
+        for j in ids:
+            placements.append(m.jointPlacements[j].homogeneous)
+            S = pin.computeJointJacobian(m, data, q, j)[:, m.idx_vs[j]]  # the joint's motion, in its frame
+            slide = np.linalg.norm(S[3:]) < 1e-9
+            prismatic.append(slide)
+            axes.append(S[:3] if slide else S[3:])
+        tool = m.frames[self.frame_id].placement.homogeneous
+        return (np.array(placements), np.array(axes, float), np.array(prismatic, bool), np.array(tool))
 
     def to_pin(self, theta: np.ndarray) -> np.ndarray:
         q = self._q

@@ -21,8 +21,9 @@ found nothing, against 2-4 grazes per 140 paths without it.
 from __future__ import annotations
 
 import time
-from collections import Counter
+from collections import Counter, deque
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Callable
 
 import numpy as np
@@ -73,7 +74,8 @@ class ArmMotionSettings:
 class ArmMotionPlanner:
     def __init__(self, lower: np.ndarray, upper: np.ndarray, is_valid: Callable[[np.ndarray], bool],
                  settings: ArmMotionSettings = ArmMotionSettings(),
-                 is_clear: Callable[[np.ndarray], bool] | None = None, work: Counter | None = None):
+                 is_clear: Callable[[np.ndarray], bool] | None = None, work: Counter | None = None,
+                 sure: Callable[[np.ndarray], np.ndarray] | None = None):
         self.lower, self.upper = np.asarray(lower, float), np.asarray(upper, float)
         if self.lower.ndim != 1 or self.upper.shape != self.lower.shape or not np.all(self.upper > self.lower):
             raise ValueError(f"joint bounds: need 1-D lower < upper of one length, got {lower!r}, {upper!r}")
@@ -82,6 +84,10 @@ class ArmMotionPlanner:
                 raise ValueError(f"ArmMotionSettings.{name} must be > 0, got {getattr(settings, name)}")
         self.is_valid = is_valid
         self.is_clear = is_clear
+        # Sure answers of the strict check (is_clear if given, else is_valid) for many states
+        # at once: 1 passes, 0 fails, -1 unknown. Motions are then checked in one call each
+        # (`_SureMotions`), with the same states in the same order as OMPL's own validator.
+        self.sure = sure
         self.settings = settings
         self.dim = len(self.lower)
         self.work = Counter() if work is None else work
@@ -100,19 +106,25 @@ class ArmMotionPlanner:
                 return None, f"{name} state is in collision"
             ends.append(q)
         start, goal = ends
-        check = self._check(start, goal)
-        return self._solve(start, goal, seed, check)
+        return self._solve(start, goal, seed, self._check(start, goal))
+
+    def _near_end(self, start, goal):
+        """Whether a state lies within `near_end` of start or goal (None without is_clear)."""
+        if self.is_clear is None:
+            return None
+        near = self.settings.near_end
+        return lambda q: min(np.linalg.norm(q - start), np.linalg.norm(q - goal)) <= near
 
     def _check(self, start, goal):
         if self.is_clear is None:
             return self.is_valid
-        near = self.settings.near_end
+        near = self._near_end(start, goal)
         clear, valid = self.is_clear, self.is_valid
 
         def check(q) -> bool:  # clear, or at least valid close to an end (a pre-grasp pose can be close)
             if clear(q):
                 return True
-            return (min(np.linalg.norm(q - start), np.linalg.norm(q - goal)) <= near) and valid(q)
+            return near(q) and valid(q)
 
         return check
 
@@ -160,7 +172,10 @@ class ArmMotionPlanner:
             checks[0] += 1
             return check(q)
 
-        ss, space = self._setup(start, goal, seed, counted)
+        def tick() -> None:
+            checks[0] += 1
+
+        ss, space = self._setup(start, goal, seed, counted, tick)
         ss.setStartAndGoalStates(self._state(space, start), self._state(space, goal))
         ss.setPlanner(og.RRTConnect(ss.getSpaceInformation()))
         # The work bound decides; the clock only guards (RRTConnect evaluates this once per
@@ -188,7 +203,7 @@ class ArmMotionPlanner:
     def _waypoints(self, path) -> list[np.ndarray]:
         return [np.array([path.getState(k)[i] for i in range(self.dim)]) for k in range(path.getStateCount())]
 
-    def _setup(self, start, goal, seed: int, check):
+    def _setup(self, start, goal, seed: int, check, tick=None):
         ou.RNG.setSeed(int(seed) % (2**31 - 1) + 1)  # per query, so the same seed replays the same path
         space = ob.RealVectorStateSpace(self.dim)
         bounds = ob.RealVectorBounds(self.dim)
@@ -212,11 +227,67 @@ class ArmMotionPlanner:
         ss.setStateValidityChecker(valid)
         si = ss.getSpaceInformation()
         si.setStateValidityCheckingResolution(self.settings.check_step / space.getMaximumExtent())
+        if self.sure is not None:
+            si.setMotionValidator(_SureMotions(si, space, self, check, self._near_end(start, goal), tick))
         # Without setup() the motion validator's segment length is unset and checkMotion checks
         # no state between a motion's ends: a shortcut then passes straight through obstacles
         # (solve() sets up on its own; shortening a given path does not).
         si.setup()
         return ss, space
+
+
+@lru_cache(maxsize=1024)
+def _discrete_order(nd: int) -> np.ndarray:
+    """The states OMPL's DiscreteMotionValidator checks on a motion cut into nd segments, in its
+    order: the end (nd), then the middle of [1, nd - 1] and, breadth first, of each half."""
+    order, queue = [nd], deque([(1, nd - 1)] if nd >= 2 else [])
+    while queue:
+        lo, hi = queue.popleft()
+        mid = (lo + hi) // 2
+        order.append(mid)
+        if lo < mid:
+            queue.append((lo, mid - 1))
+        if hi > mid:
+            queue.append((mid + 1, hi))
+    return np.array(order, float)
+
+
+class _SureMotions(ob.MotionValidator):
+    """OMPL's discrete motion check (the same states, the same order, the same count), with the
+    sure answers for all of a motion's states taken from one `ArmMotionPlanner.sure` call; the
+    per-state check runs only where that is unsure."""
+
+    def __init__(self, si, space, planner: "ArmMotionPlanner", check, near, tick):
+        super().__init__(si)
+        self.space, self.planner, self.check, self.near, self.tick = space, planner, check, near, tick
+        self.dim = planner.dim
+
+    def checkMotion(self, s1, s2) -> bool:
+        dim = self.dim
+        a = np.array([s1[i] for i in range(dim)])
+        b = np.array([s2[i] for i in range(dim)])
+        nd = self.space.validSegmentCount(s1, s2)
+        steps = _discrete_order(nd)
+        Q = a + (b - a) * (steps / nd)[:, None]  # OMPL's interpolation: from + (to - from) * t
+        Q[0] = b
+        work = self.planner.work
+        verdict = np.empty(len(Q), np.int64)
+        done = 0
+        for k in range(len(Q)):
+            if k == done:  # the next chunk: most failing motions fail at their end or near it
+                done = min(len(Q), max(1, 4 * done))
+                verdict[k:done] = self.planner.sure(Q[k:done])
+            v = verdict[k]
+            if v == 1 or (v == 0 and (self.near is None or not self.near(Q[k]))):
+                if self.tick is not None:
+                    self.tick()
+                work["collision_checks"] += 1
+                work["collision_checks_fast"] += 1
+                if v == 0:
+                    return False
+            elif not self.check(Q[k]):
+                return False
+        return True
 
 
 def densify(path: list[np.ndarray], step: float) -> list[np.ndarray]:

@@ -1,13 +1,17 @@
-"""Inverse kinematics: damped least squares on pinocchio, within joint limits, with restarts."""
+"""Inverse kinematics: damped least squares within joint limits, with restarts.
+
+The iterations run compiled (planners.serial_chain) on the arm's chain read from pinocchio
+once: a solve costs tens of microseconds instead of milliseconds.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
 
 from foldenv.robot import ArmKinematics
+from planners.serial_chain import descend
 
 
 @dataclass(frozen=True)
@@ -46,7 +50,7 @@ def solve_ik(
         raise ValueError(f"IK seed must have {arm.dof} joint values, got shape {np.shape(seed)}")
     if np.linalg.norm(target[:3, 3] - arm.shoulder) > arm.reach:
         return None
-    goal = pin.SE3(arm.base_inv @ target)
+    goal = arm.base_inv @ target
     starts = [] if seed is None else [np.asarray(seed, dtype=float)]
     starts += [arm.sample(rng) for _ in range(settings.restarts + (seed is None))]
     for start in starts:
@@ -63,17 +67,8 @@ def solve_ik(
     return None
 
 
-def _descend(arm: ArmKinematics, goal: pin.SE3, theta: np.ndarray, s: IKSettings) -> np.ndarray | None:
-    lam2 = s.damping**2
-    eye = np.eye(6)
-    for _ in range(s.max_iters):
-        err = pin.log6(arm.fk_local(theta).actInv(goal)).vector  # in the tool frame
-        if np.linalg.norm(err[:3]) < s.pos_tol and np.linalg.norm(err[3:]) < s.rot_tol:
-            return theta
-        J = arm.jacobian_local()
-        step = J.T @ np.linalg.solve(J @ J.T + lam2 * eye, err)
-        n = np.abs(step).max()
-        if n > s.max_step:
-            step *= s.max_step / n
-        theta = np.clip(theta + step, arm.lower, arm.upper)
-    return None
+def _descend(arm: ArmKinematics, goal: np.ndarray, theta: np.ndarray, s: IKSettings) -> np.ndarray | None:
+    placements, axes, prismatic, tool = arm.chain
+    ok, theta = descend(placements, axes, prismatic, tool, goal, np.asarray(theta, float), arm.lower, arm.upper,
+                        s.max_iters, s.pos_tol, s.rot_tol, s.damping, s.max_step)
+    return theta if ok else None

@@ -362,7 +362,7 @@ def test_ik_failure_of_an_unreachable_grasp(task):
 
 def test_motion_failure_from_a_colliding_start(chain, shared_reach, task):
     s0, t1, t2, t3 = chain
-    r = shared_reach
+    r = Reachability(shared_reach.world, seed=0)  # its own context cache: no verdicts vouched for by earlier tests
     push = np.eye(4)
     push[0, 3] = 0.08  # the right gripper 8 cm into the seat
     q = solve_ik(r.arms["right"], r.grasp_target("seat_right_edge_26", task.start) @ push, np.array(HOME["right"]),

@@ -139,11 +139,31 @@ def test_ik_seed_convergence_takes_no_restart(arms, rng, monkeypatch):
     k = arms["right"]
     theta = k.sample(rng)
     target = k.fk(theta)
+    import planners.ik as ik
+
     calls = []
-    real = k.fk_local
-    monkeypatch.setattr(k, "fk_local", lambda th: calls.append(1) or real(th))
+    real = ik._descend
+    monkeypatch.setattr(ik, "_descend", lambda *a: calls.append(1) or real(*a))
     assert solve_ik(k, target, theta, rng) is not None
-    assert len(calls) == 1  # one error evaluation: converged before any step
+    assert len(calls) == 1  # the seed's descent converged: no restart ran
+
+
+def test_compiled_chain_matches_pinocchio(arms, rng):
+    """The arrays IK iterates on give pinocchio's tool pose, and the se(3) log is pinocchio's."""
+    import pinocchio as pin
+
+    from planners.serial_chain import _log6, tool_pose
+
+    for arm, k in arms.items():
+        for _ in range(50):
+            theta = k.sample(rng)
+            assert np.abs(tool_pose(k.chain, theta) - k.fk_local(theta).homogeneous).max() < 1e-9
+    out = np.empty(6)
+    for scale in (1e-8, 0.5, 2.0, 3.1):
+        for _ in range(20):
+            M = pin.exp6(pin.Motion(rng.normal(size=6) * scale))
+            _log6(M.homogeneous, out)
+            assert np.abs(out - pin.log6(M).vector).max() < 1e-6
 
 
 def test_ik_is_deterministic_for_a_given_rng_seed(arms):
