@@ -62,12 +62,29 @@ def _origin(el) -> np.ndarray:
     return T
 
 
+def _stl_points(data: bytes) -> np.ndarray | None:
+    """The vertices of an STL file (binary or ASCII), or None if it is neither."""
+    if len(data) >= 84:
+        n = int.from_bytes(data[80:84], "little")
+        if len(data) == 84 + 50 * n:  # binary: 50 bytes a triangle
+            rec = np.frombuffer(data, dtype=np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]),
+                                count=n, offset=84)
+            return rec["v"].reshape(-1, 3).astype(float)
+    if data.lstrip()[:5].lower() == b"solid":
+        words = data.split()
+        pts = [words[i + 1:i + 4] for i, w in enumerate(words) if w == b"vertex"]
+        return np.array(pts, float).reshape(-1, 3) if pts else None
+    return None
+
+
 @lru_cache(maxsize=256)
 def _mesh_points(path: str, scale: tuple[float, float, float]) -> np.ndarray:
-    import trimesh  # mesh formats (STL, OBJ, DAE): only needed while fitting
+    pts = _stl_points(Path(path).read_bytes()) if path.lower().endswith(".stl") else None
+    if pts is None:
+        import trimesh  # other mesh formats (OBJ, DAE); slow to import, so only where needed
 
-    mesh = trimesh.load(path, force="mesh", process=False)
-    return np.asarray(mesh.vertices, float) * np.asarray(scale)
+        pts = np.asarray(trimesh.load(path, force="mesh", process=False).vertices, float)
+    return pts * np.asarray(scale)
 
 
 def _clip(points: np.ndarray, axis: np.ndarray, lo: float, hi: float) -> np.ndarray:
