@@ -270,11 +270,21 @@ class Reachability:
         """Check the fingers moving from a0 to a1 where the world stands; None when clear."""
         c = self.world.calibration[arm]
         n = max(1, int(np.ceil(abs(a1 - a0) / FINGER_STEP)), int(np.ceil(abs(c.gap(a1) - c.gap(a0)) / FINGER_GAP_STEP)))
+        ctx = self.moving_context(arm)
+        q = np.array(self.world.get_robot())[self.robot.slot(arm)]
         for k in range(n + 1):
-            self.world.set_fingers(arm, a0 + (a1 - a0) * k / n)
+            angle = a0 + (a1 - a0) * k / n
+            if ctx is not None and 0.0 <= ctx.static_margin and ctx.check(q, 0.0, angle) == CLEAR:
+                self.work["collision_checks"] += 1
+                self.work["collision_checks_fast"] += 1
+                continue
+            self.world.set_fingers(arm, angle)
             reason = self.world.collision()
             if reason:
                 return reason
+            if ctx is not None:
+                ctx.static_margin = max(ctx.static_margin, 0.0)
+        self.world.set_fingers(arm, a1)  # where the sweep leaves them, as every check had set them
         return None
 
     def moving_context(self, arm: str) -> Context | None:
@@ -286,12 +296,14 @@ class Reachability:
         slot = self.robot.slot(arm)
         held = {a: (self.grasps[h].link if h in self.grasps else h) for a, h in w.grasped.items()}
         pads = frozenset((pad, link) for a, link in held.items() for pad in self.robot.arm(a).gripper.pad_links)
-        key = (arm, robot_q[:slot.start] + robot_q[slot.stop:], w.get_object(), tuple(sorted(w.fingers.items())), pads)
+        others = tuple(sorted((a, v) for a, v in w.fingers.items() if a != arm))  # its own are a check's
+        key = (arm, robot_q[:slot.start] + robot_q[slot.stop:], w.get_object(), others, pads)
         ctx = self._contexts.get(key)
         if ctx is None:
             if len(self._contexts) >= 512:
                 self._contexts.clear()
             ctx = self._contexts[key] = self.spheres.context(arm, robot_q, w.get_object(), dict(w.fingers), pads)
+        ctx.finger = w.fingers[arm]
         return ctx
 
     def arm_free(self, ctx: Context | None, arm: str, q, margin: float = 0.0) -> bool:

@@ -531,7 +531,7 @@ def _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pa
 
 
 @njit(cache=True)
-def verdicts(Q, poses, mov_part, mov_parent, mov_origin, mov_revolute, mov_axis, mov_qi,
+def verdicts(Q, poses, mov_part, mov_parent, mov_origin, mov_revolute, mov_axis, mov_qi, mov_scale, mov_offset,
              oc_l, orr, os_, ic_l, irr, is_, bT_l, bh, bs, bound_c, bound_r, oc, ic, bT, bc,
              pairs, thr, pad_thr, clear_pad, hit_pad, dop_n, dop_o, fixed, obbT_l, obb_h, obbT,
              aabb_lo, aabb_hi, hp, hs, solid, out):
@@ -545,7 +545,8 @@ def verdicts(Q, poses, mov_part, mov_parent, mov_origin, mov_revolute, mov_axis,
     hi = np.empty(3)
     reach = max(thr, pad_thr) + clear_pad
     for k in range(Q.shape[0]):
-        moving_poses(poses, mov_part, mov_parent, mov_origin, mov_revolute, mov_axis, mov_qi, Q[k])
+        moving_poses(poses, mov_part, mov_parent, mov_origin, mov_revolute, mov_axis, mov_qi, mov_scale, mov_offset,
+                     Q[k])
         for p in mov_part:
             if p < bound_c.shape[0]:  # the rest carry no shape (their slots only chain poses)
                 _place_part(p, poses[p], oc_l, os_, ic_l, is_, bT_l, bs, bound_c, oc, ic, bT, bc)
@@ -568,10 +569,10 @@ def verdicts(Q, poses, mov_part, mov_parent, mov_origin, mov_revolute, mov_axis,
 
 
 @njit(cache=True)
-def moving_poses(poses, mov_part, mov_parent, mov_origin, mov_revolute, mov_axis, mov_qi, q):
+def moving_poses(poses, mov_part, mov_parent, mov_origin, mov_revolute, mov_axis, mov_qi, mov_scale, mov_offset, q):
     """Fill poses[mov_part[k]] for the moving links, in topological order: each is its parent's
     pose (a moving link's, or a fixed pose's index when mov_parent < 0: -1 - index) times its
-    joint's origin and motion (mov_qi < 0: no motion)."""
+    joint's origin and motion, at q[mov_qi[k]] * mov_scale[k] + mov_offset[k] (mov_qi < 0: none)."""
     M = np.eye(4)
     T = np.empty((4, 4))
     for k in range(mov_part.shape[0]):
@@ -580,7 +581,7 @@ def moving_poses(poses, mov_part, mov_parent, mov_origin, mov_revolute, mov_axis
         mul4(P, mov_origin[k], T)
         j = mov_qi[k]
         if j >= 0:
-            v = q[j]
+            v = q[j] * mov_scale[k] + mov_offset[k]
             x, y, z = mov_axis[k, 0], mov_axis[k, 1], mov_axis[k, 2]
             if mov_revolute[k]:
                 c, s = math.cos(v), math.sin(v)
@@ -725,7 +726,8 @@ class Context:
         # Poses of links that have no collision shape (and fixed parents) get their own slots.
         extra = {}
         slot = {}
-        mov_part, mov_parent, mov_origin, mov_rev, mov_axis, mov_qi = [], [], [], [], [], []
+        fingers_of = {name: (m, o) for name, m, o in spec.gripper.linkage()}
+        mov_part, mov_parent, mov_origin, mov_rev, mov_axis, mov_qi, mov_scale, mov_offset = [], [], [], [], [], [], [], []
         for k, j in enumerate(order):
             if ("robot", j.child) in model.index:
                 part = model.index[("robot", j.child)]
@@ -742,12 +744,15 @@ class Context:
                     extra[j.parent] = fixed
                 mov_parent.append(-1 - fixed)
             mov_part.append(part)
-            if j.name in arm_index:
+            scale, offset = fingers_of.get(j.name, (1.0, 0.0))
+            if j.name in arm_index or j.name in fingers_of:  # the arm's joints, then its finger value
                 mov_origin.append(j.origin)
-                mov_qi.append(arm_index[j.name])
-            else:  # a finger or a fixed joint: its value does not change in this context
+                mov_qi.append(arm_index.get(j.name, spec.dof))
+            else:  # a fixed joint, or one no state changes
                 mov_origin.append(j.origin @ _motion(j, values.get(j.name, 0.0)))
                 mov_qi.append(-1)
+            mov_scale.append(scale)
+            mov_offset.append(offset)
             mov_rev.append(j.type in ("revolute", "continuous"))
             mov_axis.append(j.axis)
         all_poses = np.zeros((model.n_parts + len(extra), 4, 4))
@@ -756,7 +761,9 @@ class Context:
             all_poses[i] = link_pose[name]
         self.poses = all_poses
         self.mov = (np.array(mov_part, np.int64), np.array(mov_parent, np.int64), np.array(mov_origin).reshape(-1, 4, 4),
-                    np.array(mov_rev, bool), np.array(mov_axis, float).reshape(-1, 3), np.array(mov_qi, np.int64))
+                    np.array(mov_rev, bool), np.array(mov_axis, float).reshape(-1, 3), np.array(mov_qi, np.int64),
+                    np.array(mov_scale, float), np.array(mov_offset, float))
+        self.finger = float(fingers[arm])  # the moving gripper's value where a check gives none
         robot_moving = {model.index[("robot", n)] for n in moving if ("robot", n) in model.index}
         pairs = []
         for a, b in model.robot_pairs:
@@ -796,16 +803,18 @@ class Context:
         self.dop_o = model.dop + np.einsum("pki,pi->pk", self.dop_n, t)
         self.static_margin = -np.inf  # the largest margin at which an exact check here found all clear
 
-    def check(self, q, margin: float) -> int:
-        """The verdict for the moving arm at q."""
+    def check(self, q, margin: float, finger: float | None = None) -> int:
+        """The verdict for the moving arm at q, its gripper at `finger` (default: the context's)."""
         out = self._out
-        self.check_many(np.asarray(q, float)[None], margin, out)
+        self.check_many(np.asarray(q, float)[None], margin, out, finger)
         return int(out[0])
 
-    def check_many(self, Q: np.ndarray, margin: float, out: np.ndarray | None = None) -> np.ndarray:
+    def check_many(self, Q: np.ndarray, margin: float, out: np.ndarray | None = None,
+                   finger: float | None = None) -> np.ndarray:
         """Verdicts for many arm configurations (rows of Q) in one call."""
         m = self.model
         out = np.empty(len(Q), np.int64) if out is None else out
+        Q = np.hstack([np.asarray(Q, float), np.full((len(Q), 1), self.finger if finger is None else finger)])
         verdicts(Q, self.poses, *self.mov, m.oc, m.orr, m.os, m.ic, m.irr, m.is_, m.bT, m.bh, m.bs,
                  m.bound_c, m.bound_r, self.oc, self.ic, self.bT, self.bc, self.pairs,
                  margin - PENETRATION_TOL, -PENETRATION_TOL, CLEAR_PAD, HIT_PAD, self.dop_n, self.dop_o,
@@ -823,7 +832,7 @@ def sphere_model(world) -> SphereModel | None:
     if key not in _MODELS:
         try:
             _MODELS[key] = SphereModel(world.robot_model, scene.robot, scene.object, world.obj)
-        except (ValueError, OSError) as exc:  # a shape it cannot fit: every check goes to pybullet
+        except (ValueError, OSError, ImportError) as exc:  # a shape it cannot fit or read: pybullet checks all
             import warnings
 
             warnings.warn(f"sphere collision model unavailable ({exc}); checking states with pybullet only")
