@@ -107,6 +107,11 @@ class Reachability:
         # state goes to pybullet).
         self.spheres: SphereModel | None = sphere_model(world)
         self._contexts: dict = {}
+        if self.spheres is not None:  # each part of the model as pybullet's (body, link); -1: the floor
+            self._bodies = {i: (world.robot, world.robot_links[n]) for i, n in enumerate(self.spheres.robot_links)}
+            self._bodies.update({self.spheres.n_robot + i: (world.chair, world.chair_links[n])
+                                 for i, n in enumerate(self.spheres.object_links)})
+            self._bodies[-1] = (world.floor, -1)
         self._check_kinematics()
 
     def _check_kinematics(self, n: int = 3, tol: float = 1e-6) -> None:
@@ -308,13 +313,23 @@ class Reachability:
 
     def arm_free(self, ctx: Context | None, arm: str, q, margin: float = 0.0) -> bool:
         """No collision with `arm` at q in the context's world (see foldenv.sphere_model):
-        the sphere model answers where it is sure, pybullet where it is not. Counted."""
+        the sphere model answers where it is sure, pybullet where it is not: for the pairs the
+        model was unsure of, once an exact check of the whole scene has vouched for the rest
+        of it in this context. Counted."""
         if ctx is not None:
-            v = ctx.check(q, margin)
-            if v == HIT or (v == CLEAR and margin <= ctx.static_margin):
+            v, pairs = ctx.unsure_pairs(q, margin)
+            vouched = margin <= ctx.static_margin
+            if v == HIT or (v == CLEAR and vouched):
                 self.work["collision_checks"] += 1
                 self.work["collision_checks_fast"] += 1
                 return v == CLEAR
+            if vouched:
+                self.world.set_arm(arm, q)
+                self.work["collision_checks"] += 1
+                self.work["collision_pairs_exact"] += len(pairs)
+                return not any(self.world.pair_contact(*self._bodies[a], *self._bodies[b if kind != 2 else -1],
+                                                       margin - PENETRATION_TOL if kind != 1 else -PENETRATION_TOL)
+                               for a, b, kind in pairs)
         self.world.set_arm(arm, q)
         free = self.world.collision(margin=margin) is None
         if free and ctx is not None:

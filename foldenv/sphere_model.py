@@ -479,13 +479,15 @@ def _box_gap(c, lo, hi):
 
 @njit(cache=True)
 def _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pad_thr, clear_pad, hit_pad,
-             dop_n, dop_o, fixed, obbT, obb_h, aabb_lo, aabb_hi, near, hp, hs, solid):
+             dop_n, dop_o, fixed, obbT, obb_h, aabb_lo, aabb_hi, near, hp, hs, solid, unsure_out):
     """CLEAR, HIT or UNSURE for the part pairs (a, b, kind), the parts already placed.
 
     kind 0: a pair that collides closer than `thr`; kind 1: a pad on the link it holds
     (closer than `pad_thr`); kind 2: part a against the floor (z = 0), closer than `thr`.
+    The unsure pairs' indices go to unsure_out[1:], their number to unsure_out[0].
     """
     unsure = False
+    unsure_out[0] = 0
     for p in range(pairs.shape[0]):
         a, b, kind = pairs[p, 0], pairs[p, 1], pairs[p, 2]
         if kind == 2:
@@ -495,6 +497,8 @@ def _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pa
                         if ic[k, 2] - irr[k] < thr - hit_pad:
                             return HIT
                     unsure = True
+                    unsure_out[0] += 1
+                    unsure_out[unsure_out[0]] = p
                     break
             continue
         t = thr if kind == 0 else pad_thr
@@ -527,6 +531,8 @@ def _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pa
         if fixed[b] and solid[b] and _hull_hit(a, b, ic, irr, is_, hp, hs, t - hit_pad):
             return HIT
         unsure = True
+        unsure_out[0] += 1
+        unsure_out[unsure_out[0]] = p
     return UNSURE if unsure else CLEAR
 
 
@@ -534,7 +540,7 @@ def _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pa
 def verdicts(Q, poses, mov_part, mov_parent, mov_origin, mov_revolute, mov_axis, mov_qi, mov_scale, mov_offset,
              oc_l, orr, os_, ic_l, irr, is_, bT_l, bh, bs, bound_c, bound_r, oc, ic, bT, bc,
              pairs, thr, pad_thr, clear_pad, hit_pad, dop_n, dop_o, fixed, obbT_l, obb_h, obbT,
-             aabb_lo, aabb_hi, hp, hs, solid, out):
+             aabb_lo, aabb_hi, hp, hs, solid, out, unsure_out):
     """out[k]: the verdict for the moving arm at Q[k] (the fixed parts placed beforehand).
 
     A fixed part is looked at only where the box around the moving parts' bounding spheres
@@ -565,7 +571,8 @@ def verdicts(Q, poses, mov_part, mov_parent, mov_origin, mov_revolute, mov_axis,
                 gap += e * e
             near[b] = math.sqrt(gap) <= reach
         out[k] = _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pad_thr,
-                          clear_pad, hit_pad, dop_n, dop_o, fixed, obbT, obb_h, aabb_lo, aabb_hi, near, hp, hs, solid)
+                          clear_pad, hit_pad, dop_n, dop_o, fixed, obbT, obb_h, aabb_lo, aabb_hi, near, hp, hs, solid,
+                          unsure_out)
 
 
 @njit(cache=True)
@@ -798,6 +805,7 @@ class Context:
         nw = np.einsum("kij,kj->ki", Rw, model.planes[:, :3])
         self.hull = np.hstack([nw, (model.planes[:, 3] - np.einsum("ki,ki->k", nw, tw))[:, None]])
         self._out = np.empty(1, np.int64)
+        self._unsure = np.zeros(len(self.pairs) + 1, np.int64)
         R, t = all_poses[:P, :3, :3], all_poses[:P, :3, 3]
         self.dop_n = np.einsum("pij,kj->pki", R, DOP_DIRECTIONS)  # the planes' normals in the world
         self.dop_o = model.dop + np.einsum("pki,pi->pk", self.dop_n, t)
@@ -818,8 +826,15 @@ class Context:
         verdicts(Q, self.poses, *self.mov, m.oc, m.orr, m.os, m.ic, m.irr, m.is_, m.bT, m.bh, m.bs,
                  m.bound_c, m.bound_r, self.oc, self.ic, self.bT, self.bc, self.pairs,
                  margin - PENETRATION_TOL, -PENETRATION_TOL, CLEAR_PAD, HIT_PAD, self.dop_n, self.dop_o,
-                 self.fixed, m.obb_T, m.obb_h, self.obbT, self.aabb_lo, self.aabb_hi, self.hull, m.hs, m.solid, out)
+                 self.fixed, m.obb_T, m.obb_h, self.obbT, self.aabb_lo, self.aabb_hi, self.hull, m.hs, m.solid, out,
+                 self._unsure)
         return out
+
+    def unsure_pairs(self, q, margin: float, finger: float | None = None) -> tuple[int, np.ndarray]:
+        """The verdict at q and, where it is UNSURE, the pairs (a, b, kind) it was unsure of."""
+        v = self.check(q, margin, finger)
+        u = self._unsure
+        return v, self.pairs[u[1:1 + u[0]]] if v == UNSURE else self.pairs[:0]
 
 
 _MODELS: dict = {}
