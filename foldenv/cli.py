@@ -1,4 +1,4 @@
-"""The `foldenv` console script: plan, validate, execute, observe, play, grasps, train, eval, suite."""
+"""The `foldenv` console script: plan, validate, execute, observe, play, grasps, train, eval, suite, convert-model."""
 
 from __future__ import annotations
 
@@ -23,8 +23,9 @@ def _plan_args(p: argparse.ArgumentParser) -> None:
                    help="frontier order: breadth-first, the hand-written heuristic (A*) or the learned policy "
                         "(default: bfs)")
     p.add_argument("--model", default=None,
-                   help="learned planner's model (default: the shipped models/candidate_policy.zip; an older "
-                        "index-based model such as models/fold_chair_policy.zip still guides its own task)")
+                   help="learned planner's model, a .safetensors model file (default: the shipped "
+                        "models/candidate_policy.safetensors; an older index-based model such as "
+                        "models/fold_chair_policy.safetensors still guides its own task)")
     p.add_argument("--seed", type=flags.seed, default=None, help="seed (default: the task file's)")
     p.add_argument("--time-limit", type=flags.seconds, default=None,
                    help="search time budget in s (default: the task file's)")
@@ -137,7 +138,7 @@ def cmd_validate(args) -> int:
 
 def _train_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", default="configs/train/default.yaml", help="training config (default: %(default)s)")
-    p.add_argument("--resume", default=None, help="a checkpoint (.zip) to continue PPO from")
+    p.add_argument("--resume", default=None, help="a checkpoint (.safetensors model file) to continue PPO from")
     p.add_argument("--out", type=flags.output_dir, default=None, help="output folder (default: the config's)")
     _sweep_args(p, "expert solutions", "the config's expert.workers")
 
@@ -264,6 +265,12 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("suite", help="draw a task suite over objects, placements and start/goal pairs")
     _suite_args(p)
     p.set_defaults(func=cmd_suite)
+    from foldenv import model_file
+
+    p = sub.add_parser("convert-model", help="convert a trusted Stable-Baselines3 zip to the data-only model "
+                                             "format (the one command that unpickles)")
+    model_file.add_arguments(p)
+    p.set_defaults(func=model_file.run)
     return parser
 
 

@@ -20,19 +20,21 @@ from foldenv.assets import REPO_ROOT
 from foldenv.config import Task
 from foldenv.grasps import ConfigError
 
-DEFAULT_MODEL = REPO_ROOT / "models" / "candidate_policy.zip"
+DEFAULT_MODEL = REPO_ROOT / "models" / "candidate_policy.safetensors"
 
 
 @lru_cache(maxsize=4)
 def _load(path: str, mtime: float):
-    """A model is loaded once per process (an evaluation plans many tasks with it)."""
-    from sb3_contrib import MaskablePPO
+    """A model is loaded once per process (an evaluation plans many tasks with it), from data only."""
+    from foldenv.model_file import load_model_file
 
-    return MaskablePPO.load(path, device="cpu")
+    return load_model_file(path)
 
 
 def load_model(model_path: str | Path | None = None):
-    """The MaskablePPO model at the path (default: the shipped one), or a one-line ConfigError."""
+    """The policy in the model file at the path (default: the shipped one), or a one-line ConfigError.
+
+    Only foldenv's data-only format loads (`foldenv.model_file`); an SB3 zip or a pickle is refused."""
     path = Path(model_path or DEFAULT_MODEL)
     if not path.is_file():
         raise ConfigError(f"model not found: {path} (train one with `foldenv train`, or pass --model)")
@@ -41,8 +43,10 @@ def load_model(model_path: str | Path | None = None):
     torch.set_num_threads(1)  # small network, many tiny batches: threads only add overhead
     try:
         return _load(str(path.resolve()), path.stat().st_mtime)
+    except ConfigError:  # refused or malformed: the model file's own one-line message
+        raise
     except Exception as exc:  # a zip that is not an SB3 model, or one saved by other code
-        raise ConfigError(f"{path}: not a MaskablePPO model this code can load ({type(exc).__name__}: "
+        raise ConfigError(f"{path}: not a foldenv model this code can load ({type(exc).__name__}: "
                           f"{str(exc).splitlines()[0] if str(exc) else ''})") from None
 
 

@@ -114,13 +114,13 @@ def tiny_model(tmp_path_factory):
     out = tmp_path_factory.mktemp("train")
     assert main(["train", "--config", "configs/train/tiny.yaml", "--out", str(out)]) == 0
     assert (out / "config.yaml").is_file() and (out / "checkpoints").is_dir()
-    return out / "model.zip"
+    return out / "model.safetensors"
 
 
 def _weights(path):
-    from sb3_contrib import MaskablePPO
+    from foldenv.model_file import load_model_file
 
-    model = MaskablePPO.load(str(path), device="cpu")
+    model = load_model_file(path)
     return model.num_timesteps, {k: v.clone() for k, v in model.policy.state_dict().items()}
 
 
@@ -132,18 +132,18 @@ def _same(a: dict, b: dict) -> bool:
 
 @pytest.mark.slow
 def test_tiny_training_then_resume(tiny_model, tmp_path):
-    ckpts = sorted((tiny_model.parent / "checkpoints").glob("ppo_*_steps.zip"), key=lambda p: int(p.stem.split("_")[1]))
+    ckpts = sorted((tiny_model.parent / "checkpoints").glob("ppo_*_steps.safetensors"), key=lambda p: int(p.stem.split("_")[1]))
     ckpt = ckpts[0]  # the first PPO checkpoint, so resuming continues from a state the final model left
     start_steps, start_w = _weights(ckpt)
     cfg = tmp_path / "no_ppo.yaml"
     cfg.write_text(open("configs/train/tiny.yaml").read().replace("timesteps: 128", "timesteps: 0"))
     # Resumed with no more training, the model is the checkpoint itself: it was loaded, not re-made.
     assert main(["train", "--config", str(cfg), "--resume", str(ckpt), "--out", str(tmp_path / "a")]) == 0
-    steps, w = _weights(tmp_path / "a" / "model.zip")
+    steps, w = _weights(tmp_path / "a" / "model.safetensors")
     assert steps == start_steps > 0 and _same(w, start_w)
     # Resumed with PPO, it goes on counting from the checkpoint and its weights move on.
     assert main(["train", "--config", "configs/train/tiny.yaml", "--resume", str(ckpt), "--out", str(tmp_path / "b")]) == 0
-    steps, w = _weights(tmp_path / "b" / "model.zip")
+    steps, w = _weights(tmp_path / "b" / "model.safetensors")
     assert steps == start_steps + 128 and not _same(w, start_w)
 
 
@@ -151,7 +151,7 @@ def test_tiny_training_then_resume(tiny_model, tmp_path):
 def test_tiny_training_is_deterministic(tiny_model, tmp_path):
     # Expert solves are bounded by work (expert.max_checks), not time: the same seed gives the same model.
     assert main(["train", "--config", "configs/train/tiny.yaml", "--out", str(tmp_path)]) == 0
-    first, again = _weights(tiny_model), _weights(tmp_path / "model.zip")
+    first, again = _weights(tiny_model), _weights(tmp_path / "model.safetensors")
     assert first[0] == again[0] and _same(first[1], again[1])
     status = lambda d: [(t["task"], t["status"]) for t in json.loads((d / "expert.json").read_text())]
     assert status(tiny_model.parent) == status(tmp_path) and ("train_1_000", "solved") in status(tmp_path)
@@ -203,7 +203,7 @@ def test_shipped_model_transfers_to_the_held_out_table():
 
 
 def test_missing_model_is_a_clear_error(tmp_path, capsys):
-    assert main(["plan", "--planner", "learned", "--model", "/nonexistent.zip", "--no-render",
+    assert main(["plan", "--planner", "learned", "--model", "/nonexistent.safetensors", "--no-render",
                  "--out", str(tmp_path)]) == 2
     assert "model not found" in capsys.readouterr().err
 
@@ -213,13 +213,14 @@ def test_policy_heuristic_cache_key_is_what_the_network_sees(tmp_path):
 
     from foldenv.envs.fold_chair import FoldChairEnv
     from foldenv.heuristic import PolicyHeuristic
+    from foldenv.model_file import save_model
     from foldenv.stance import WorldState
 
     task = load_task()
     env = FoldChairEnv(task, mask="legal", cache=False)
-    MaskablePPO("MlpPolicy", env, seed=0, policy_kwargs={"net_arch": [16]}).save(tmp_path / "m.zip")
+    save_model(MaskablePPO("MlpPolicy", env, seed=0, policy_kwargs={"net_arch": [16]}), tmp_path / "m.safetensors")
     env.close()
-    h = PolicyHeuristic(task, tmp_path / "m.zip")
+    h = PolicyHeuristic(task, tmp_path / "m.safetensors")
     start = h.env.graph.start()
     moved = WorldState(start.config, tuple(q + 0.5 for q in start.robot_q))  # same configuration, other arms
     a, b = h.distribution(start), h.distribution(moved)
@@ -329,15 +330,15 @@ def test_candidate_heuristic_log_probs_normalise_over_the_candidates(tiny_model)
 def test_a_model_that_does_not_fit_is_a_one_line_error(tmp_path, capsys):
     # The old index-based model scores the chair's action indices: it cannot guide the chest.
     code = main(["plan", "--planner", "learned", "--task", "configs/tasks/chest_of_drawers.yaml",
-                 "--model", "models/fold_chair_policy.zip",
+                 "--model", "models/fold_chair_policy.safetensors",
                  "--no-render", "--out", str(tmp_path)])
     err = capsys.readouterr().err  # (a progress bar shares stderr)
     assert code == 2 and "do not fit" in err and "Traceback" not in err
-    bad = tmp_path / "bad.zip"
-    bad.write_bytes(b"not a zip")
+    bad = tmp_path / "bad.safetensors"
+    bad.write_bytes(b"not a model")
     assert main(["plan", "--planner", "learned", "--model", str(bad), "--no-render", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
-    assert "not a MaskablePPO model" in err and "Traceback" not in err
+    assert "not a foldenv model file" in err and "Traceback" not in err
 
 
 def test_train_config_lists_tasks_from_several_bases(tmp_path):

@@ -168,8 +168,9 @@ def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None =
     if "learned" in planners:  # once here, not as a failed job per task
         from foldenv.heuristic import DEFAULT_MODEL
 
-        if not Path(cfg.model or DEFAULT_MODEL).is_file():
-            raise ConfigError(f"model not found: {cfg.model or DEFAULT_MODEL}")
+        from foldenv.model_file import check_model_file
+
+        check_model_file(cfg.model or DEFAULT_MODEL)  # not found, an SB3 zip or a pickle: refused here
     model_path = str(Path(cfg.model).resolve()) if cfg.model else None  # workers may run elsewhere
     out_dir = Path(cfg.out)
     try:  # before any plan, so no result is lost to an unwritable folder

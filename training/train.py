@@ -256,18 +256,42 @@ class _TqdmCallback:
         return Bar()
 
 
+class _CheckpointCallback:
+    """Every `every` calls, the model as `{prefix}_{timesteps}_steps.safetensors` (SB3's own
+    CheckpointCallback writes pickled zips, which foldenv does not load)."""
+
+    def __new__(cls, every: int, folder: Path, prefix: str, training_config: dict):
+        from stable_baselines3.common.callbacks import BaseCallback
+
+        from foldenv.model_file import save_model
+
+        class Checkpoint(BaseCallback):
+            def _on_step(self) -> bool:
+                if self.n_calls % every == 0:
+                    save_model(self.model, folder / f"{prefix}_{self.num_timesteps}_steps.safetensors", training_config)
+                return True
+
+        return Checkpoint()
+
+
 def train(cfg: TrainConfig, resume: str | None = None, log=print, workers: int = 1,
           address: str | None = None) -> Path:
     """Train per `cfg`; returns the final model's path (a config.yaml is written beside it).
+
+    Models and checkpoints are written, and `resume` read, in foldenv's data-only format
+    (`foldenv.model_file`): a pickled SB3 zip given as `resume` is refused before anything runs.
 
     The expert solutions are planned `workers` at a time (Ray tasks when more than one, or on
     the cluster at `address`); the data is assembled in task order, so the model is the same.
     """
     import torch
     from sb3_contrib import MaskablePPO
-    from stable_baselines3.common.callbacks import CheckpointCallback
     from torch.utils.tensorboard import SummaryWriter
 
+    from foldenv.model_file import check_model_file, load_algorithm, save_model
+
+    if resume:
+        check_model_file(resume)  # before any file is written: not found, an SB3 zip or a pickle is refused
     t0 = time.monotonic()
     torch.manual_seed(cfg.seed)
     torch.set_num_threads(1)  # small batches on a shared 2-core machine: a second thread only contends
@@ -283,7 +307,7 @@ def train(cfg: TrainConfig, resume: str | None = None, log=print, workers: int =
     if resume:
         if not Path(resume).is_file():
             raise FileNotFoundError(f"checkpoint not found: {resume}")
-        model = MaskablePPO.load(resume, env=venv, device="cpu", tensorboard_log=str(out / "tb"))
+        model = load_algorithm(resume, venv, tensorboard_log=str(out / "tb"))
         log(f"resumed from {resume} at {model.num_timesteps} timesteps")
     else:
         model = MaskablePPO(SetPolicy, venv, seed=cfg.seed, device="cpu", verbose=0,
@@ -294,14 +318,13 @@ def train(cfg: TrainConfig, resume: str | None = None, log=print, workers: int =
         writer = SummaryWriter(str(out / "tb" / "bc"))
         behaviour_clone(model, data, cfg, writer)
         writer.close()
-        model.save(str(out / "checkpoints" / "bc"))
+        save_model(model, out / "checkpoints" / "bc.safetensors", cfg.to_dict())
     if cfg.ppo.timesteps > 0:
-        callbacks = [CheckpointCallback(max(1, cfg.checkpoint_every // max(1, cfg.ppo.n_envs)),
-                                        str(out / "checkpoints"), name_prefix="ppo"),
+        callbacks = [_CheckpointCallback(max(1, cfg.checkpoint_every // max(1, cfg.ppo.n_envs)),
+                                         out / "checkpoints", "ppo", cfg.to_dict()),
                      _TqdmCallback(cfg.ppo.timesteps)]
         model.learn(cfg.ppo.timesteps, callback=callbacks, reset_num_timesteps=not resume, tb_log_name="ppo")
-    path = out / "model.zip"
-    model.save(str(path))
+    path = save_model(model, out / "model.safetensors", cfg.to_dict())
     venv.close()
     log(f"trained in {time.monotonic() - t0:.0f} s: {path} (config beside it: {out / 'config.yaml'})")
     return path

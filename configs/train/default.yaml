@@ -1,4 +1,4 @@
-# The shipped model (models/candidate_policy.zip): BFS solutions of training tasks drawn about
+# The shipped model (models/candidate_policy.safetensors): BFS solutions of training tasks drawn about
 # three base tasks (the chair from its right and its left, the chest of drawers; the drop-leaf
 # table is the held-out family and appears nowhere here). Each solution step becomes a (candidate
 # set, chosen slot) pair and every check the BFS searches made, refused ones included, a
