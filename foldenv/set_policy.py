@@ -1,7 +1,7 @@
 """Old import path of the candidate-set network, now `foldenv.learning.set_policy`.
 
-Saved models pickle their policy class by this path (models/candidate_policy.zip names
-`foldenv.set_policy.SetPolicy`), so it stays importable.
+Stable-Baselines3 zips saved before the data-only format pickle their policy class by this
+path (`foldenv.set_policy.SetPolicy`): `foldenv convert-model` needs it to read a trusted one.
 """
 
 from foldenv.learning.set_policy import *  # noqa: F401,F403

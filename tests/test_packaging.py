@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import base64
-import json
-import zipfile
 from pathlib import Path
 
 import tomllib
@@ -14,7 +11,7 @@ from foldenv.core.assets import CONFIG_DIR, MODEL_DIR, PACKAGE_ROOT, REPO_ROOT
 
 def test_configs_and_models_are_package_data():
     assert CONFIG_DIR.parent == MODEL_DIR.parent == PACKAGE_ROOT
-    assert (CONFIG_DIR / "tasks" / "fold_chair.yaml").is_file() and (MODEL_DIR / "candidate_policy.zip").is_file()
+    assert (CONFIG_DIR / "tasks" / "fold_chair.yaml").is_file() and (MODEL_DIR / "candidate_policy.safetensors").is_file()
     data = tomllib.loads((REPO_ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["foldenv"]
     assert "configs/**/*" in data and "models/*" in data
 
@@ -36,15 +33,13 @@ def test_old_import_paths_still_work():
     assert load_task(DEFAULT_TASK).name == "fold_chair"
 
 
-def test_the_shipped_models_load_with_the_class_paths_they_pickled():
-    """models/candidate_policy.zip pickles `foldenv.set_policy.SetPolicy`: that path must import."""
+def test_the_shipped_models_load():
+    """Both shipped models are data-only files and rebuild their policies."""
     from foldenv.learning.heuristic import DEFAULT_MODEL, load_model
     from foldenv.learning.set_policy import SetPolicy
 
-    with zipfile.ZipFile(DEFAULT_MODEL) as z:
-        assert b"foldenv.set_policy" in base64.b64decode(json.loads(z.read("data"))["policy_class"][":serialized:"])
     assert isinstance(load_model(DEFAULT_MODEL).policy, SetPolicy)
-    old = load_model(MODEL_DIR / "fold_chair_policy.zip")
+    old = load_model(MODEL_DIR / "fold_chair_policy.safetensors")
     assert hasattr(old.action_space, "n")
 
 

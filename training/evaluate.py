@@ -24,6 +24,7 @@ from tqdm import tqdm
 
 from foldenv.core.loader import FORBID, ConfigError, Name, PositiveFloat, PositiveInt, load
 from foldenv.learning.heuristic import DEFAULT_MODEL
+from foldenv.learning.model_file import check_model_file
 from foldenv.model.task import load_tasks, task_from_dict
 from foldenv.planning.plan_io import plan_document
 from foldenv.planning.plan_task import PLANNERS, plan_task
@@ -164,8 +165,8 @@ def evaluate(cfg: EvalConfig, tasks_file: str | None = None, model: str | None =
         raise ConfigError(f"{cfg.tasks}: task names repeat; results are keyed by (task, planner)")
     if "learned" in planners:  # once here, not as a failed job per task
 
-        if not Path(cfg.model or DEFAULT_MODEL).is_file():
-            raise ConfigError(f"model not found: {cfg.model or DEFAULT_MODEL}")
+
+        check_model_file(cfg.model or DEFAULT_MODEL)  # not found, an SB3 zip or a pickle: refused here
     model_path = str(Path(cfg.model).resolve()) if cfg.model else None  # workers may run elsewhere
     out_dir = Path(cfg.out)
     try:  # before any plan, so no result is lost to an unwritable folder

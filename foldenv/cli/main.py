@@ -12,6 +12,7 @@ from foldenv.cli import grasps as grasps_cli
 from foldenv.cli import observe as observe_cli
 from foldenv.cli.common import EXIT_FAIL
 from foldenv.core.loader import ConfigError
+from foldenv.learning import model_file
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -48,6 +49,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("suite", help="draw a task suite over objects, placements and start/goal pairs")
     suite.add_arguments(p)
     p.set_defaults(func=suite.run)
+    p = sub.add_parser("convert-model", help="convert a trusted Stable-Baselines3 zip to the data-only model "
+                                             "format (the one command that unpickles)")
+    model_file.add_arguments(p)
+    p.set_defaults(func=model_file.run)
     return parser
 
 

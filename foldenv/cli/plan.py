@@ -26,8 +26,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="frontier order: breadth-first, the hand-written heuristic (A*) or the learned policy "
                         "(default: bfs)")
     p.add_argument("--model", default=None,
-                   help="learned planner's model (default: the shipped models/candidate_policy.zip; an older "
-                        "index-based model such as models/fold_chair_policy.zip still guides its own task)")
+                   help="learned planner's model, a .safetensors model file (default: the shipped "
+                        "models/candidate_policy.safetensors; an older index-based model such as "
+                        "models/fold_chair_policy.safetensors still guides its own task)")
     p.add_argument("--seed", type=flags.seed, default=None, help="seed (default: the task file's)")
     p.add_argument("--time-limit", type=flags.seconds, default=None,
                    help="search time budget in s (default: the task file's)")

@@ -13,7 +13,7 @@ from training.train import train
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", default="configs/train/default.yaml", help="training config (default: %(default)s)")
-    p.add_argument("--resume", default=None, help="a checkpoint (.zip) to continue PPO from")
+    p.add_argument("--resume", default=None, help="a checkpoint (.safetensors model file) to continue PPO from")
     p.add_argument("--out", type=flags.output_dir, default=None, help="output folder (default: the config's)")
     sweep_args(p, "expert solutions", "the config's expert.workers")
 

@@ -27,23 +27,25 @@ from foldenv.envs.candidates import (
     history_columns,
 )
 from foldenv.envs.fold_chair import FoldChairEnv
+from foldenv.learning.model_file import load_model_file
 from foldenv.model.grasps import ConfigError
 from foldenv.model.task import Task
 from planners.search import Success
 
-DEFAULT_MODEL = MODEL_DIR / "candidate_policy.zip"
+DEFAULT_MODEL = MODEL_DIR / "candidate_policy.safetensors"
 
 
 @lru_cache(maxsize=4)
 def _load(path: str, mtime: float):
-    """A model is loaded once per process (an evaluation plans many tasks with it)."""
-    from sb3_contrib import MaskablePPO  # torch and SB3 load only where a model is used
+    """A model is loaded once per process (an evaluation plans many tasks with it), from data only."""
 
-    return MaskablePPO.load(path, device="cpu")
+    return load_model_file(path)
 
 
 def load_model(model_path: str | Path | None = None):
-    """The MaskablePPO model at the path (default: the shipped one), or a one-line ConfigError."""
+    """The policy in the model file at the path (default: the shipped one), or a one-line ConfigError.
+
+    Only foldenv's data-only format loads (`foldenv.learning.model_file`); an SB3 zip or a pickle is refused."""
     path = Path(model_path or DEFAULT_MODEL)
     if not path.is_file():
         raise ConfigError(f"model not found: {path} (train one with `foldenv train`, or pass --model)")
@@ -52,8 +54,10 @@ def load_model(model_path: str | Path | None = None):
     torch.set_num_threads(1)  # small network, many tiny batches: threads only add overhead
     try:
         return _load(str(path.resolve()), path.stat().st_mtime)
+    except ConfigError:  # refused or malformed: the model file's own one-line message
+        raise
     except Exception as exc:  # a zip that is not an SB3 model, or one saved by other code
-        raise ConfigError(f"{path}: not a MaskablePPO model this code can load ({type(exc).__name__}: "
+        raise ConfigError(f"{path}: not a foldenv model this code can load ({type(exc).__name__}: "
                           f"{str(exc).splitlines()[0] if str(exc) else ''})") from None
 
 
