@@ -499,8 +499,15 @@ def _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pa
                     break
             continue
         t = thr if kind == 0 else pad_thr
-        if fixed[b] and (not near[b] or _box_gap(bc[a], aabb_lo[b], aabb_hi[b]) - bound_r[a] > t + clear_pad):
-            continue
+        if fixed[b]:  # the moving link's bounding sphere against the fixed part's box, by index (no views)
+            if not near[b]:
+                continue
+            g = 0.0
+            for r in range(3):
+                e = max(aabb_lo[b, r] - bc[a, r], bc[a, r] - aabb_hi[b, r], 0.0)
+                g += e * e
+            if math.sqrt(g) - bound_r[a] > t + clear_pad:
+                continue
         d = math.sqrt((bc[a, 0] - bc[b, 0]) ** 2 + (bc[a, 1] - bc[b, 1]) ** 2 + (bc[a, 2] - bc[b, 2]) ** 2)
         if d - bound_r[a] - bound_r[b] > t + clear_pad:
             continue
@@ -724,6 +731,13 @@ class Context:
             j = frontier.pop(0)
             order.append(j)
             frontier += [c for c in children.get(j.child, []) if c.child in moving_set]
+        # Links that carry no shape and hold none further out need no pose.
+        shaped = {n for n in moving_set if ("robot", n) in model.index}
+        needed = set()
+        for j in reversed(order):
+            if j.child in shaped or any(c.child in needed for c in children.get(j.child, [])):
+                needed.add(j.child)
+        order = [j for j in order if j.child in needed]
         arm_index = {name: k for k, name in enumerate(spec.joints)}
         # Poses of links that have no collision shape (and fixed parents) get their own slots.
         extra = {}
