@@ -13,7 +13,8 @@ from conftest import HOME_Q, reset
 from scipy.spatial import ConvexHull
 
 from foldenv.core.stance import Configuration, Stance, WorldState
-from foldenv.sim.sphere_model import CLEAR, HIT, UNSURE, _slab_spheres, sphere_model
+from foldenv.sim.sphere_fit import _slab_spheres
+from foldenv.sim.sphere_model import CLEAR, HIT, UNSURE, sphere_model
 from foldenv.sim.world import PLAN_MARGIN, World
 
 
