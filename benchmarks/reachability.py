@@ -59,7 +59,7 @@ def bench_ik(r: Reachability, n: int = 150) -> tuple[float, float]:
 
 def bench_collision(w: World, r: Reachability, task, n: int = 4000) -> dict:
     """Random poses of one arm (about a third collide), checked as the planner checks them
-    (`Reachability.arm_free`: the sphere model, pybullet where it is unsure) and by pybullet
+    (`StateChecks.free`: the sphere model, pybullet where it is unsure) and by pybullet
     alone (set the arm, `World.collision`). Times in us: medians and means."""
     rng = np.random.default_rng(1)
     planner, exact = [], []
@@ -68,13 +68,13 @@ def bench_collision(w: World, r: Reachability, task, n: int = 4000) -> dict:
         w.set_robot(HOME_Q)
         w.set_object(task.start)
         w.set_grasped({})
-        ctx[arm] = r.moving_context(arm)
+        ctx[arm] = r.checks.context(arm)
     before = r.work["collision_checks_fast"]
     for i in range(n):
         arm = ARMS[i % 2]
         q = r.arms[arm].sample(rng)
         t0 = time.perf_counter()
-        r.arm_free(ctx[arm], arm, q)
+        r.checks.free(ctx[arm], arm, q)
         t1 = time.perf_counter()
         w.set_arm(arm, q)
         w.collision()

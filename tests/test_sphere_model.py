@@ -44,7 +44,7 @@ def test_verdicts_agree_with_pybullet(shared_world, shared_reach, model, task):
             w.set_object(obj_q)
             w.set_robot(robot_q)
             w.set_grasped({})
-            ctx = r.moving_context(arm)
+            ctx = r.checks.context(arm)
             links = r.robot.arm(arm).links
             for _ in range(4):
                 q = r.arms[arm].sample(rng)
@@ -73,7 +73,7 @@ def test_unsure_states_by_their_pairs_agree_with_the_whole_scene(shared_world, s
     try:
         for arm in r.robot.arm_names:
             reset(w, task)
-            ctx = r.moving_context(arm)
+            ctx = r.checks.context(arm)
             w.set_arm(arm, r.robot.arm(arm).home)
             assert w.collision(margin=PLAN_MARGIN) is None
             ctx.static_margin = PLAN_MARGIN  # the start state vouches for the standing pairs
@@ -85,7 +85,7 @@ def test_unsure_states_by_their_pairs_agree_with_the_whole_scene(shared_world, s
                 w.set_arm(arm, q)
                 whole = w.collision(margin=PLAN_MARGIN) is None
                 n += 1
-                agree += r.arm_free(ctx, arm, q, PLAN_MARGIN) == whole
+                agree += r.checks.free(ctx, arm, q, PLAN_MARGIN) == whole
     finally:
         reset(w, task)
     assert n > 20 and agree >= 0.97 * n, (agree, n)
@@ -123,7 +123,7 @@ def test_world_is_not_touched_by_sure_answers(shared_world, shared_reach, task):
     """A sure verdict costs no pybullet call: the arm stays where pybullet last had it."""
     w, r = shared_world, shared_reach
     reset(w, task)
-    ctx = r.moving_context("right")
+    ctx = r.checks.context("right")
     before = w.get_robot()
     for q in np.random.default_rng(3).uniform(r.arms["right"].lower, r.arms["right"].upper, size=(50, 7)):
         ctx.check(q, 0.0)

@@ -20,9 +20,9 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from foldenv.core.stance import Configuration, WorldState
+from foldenv.graph.state_checks import StateChecks
 from foldenv.model.kinematics import arm_kinematics
 from foldenv.model.rules import hold_needs, may_move
-from foldenv.sim.sphere_model import CLEAR, HIT, Context, SphereModel, sphere_model
 from foldenv.sim.world import PENETRATION_TOL, PLAN_MARGIN, World
 from planners.arm_motion import ArmMotionPlanner, ArmMotionSettings, densify
 from planners.closed_chain import ClosedChainSettings, interpolate_closed_chain
@@ -104,15 +104,7 @@ class Reachability:
         # A fold's waypoints are `chain.object_step` rad apart, and `chain.prismatic_step` m for a prismatic joint.
         c = settings.chain
         self._chain_scale = np.array([c.object_step / c.prismatic_step if j.prismatic else 1.0 for j in self.obj.joints])
-        # The fast collision model; None where the scene has shapes it cannot fit (then every
-        # state goes to pybullet).
-        self.spheres: SphereModel | None = sphere_model(world)
-        self._contexts: dict = {}
-        if self.spheres is not None:  # each part of the model as pybullet's (body, link); -1: the floor
-            self._bodies = {i: (world.robot, world.robot_links[n]) for i, n in enumerate(self.spheres.robot_links)}
-            self._bodies.update({self.spheres.n_robot + i: (world.object_body, world.object_links[n])
-                                 for i, n in enumerate(self.spheres.object_links)})
-            self._bodies[-1] = (world.floor, -1)
+        self.checks = StateChecks(world, self.grasps)  # the sphere model, pybullet where it is unsure
         self._check_kinematics()
 
     def _check_kinematics(self, n: int = 3, tol: float = 1e-6) -> None:
@@ -276,66 +268,14 @@ class Reachability:
         """Check the fingers moving from a0 to a1 where the world stands; None when clear."""
         c = self.world.calibration[arm]
         n = max(1, int(np.ceil(abs(a1 - a0) / FINGER_STEP)), int(np.ceil(abs(c.gap(a1) - c.gap(a0)) / FINGER_GAP_STEP)))
-        ctx = self.moving_context(arm)
+        ctx = self.checks.context(arm)
         q = np.array(self.world.get_robot())[self.robot.slot(arm)]
         for k in range(n + 1):
-            angle = a0 + (a1 - a0) * k / n
-            if ctx is not None and 0.0 <= ctx.static_margin and ctx.check(q, 0.0, angle) == CLEAR:
-                self.work["collision_checks"] += 1
-                self.work["collision_checks_fast"] += 1
-                continue
-            self.world.set_fingers(arm, angle)
-            reason = self.world.collision()
+            reason = self.checks.collision(ctx, arm, q, 0.0, finger=a0 + (a1 - a0) * k / n)
             if reason:
                 return reason
-            if ctx is not None:
-                ctx.static_margin = max(ctx.static_margin, 0.0)
         self.world.set_fingers(arm, a1)  # where the sweep leaves them, as every check had set them
         return None
-
-    def moving_context(self, arm: str) -> Context | None:
-        """The sphere model's context for `arm` moving in the world as it stands now (cached)."""
-        if self.spheres is None:
-            return None
-        w = self.world
-        robot_q = w.get_robot()
-        slot = self.robot.slot(arm)
-        held = {a: (self.grasps[h].link if h in self.grasps else h) for a, h in w.grasped.items()}
-        pads = frozenset((pad, link) for a, link in held.items() for pad in self.robot.arm(a).gripper.pad_links)
-        others = tuple(sorted((a, v) for a, v in w.fingers.items() if a != arm))  # its own are a check's
-        key = (arm, robot_q[:slot.start] + robot_q[slot.stop:], w.get_object(), others, pads)
-        ctx = self._contexts.get(key)
-        if ctx is None:
-            if len(self._contexts) >= 512:
-                self._contexts.clear()
-            ctx = self._contexts[key] = self.spheres.context(arm, robot_q, w.get_object(), dict(w.fingers), pads)
-        ctx.finger = w.fingers[arm]
-        return ctx
-
-    def arm_free(self, ctx: Context | None, arm: str, q, margin: float = 0.0) -> bool:
-        """No collision with `arm` at q in the context's world (see foldenv.sphere_model):
-        the sphere model answers where it is sure, pybullet where it is not: for the pairs the
-        model was unsure of, once an exact check of the whole scene has vouched for the rest
-        of it in this context. Counted."""
-        if ctx is not None:
-            v, pairs = ctx.unsure_pairs(q, margin)
-            vouched = margin <= ctx.static_margin
-            if v == HIT or (v == CLEAR and vouched):
-                self.work["collision_checks"] += 1
-                self.work["collision_checks_fast"] += 1
-                return v == CLEAR
-            if vouched:
-                self.world.set_arm(arm, q)
-                self.work["collision_checks"] += 1
-                self.work["collision_pairs_exact"] += len(pairs)
-                return not any(self.world.pair_contact(*self._bodies[a], *self._bodies[b if kind != 2 else -1],
-                                                       margin - PENETRATION_TOL if kind != 1 else -PENETRATION_TOL)
-                               for a, b, kind in pairs)
-        self.world.set_arm(arm, q)
-        free = self.world.collision(margin=margin) is None
-        if free and ctx is not None:
-            ctx.static_margin = max(ctx.static_margin, margin)  # the fixed pairs are clear at this margin
-        return free
 
     def arm_planner(self, arm: str, robot_q, object_q, grasped: dict[str, str]) -> ArmMotionPlanner:
         """Collision checks for `arm` moving freely (fingers fully open), the other arms where
@@ -344,21 +284,19 @@ class Reachability:
         world.set_object(object_q)
         world.set_robot(robot_q)
         world.set_grasped(grasped)
-        ctx = self.moving_context(arm)
+        checks = self.checks
+        ctx = checks.context(arm)
 
         def valid(q) -> bool:
-            return self.arm_free(ctx, arm, q)
+            return checks.free(ctx, arm, q)
 
         # Clear by a margin away from the ends, so that no path grazes an obstacle between
         # two of its checks (the validator replays paths far more densely).
         def clear(q) -> bool:
-            return self.arm_free(ctx, arm, q, PLAN_MARGIN)
+            return checks.free(ctx, arm, q, PLAN_MARGIN)
 
-        def sure(Q) -> np.ndarray:  # the sphere model's sure answers of `clear`
-            if ctx is None or PLAN_MARGIN > ctx.static_margin:
-                return np.full(len(Q), -1)
-            v = ctx.check_many(Q, PLAN_MARGIN)
-            return np.where(v == CLEAR, 1, np.where(v == HIT, 0, -1))
+        def sure(Q) -> np.ndarray:  # the sphere model's sure answers of `clear`, many states at once
+            return checks.sure_many(ctx, Q, PLAN_MARGIN)
 
         k = self.arms[arm]
         return ArmMotionPlanner(k.lower, k.upper, valid, self.settings.arm, is_clear=clear, work=self.work,
@@ -394,20 +332,11 @@ class Reachability:
         self.world.set_fingers(arm, fingers)
         # No penetration at all here (the validator allows PENETRATION_TOL): it replays the line
         # more densely, and pybullet's reported depth of a graze varies with what it checked before.
-        ctx = self.moving_context(arm)
+        ctx = self.checks.context(arm)
         for q in densify([np.asarray(q) for q in line], LINE_CHECK_STEP):
-            if ctx is not None:
-                v = ctx.check(q, PENETRATION_TOL)
-                if v == CLEAR and PENETRATION_TOL <= ctx.static_margin:
-                    self.work["collision_checks"] += 1
-                    self.work["collision_checks_fast"] += 1
-                    continue
-            self.world.set_arm(arm, q)  # the reason is pybullet's, also where the spheres are sure it hits
-            reason = self.world.collision(margin=PENETRATION_TOL)
+            reason = self.checks.collision(ctx, arm, q, PENETRATION_TOL)
             if reason:
                 return reason
-            if ctx is not None:
-                ctx.static_margin = max(ctx.static_margin, PENETRATION_TOL)
         return None
 
     def _grasp(self, a: WorldState, b: WorldState, arm: str, rng) -> "Transition | Failure":

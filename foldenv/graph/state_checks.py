@@ -1,0 +1,97 @@
+"""The planner's state checks: is the robot, as one arm moves, free of collision?
+
+The sphere model (foldenv.sim.sphere_model) answers where it is sure; pybullet where it is not:
+for the pairs the model was unsure of (pybullet's closest points of those pairs alone), once an
+exact check of the whole scene in the same context has vouched for the rest of it, and for the
+whole scene before that. Every check is counted in the world's work: `collision_checks` (all),
+`collision_checks_fast` (answered by the model), `collision_pairs_exact` (pairs sent to pybullet).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from foldenv.sim.sphere_model import CLEAR, HIT, Context, sphere_model
+from foldenv.sim.world import PENETRATION_TOL, World
+
+
+class StateChecks:
+    """State checks in one World, for the arm that moves while the rest of the scene stands."""
+
+    def __init__(self, world: World, grasps: dict):
+        self.world = world
+        self.work = world.work
+        self.grasps = grasps
+        self.robot = world.robot_model
+        # None where the scene has shapes the model cannot fit: then every state goes to pybullet.
+        self.spheres = sphere_model(world)
+        self._contexts: dict = {}
+        if self.spheres is not None:  # each part of the model as pybullet's (body, link); -1: the floor
+            self._bodies = {i: (world.robot, world.robot_links[n]) for i, n in enumerate(self.spheres.robot_links)}
+            self._bodies.update({self.spheres.n_robot + i: (world.object_body, world.object_links[n])
+                                 for i, n in enumerate(self.spheres.object_links)})
+            self._bodies[-1] = (world.floor, -1)
+
+    def context(self, arm: str) -> Context | None:
+        """The sphere model's context for `arm` moving in the world as it stands now (cached)."""
+        if self.spheres is None:
+            return None
+        w = self.world
+        robot_q = w.get_robot()
+        slot = self.robot.slot(arm)
+        held = {a: (self.grasps[h].link if h in self.grasps else h) for a, h in w.grasped.items()}
+        pads = frozenset((pad, link) for a, link in held.items() for pad in self.robot.arm(a).gripper.pad_links)
+        others = tuple(sorted((a, v) for a, v in w.fingers.items() if a != arm))  # its own are a check's
+        key = (arm, robot_q[:slot.start] + robot_q[slot.stop:], w.get_object(), others, pads)
+        ctx = self._contexts.get(key)
+        if ctx is None:
+            if len(self._contexts) >= 512:
+                self._contexts.clear()
+            ctx = self._contexts[key] = self.spheres.context(arm, robot_q, w.get_object(), dict(w.fingers), pads)
+        ctx.finger = w.fingers[arm]
+        return ctx
+
+    def _fast(self, free: bool) -> bool:
+        self.work["collision_checks"] += 1
+        self.work["collision_checks_fast"] += 1
+        return free
+
+    def free(self, ctx: Context | None, arm: str, q, margin: float = 0.0) -> bool:
+        """No collision with `arm` at q (the other arms, the object and the fingers as in the context)."""
+        if ctx is not None:
+            v, pairs = ctx.unsure_pairs(q, margin)
+            vouched = margin <= ctx.static_margin
+            if v == HIT or (v == CLEAR and vouched):
+                return self._fast(v == CLEAR)
+            if vouched:
+                self.world.set_arm(arm, q)
+                self.work["collision_checks"] += 1
+                self.work["collision_pairs_exact"] += len(pairs)
+                return not any(self.world.pair_contact(*self._bodies[a], *self._bodies[b if kind != 2 else -1],
+                                                       margin - PENETRATION_TOL if kind != 1 else -PENETRATION_TOL)
+                               for a, b, kind in pairs)
+        return self.collision(ctx, arm, q, margin, sure=False) is None
+
+    def collision(self, ctx: Context | None, arm: str, q, margin: float = 0.0, finger: float | None = None,
+                  sure: bool = True) -> str | None:
+        """What `arm` at q (its gripper at `finger`, default as it is) hits, in pybullet's words, or None.
+
+        A state the model is sure is clear costs no pybullet call; any other is pybullet's whole
+        scene check (so a collision is always named), which vouches for the context when clear."""
+        if sure and ctx is not None and margin <= ctx.static_margin and ctx.check(q, margin, finger) == CLEAR:
+            self._fast(True)
+            return None
+        if finger is not None:
+            self.world.set_fingers(arm, finger)
+        self.world.set_arm(arm, q)
+        reason = self.world.collision(margin=margin)
+        if reason is None and ctx is not None:
+            ctx.static_margin = max(ctx.static_margin, margin)  # the standing pairs are clear at this margin
+        return reason
+
+    def sure_many(self, ctx: Context | None, Q: np.ndarray, margin: float) -> np.ndarray:
+        """The model's sure answers for rows of Q: 1 free, 0 collides, -1 not sure (or not vouched)."""
+        if ctx is None or margin > ctx.static_margin:
+            return np.full(len(Q), -1)
+        v = ctx.check_many(Q, margin)
+        return np.where(v == CLEAR, 1, np.where(v == HIT, 0, -1))
