@@ -214,7 +214,7 @@ def test_policy_heuristic_cache_key_is_what_the_network_sees(tmp_path):
     from foldenv.core.stance import WorldState
     from foldenv.envs.fold_chair import FoldChairEnv
     from foldenv.learning.heuristic import PolicyHeuristic
-    from foldenv.learning.model_file import save_model
+    from foldenv.learning.model_save import save_model
 
     task = load_task()
     env = FoldChairEnv(task, mask="legal", cache=False)

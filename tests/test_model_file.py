@@ -10,16 +10,8 @@ import pytest
 
 from foldenv.cli import main
 from foldenv.learning.heuristic import DEFAULT_MODEL
-from foldenv.learning.model_file import (
-    SUFFIX,
-    ModelFileError,
-    check_model_file,
-    convert,
-    load_algorithm,
-    load_model_file,
-    read_model_file,
-    save_model,
-)
+from foldenv.learning.model_file import SUFFIX, ModelFileError, check_model_file, load_model_file, read_model_file
+from foldenv.learning.model_save import convert, load_algorithm, save_model
 
 MODELS = DEFAULT_MODEL.parent
 

@@ -23,7 +23,8 @@ from tqdm import tqdm
 
 from foldenv.envs.candidates import CheckHistory, as_rows
 from foldenv.envs.fold_candidates import FoldCandidatesEnv
-from foldenv.learning.model_file import check_model_file, load_algorithm, save_model
+from foldenv.learning.model_file import check_model_file
+from foldenv.learning.model_save import load_algorithm, save_model
 from foldenv.model.task import Task, load_task, task_from_dict
 from foldenv.planning.plan_task import plan_task
 from planners.search import Success

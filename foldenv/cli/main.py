@@ -6,13 +6,12 @@ from __future__ import annotations
 import argparse
 import sys
 
-from foldenv.cli import evaluate, plan, play, suite, train, validate
+from foldenv.cli import convert_model, evaluate, plan, play, suite, train, validate
 from foldenv.cli import execute as execute_cli
 from foldenv.cli import grasps as grasps_cli
 from foldenv.cli import observe as observe_cli
 from foldenv.cli.common import EXIT_FAIL
 from foldenv.core.loader import ConfigError
-from foldenv.learning import model_file
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -51,8 +50,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=suite.run)
     p = sub.add_parser("convert-model", help="convert a trusted Stable-Baselines3 zip to the data-only model "
                                              "format (the one command that unpickles)")
-    model_file.add_arguments(p)
-    p.set_defaults(func=model_file.run)
+    convert_model.add_arguments(p)
+    p.set_defaults(func=convert_model.run)
     return parser
 
 
