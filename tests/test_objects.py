@@ -297,7 +297,7 @@ def test_no_shipped_object_part_is_named_in_the_code():
     hits = []
     for folder in ("foldenv", "planners", "training"):
         for path in sorted((REPO_ROOT / folder).rglob("*.py")):
-            if path in allowed:
+            if path in allowed or "configs" in path.relative_to(REPO_ROOT).parts:  # the objects' own generator
                 continue
             for k, line in enumerate(path.read_text().splitlines(), 1):
                 hits += [f"{path.relative_to(REPO_ROOT)}:{k}: {p.pattern}" for p in patterns if p.search(line)]

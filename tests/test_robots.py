@@ -11,14 +11,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from foldenv.core.assets import REPO_ROOT
+from foldenv.core.assets import CONFIG_DIR, REPO_ROOT
 from foldenv.core.loader import ConfigError
 from foldenv.model.grasp_generation import gripper_geometry
 from foldenv.model.gripper import calibration_of
 from foldenv.model.robots import RobotModel, load_robot
 from foldenv.model.task import load_task
 
-PR2_FILE = REPO_ROOT / "configs" / "robots" / "pr2.yaml"
+PR2_FILE = CONFIG_DIR / "robots" / "pr2.yaml"  # the package data (configs/ in a checkout links to it)
 
 
 def test_the_pr2_file():
