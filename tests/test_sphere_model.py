@@ -64,33 +64,6 @@ def test_verdicts_agree_with_pybullet(shared_world, shared_reach, model, task):
     assert counts[UNSURE] < 0.3 * n, counts
 
 
-def test_unsure_states_by_their_pairs_agree_with_the_whole_scene(shared_world, shared_reach, task):
-    """Where the model is unsure, pybullet's closest points of the unsure pairs alone give the
-    answer its check of the whole scene gives (the rest vouched for in the context)."""
-    w, r = shared_world, shared_reach
-    rng = np.random.default_rng(11)
-    agree = n = 0
-    try:
-        for arm in r.robot.arm_names:
-            reset(w, task)
-            ctx = r.checks.context(arm)
-            w.set_arm(arm, r.robot.arm(arm).home)
-            assert w.collision(margin=PLAN_MARGIN) is None
-            ctx.static_margin = PLAN_MARGIN  # the start state vouches for the standing pairs
-            for _ in range(400):
-                q = r.arms[arm].sample(rng)
-                v, pairs = ctx.unsure_pairs(q, PLAN_MARGIN)
-                if v != UNSURE:
-                    continue
-                w.set_arm(arm, q)
-                whole = w.collision(margin=PLAN_MARGIN) is None
-                n += 1
-                agree += r.checks.free(ctx, arm, q, PLAN_MARGIN) == whole
-    finally:
-        reset(w, task)
-    assert n > 20 and agree >= 0.97 * n, (agree, n)
-
-
 def test_outer_spheres_cover_the_hull_and_inner_ones_lie_inside():
     rng = np.random.default_rng(0)
     for shape in range(5):

@@ -1,10 +1,10 @@
 """The planner's state checks: is the robot, as one arm moves, free of collision?
 
-The sphere model (foldenv.sim.sphere_model) answers where it is sure; pybullet where it is not:
-for the pairs the model was unsure of (pybullet's closest points of those pairs alone), once an
-exact check of the whole scene in the same context has vouched for the rest of it, and for the
-whole scene before that. Every check is counted in the world's work: `collision_checks` (all),
-`collision_checks_fast` (answered by the model), `collision_pairs_exact` (pairs sent to pybullet).
+The sphere model (foldenv.sim.sphere_model) answers where it is sure, once an exact check of the
+whole scene in the same context has vouched for the pairs that stand still; pybullet's check of
+the whole scene answers everywhere else, so every answer is the one pybullet alone would give.
+Every check is counted in the world's work: `collision_checks` (all), `collision_checks_fast`
+(answered by the model).
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from foldenv.sim.sphere_model import CLEAR, HIT, Context, sphere_model
-from foldenv.sim.world import PENETRATION_TOL, World
+from foldenv.sim.world import World
 
 
 class StateChecks:
@@ -26,11 +26,6 @@ class StateChecks:
         # None where the scene has shapes the model cannot fit: then every state goes to pybullet.
         self.spheres = sphere_model(world)
         self._contexts: dict = {}
-        if self.spheres is not None:  # each part of the model as pybullet's (body, link); -1: the floor
-            self._bodies = {i: (world.robot, world.robot_links[n]) for i, n in enumerate(self.spheres.robot_links)}
-            self._bodies.update({self.spheres.n_robot + i: (world.object_body, world.object_links[n])
-                                 for i, n in enumerate(self.spheres.object_links)})
-            self._bodies[-1] = (world.floor, -1)
 
     def context(self, arm: str) -> Context | None:
         """The sphere model's context for `arm` moving in the world as it stands now (cached)."""
@@ -59,17 +54,9 @@ class StateChecks:
     def free(self, ctx: Context | None, arm: str, q, margin: float = 0.0) -> bool:
         """No collision with `arm` at q (the other arms, the object and the fingers as in the context)."""
         if ctx is not None:
-            v, pairs = ctx.unsure_pairs(q, margin)
-            vouched = margin <= ctx.static_margin
-            if v == HIT or (v == CLEAR and vouched):
+            v = ctx.check(q, margin)
+            if v == HIT or (v == CLEAR and margin <= ctx.static_margin):
                 return self._fast(v == CLEAR)
-            if vouched:
-                self.world.set_arm(arm, q)
-                self.work["collision_checks"] += 1
-                self.work["collision_pairs_exact"] += len(pairs)
-                return not any(self.world.pair_contact(*self._bodies[a], *self._bodies[b if kind != 2 else -1],
-                                                       margin - PENETRATION_TOL if kind != 1 else -PENETRATION_TOL)
-                               for a, b, kind in pairs)
         return self.collision(ctx, arm, q, margin, sure=False) is None
 
     def collision(self, ctx: Context | None, arm: str, q, margin: float = 0.0, finger: float | None = None,

@@ -175,15 +175,13 @@ def place_parts(poses, parts, oc_l, os_, ic_l, is_, bT_l, bs, bound_c, oc, ic, b
 
 @njit(cache=True)
 def _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pad_thr, clear_pad, hit_pad,
-             dop_n, dop_o, fixed, obbT, obb_h, aabb_lo, aabb_hi, near, hp, hs, solid, unsure_out):
+             dop_n, dop_o, fixed, obbT, obb_h, aabb_lo, aabb_hi, near, hp, hs, solid):
     """CLEAR, HIT or UNSURE for the part pairs (a, b, kind), the parts already placed.
 
     kind 0: a pair that collides closer than `thr`; kind 1: a pad on the link it holds
     (closer than `pad_thr`); kind 2: part a against the floor (z = 0), closer than `thr`.
-    The unsure pairs' indices go to unsure_out[1:], their number to unsure_out[0].
     """
     unsure = False
-    unsure_out[0] = 0
     for p in range(pairs.shape[0]):
         a, b, kind = pairs[p, 0], pairs[p, 1], pairs[p, 2]
         if kind == 2:
@@ -193,8 +191,6 @@ def _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pa
                         if ic[k, 2] - irr[k] < thr - hit_pad:
                             return HIT
                     unsure = True
-                    unsure_out[0] += 1
-                    unsure_out[unsure_out[0]] = p
                     break
             continue
         t = thr if kind == 0 else pad_thr
@@ -234,8 +230,6 @@ def _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pa
         if fixed[b] and solid[b] and _hull_hit(a, b, ic, irr, is_, hp, hs, t - hit_pad):
             return HIT
         unsure = True
-        unsure_out[0] += 1
-        unsure_out[unsure_out[0]] = p
     return UNSURE if unsure else CLEAR
 
 
@@ -243,7 +237,7 @@ def _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pa
 def verdicts(Q, poses, mov_part, mov_parent, mov_origin, mov_revolute, mov_axis, mov_qi, mov_scale, mov_offset,
              oc_l, orr, os_, ic_l, irr, is_, bT_l, bh, bs, bound_c, bound_r, oc, ic, bT, bc,
              pairs, thr, pad_thr, clear_pad, hit_pad, dop_n, dop_o, fixed, obbT_l, obb_h, obbT,
-             aabb_lo, aabb_hi, hp, hs, solid, out, unsure_out):
+             aabb_lo, aabb_hi, hp, hs, solid, out):
     """out[k]: the verdict for the moving arm at Q[k] (the fixed parts placed beforehand).
 
     A fixed part is looked at only where the box around the moving parts' bounding spheres
@@ -274,8 +268,7 @@ def verdicts(Q, poses, mov_part, mov_parent, mov_origin, mov_revolute, mov_axis,
                 gap += e * e
             near[b] = math.sqrt(gap) <= reach
         out[k] = _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pad_thr,
-                          clear_pad, hit_pad, dop_n, dop_o, fixed, obbT, obb_h, aabb_lo, aabb_hi, near, hp, hs, solid,
-                          unsure_out)
+                          clear_pad, hit_pad, dop_n, dop_o, fixed, obbT, obb_h, aabb_lo, aabb_hi, near, hp, hs, solid)
 
 
 @njit(cache=True)

@@ -243,7 +243,6 @@ class Context:
         nw = np.einsum("kij,kj->ki", Rw, model.planes[:, :3])
         self.hull = np.hstack([nw, (model.planes[:, 3] - np.einsum("ki,ki->k", nw, tw))[:, None]])
         self._out = np.empty(1, np.int64)
-        self._unsure = np.zeros(len(self.pairs) + 1, np.int64)
         R, t = all_poses[:P, :3, :3], all_poses[:P, :3, 3]
         self.dop_n = np.einsum("pij,kj->pki", R, DOP_DIRECTIONS)  # the planes' normals in the world
         self.dop_o = model.dop + np.einsum("pki,pi->pk", self.dop_n, t)
@@ -264,15 +263,9 @@ class Context:
         verdicts(Q, self.poses, *self.mov, m.oc, m.orr, m.os, m.ic, m.irr, m.is_, m.bT, m.bh, m.bs,
                  m.bound_c, m.bound_r, self.oc, self.ic, self.bT, self.bc, self.pairs,
                  margin - PENETRATION_TOL, -PENETRATION_TOL, CLEAR_PAD, HIT_PAD, self.dop_n, self.dop_o,
-                 self.fixed, m.obb_T, m.obb_h, self.obbT, self.aabb_lo, self.aabb_hi, self.hull, m.hs, m.solid, out,
-                 self._unsure)
+                 self.fixed, m.obb_T, m.obb_h, self.obbT, self.aabb_lo, self.aabb_hi, self.hull, m.hs, m.solid, out)
         return out
 
-    def unsure_pairs(self, q, margin: float, finger: float | None = None) -> tuple[int, np.ndarray]:
-        """The verdict at q and, where it is UNSURE, the pairs (a, b, kind) it was unsure of."""
-        v = self.check(q, margin, finger)
-        u = self._unsure
-        return v, self.pairs[u[1:1 + u[0]]] if v == UNSURE else self.pairs[:0]
 
 
 _MODELS: dict = {}

@@ -208,13 +208,6 @@ class World(BulletClient):
                 hits.append(f"object {self.object_link_name[pt[3]]} hits {self._body_name(pt[2])}")
         return min(hits) if hits else None
 
-    def pair_contact(self, body_a: int, link_a: int, body_b: int, link_b: int, limit: float) -> bool:
-        """Whether two links (pybullet body, link) come closer than `limit` (m; negative: a
-        penetration), from pybullet's closest points of that pair alone. Counted."""
-        self.work["pair_checks"] += 1
-        pts = p.getClosestPoints(body_a, body_b, max(limit, 0.0) + 1e-3, link_a, link_b, physicsClientId=self.client)
-        return any(pt[8] < limit for pt in pts)
-
     def _body_name(self, body: int) -> str:
         if body == self.floor:
             return "the floor"
