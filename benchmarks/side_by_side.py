@@ -3,12 +3,13 @@
 Each round runs, for the base checkout and then for this one: `foldenv plan --no-render` on the
 default task (the whole process timed, and the search's own stats.wall_s from plan.json) and
 benchmarks/reachability.py (its last-line JSON). Rounds alternate so that a change of load
-hits both alike. Prints one table of medians and the ratios base / this.
+hits both alike. Prints one table of medians and the speed-ups: base / this for times,
+this / base for rates (`*_per_s`); counts (checks, steps) as this / base, 1.0 when alike.
 
 Set up a base checkout once, for example the commit before a change:
     git worktree add /tmp/foldenv-base 7c15d1f && make -C /tmp/foldenv-base setup
 Run: python benchmarks/side_by_side.py --base /tmp/foldenv-base [--rounds 3]
-Last line: one JSON object {base: {...}, this: {...}, ratio: {...}} of medians.
+Last line: one JSON object {base: {...}, this: {...}, ratio: {...}} of medians and speed-ups.
 """
 
 from __future__ import annotations
@@ -60,8 +61,14 @@ def main() -> None:
                 print(f"round {k + 1} {name}: " + ", ".join(f"{key} {v:g}" for key, v in row.items()), flush=True)
     med = {name: {key: median(r[key] for r in rs) for key in rs[0]} for name, rs in rows.items()}
     keys = [k for k in med["base"] if k in med["this"]]
-    ratio = {k: round(med["base"][k] / med["this"][k], 2) for k in keys if med["this"][k]}
-    print(f"{'median':<22}{'base':>12}{'this':>12}{'base/this':>12}")
+    def speedup(k):
+        b, t = med["base"][k], med["this"][k]
+        if k.endswith("_per_s") or k in ("reachability_checks", "steps"):
+            return round(t / b, 2) if b else float("nan")
+        return round(b / t, 2) if t else float("nan")
+
+    ratio = {k: speedup(k) for k in keys}
+    print(f"{'median':<22}{'base':>12}{'this':>12}{'speed-up':>12}")
     for k in keys:
         print(f"{k:<22}{med['base'][k]:>12.4g}{med['this'][k]:>12.4g}{ratio.get(k, float('nan')):>12}")
     print(json.dumps({"base": med["base"], "this": med["this"], "ratio": ratio}))
