@@ -28,13 +28,15 @@ LAYERS = [
     "foldenv.envs",
     "foldenv.learning",
     "foldenv.planning",
+    "foldenv.view",
     "foldenv.execution",
     "training",
     "foldenv.cli",
     "foldenv.config", "foldenv.set_policy", "foldenv.plan_io",
 ]
 # Imports inside functions: optional or heavy dependencies a caller may not need.
-LAZY_OK = {"torch", "ray", "sb3_contrib", "stable_baselines3", "matplotlib", "imageio", "PIL", "coal", "trimesh", "safetensors"}
+LAZY_OK = {"torch", "ray", "sb3_contrib", "stable_baselines3", "matplotlib", "imageio", "PIL", "coal", "trimesh", "safetensors",
+           "viser"}
 # Own modules that import torch at module level: loaded inside the function that needs a model.
 HEAVY = {"foldenv.learning.set_policy"}
 

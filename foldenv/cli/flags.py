@@ -37,6 +37,12 @@ def seconds(text: str) -> float:
                   "must be a finite number of seconds > 0")
 
 
+def port(text: str) -> int:
+    """A TCP port to serve on: an integer in [0, 65535] (0: any free port)."""
+    return _parse(text, int, lambda v: 0 <= v <= 65535, "must be a port number",
+                  "must be a port number in [0, 65535] (0: any free port)")
+
+
 def positive_int(text: str) -> int:
     return _parse(text, int, lambda v: v > 0, "must be an integer > 0", "must be an integer > 0")
 

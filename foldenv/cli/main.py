@@ -1,4 +1,4 @@
-"""The `foldenv` console script: plan, validate, execute, observe, play, grasps, train, eval, suite."""
+"""The `foldenv` console script: plan, validate, execute, observe, play, grasps, view, train, eval, suite."""
 
 # Each subcommand is a module of foldenv.cli with `add_arguments(parser)` and `run(args)`.
 from __future__ import annotations
@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from foldenv.cli import evaluate, plan, play, suite, train, validate
+from foldenv.cli import evaluate, plan, play, suite, train, validate, view
 from foldenv.cli import execute as execute_cli
 from foldenv.cli import grasps as grasps_cli
 from foldenv.cli import observe as observe_cli
@@ -40,6 +40,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("grasps", help="generate the task object's grasps from its geometry; draw which the robot reaches")
     grasps_cli.add_arguments(p)
     p.set_defaults(func=grasps_cli.run)
+    p = sub.add_parser("view", help="look at a plan, an execution or a task's grasps in 3-D in the browser (viser)")
+    view.add_arguments(p)
+    p.set_defaults(func=view.run)
     p = sub.add_parser("train", help="train the learned frontier heuristic (Stable-Baselines3) from a config")
     train.add_arguments(p)
     p.set_defaults(func=train.run)

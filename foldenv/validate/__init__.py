@@ -5,4 +5,4 @@ so a planner bug cannot hide itself from the check.
 """
 
 from foldenv.validate.replay import *  # noqa: F401,F403
-from foldenv.validate.replay import max_penetration, validate_plan  # noqa: F401
+from foldenv.validate.replay import finger_waypoints, max_penetration, validate_plan  # noqa: F401

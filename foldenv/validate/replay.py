@@ -115,7 +115,11 @@ def dense_steps(robot: RobotModel, obj) -> np.ndarray:
                     + [step(j.type) for j in obj.joints])
 
 
-def _finger_waypoints(s: dict, world: World, before: dict[str, str], after: dict[str, str]) -> np.ndarray:
+def finger_waypoints(s: dict, world: World, before: dict[str, str], after: dict[str, str]) -> np.ndarray:
+    """A step's finger values (one row per robot waypoint, one value per arm) as the replay drives
+    them: its `finger_waypoints`, or for a plan without them each gripper at its holding angle
+    (`before`, `after`: arm -> grasp id held), a grasp closing at its last waypoint and a release
+    opening after its first. foldenv view draws the same."""
     if "finger_waypoints" in s:
         return np.array(s["finger_waypoints"], float)
     # Without them: a grasp closes at its last waypoint, a release opens after its first.
@@ -261,7 +265,7 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
             fail(f"the object does not start {where}: {_jump(objq[0], prev_obj, obj.joint_names)}")
 
         # What the step may change.
-        fingers = _finger_waypoints(s, world, before, after)
+        fingers = finger_waypoints(s, world, before, after)
         if (why := _stance_rule(kind, arm, before, after, names)) or \
                 (why := _gripper_rule(s, before, after, fingers, prev_fingers, world)):
             fail(why)
