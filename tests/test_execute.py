@@ -67,7 +67,7 @@ def test_chair_base_off_drives_the_base_and_the_chair_tracks_the_plan(short):
 @pytest.mark.parametrize("argv, flag, what", [
     (["--push", "-1"], "--push", "must be a finite number >= 0, got '-1'"),
     (["--base-offset", "nan"], "--base-offset", "must be a finite number >= 0, got 'nan'"),
-    (["--noise-deg", "two"], "--noise-deg", "must be a number >= 0, got 'two'"),
+    (["--noise-deg", "two"], "--noise-deg", "must be a number of degrees, got 'two'"),
     (["--trials", "0"], "--trials", "must be an integer > 0, got '0'"),
     (["--record", "{file}/run.gif"], "--record", "is a file, not a folder"),
 ])

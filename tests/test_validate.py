@@ -396,7 +396,10 @@ def test_cli_task_flag_catches_the_rewritten_goal(doc, task_file, tmp_path, caps
     doc["task"]["goal"] = dict(zip(doc["object_joints"], doc["steps"][-1]["object_waypoints"][-1]))
     path = tmp_path / "plan.json"
     path.write_text(json.dumps(doc))
-    assert main(["validate", str(path)]) == 0
+    # The embedded task differs from the task file the plan records: refused (issue 23), unless trusted.
+    assert main(["validate", str(path)]) == 2
+    assert "task.goal" in capsys.readouterr().err
+    assert main(["validate", str(path), "--trust-plan"]) == 0
     capsys.readouterr()
     assert main(["validate", str(path), "--task", str(task_file)]) == 2
     out = capsys.readouterr().out.strip()

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields, is_dataclass
+from dataclasses import dataclass, fields, is_dataclass, replace
 from pathlib import Path
 from typing import Annotated
 
 from pydantic import Field
 
+from foldenv.core.assets import input_path
 from foldenv.core.loader import (
     FORBID,
     Bool,
@@ -119,4 +120,7 @@ def load_train_config(path: str | Path) -> TrainConfig:
     """The config; `tasks:` a mapping (one base task) or a list of them (errors name tasks[i].field)."""
     data = read_yaml(path)
     listed = isinstance(data, dict) and isinstance(data.get("tasks"), list)
-    return validate(TrainConfigList if listed else TrainConfig, {} if data is None else data, str(path))
+    cfg = validate(TrainConfigList if listed else TrainConfig, {} if data is None else data, str(path))
+    # Base task files found as foldenv.core.assets.input_path says (beside the config, then the package's data).
+    specs = tuple(replace(s, base=str(input_path(s.base, Path(path).parent))) if s.base else s for s in cfg.task_specs)
+    return replace(cfg, tasks=specs if listed else specs[0])

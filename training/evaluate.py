@@ -22,6 +22,7 @@ import yaml
 from pydantic import Field
 from tqdm import tqdm
 
+from foldenv.core.assets import input_path
 from foldenv.core.loader import FORBID, ConfigError, Name, PositiveFloat, PositiveInt, load
 from foldenv.learning.heuristic import DEFAULT_MODEL
 from foldenv.learning.model_file import check_model_file
@@ -65,9 +66,11 @@ def check_planners(planners, where: str) -> tuple[str, ...]:
 
 
 def load_eval_config(path: str | Path) -> EvalConfig:
+    """The config; its `tasks:` file found as foldenv.core.assets.input_path says (beside it, then
+    among the package's data, when not relative to the current folder)."""
     cfg = load(path, EvalConfig)
     check_planners(cfg.planners, f"{path}: planners")
-    return cfg
+    return replace(cfg, tasks=str(input_path(cfg.tasks, Path(path).parent)))
 
 
 @dataclass(frozen=True)

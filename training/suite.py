@@ -8,13 +8,14 @@ its share of a suite, and the same n, seed and objects give the same file.
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Annotated
 
 import numpy as np
 from pydantic import Field
 
+from foldenv.core.assets import input_path
 from foldenv.core.loader import FORBID, ConfigError, Name, PositiveInt, Seed, Str, load
 from foldenv.core.stance import Configuration, Stance
 from foldenv.model.task import Task, load_task
@@ -78,7 +79,11 @@ RESERVED_SEEDS = frozenset({0, 1000, 2000})
 
 
 def load_suite_specs(path: str | Path) -> SuiteSpecs:
+    """The specs; each suite's `objects:` found as foldenv.core.assets.input_path says (beside the
+    spec, then among the package's data); its `tasks:`, a file to write, is relative to the current folder."""
     specs = load(path, SuiteSpecs)
+    specs = replace(specs, suites={name: replace(s, objects=tuple(str(input_path(o, Path(path).parent)) for o in s.objects))
+                                   for name, s in specs.suites.items()})
     for name, s in specs.suites.items():
         if s.seed in RESERVED_SEEDS:
             raise ConfigError(f"{path}: suites.{name}.seed: {s.seed} is a seed training or another suite "

@@ -106,7 +106,7 @@ def draw_task(base: Task, ranges: TaskRanges, rng: np.random.Generator, name: st
     if torso is not None:
         robot = robot.with_joints(**{model.torso_joint: round(torso, 4)})
     scene = replace(base.scene, object=spec, robot=robot)
-    task = replace(base, scene=scene, name=name)
+    task = replace(base, scene=scene, name=name, source=name, source_sha256=None)  # not the base file's task
     problems = problems_for(base, ranges)
     start_spec, goal_spec = problems[int(rng.integers(len(problems)))]
     return replace(task, start=_joint_values(task, start_spec), goal=_joint_values(task, goal_spec))

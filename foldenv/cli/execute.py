@@ -9,11 +9,11 @@ from dataclasses import replace
 from pathlib import Path
 
 from foldenv.cli import flags
-from foldenv.cli.common import EXIT_FAIL
+from foldenv.cli.common import EXIT_FAIL, clear_outputs, goal_line, trust_arg
 from foldenv.cli.common import output_dir as _output_dir
 from foldenv.core.loader import ConfigError
 from foldenv.execution import ExecSettings, Perturbation, plan_duration, run_trial
-from foldenv.model.task import DEFAULT_TASK, load_task
+from foldenv.model.task import DEFAULT_TASK, load_task, plan_source
 from foldenv.planning.plan_io import plan_document, read_plan, task_of_plan
 from foldenv.planning.plan_task import plan_task
 from foldenv.sim.animation import write_gif
@@ -33,8 +33,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="the object's real base turned this many degrees off the planned one (random sign)")
     p.add_argument("--joint-offset", type=flags.nonnegative, default=0.0, metavar="DEG",
                    help="each object joint starts this many degrees off its planned start (into its range)")
-    p.add_argument("--noise-deg", type=flags.nonnegative, default=0.0, metavar="D",
-                   help="marker noise: D degrees of rotation and D mm of position per marker frame")
+    p.add_argument("--noise-deg", type=flags.noise_deg, default=0.0, metavar="D",
+                   help=f"marker noise: D degrees of rotation and D mm of position per marker frame, 0 to "
+                        f"{flags.MAX_NOISE_DEG:g}")
     p.add_argument("--push", type=flags.nonnegative, default=0.0, metavar="N",
                    help="push the folding link with N newtons (random horizontal direction, 0.2 s) mid first fold")
     p.add_argument("--friction", type=flags.nonnegative, default=0.0, metavar="NM",
@@ -50,12 +51,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", type=flags.output_dir, default="runs/execute", help="output folder (default: %(default)s)")
     p.add_argument("--record", type=flags.output_file, default=None, metavar="GIF",
                    help="record a GIF of the first trial that replans (else trial 0)")
+    trust_arg(p)
 
 
 def _load(args):
     if args.plan is None:
         return (load_task(args.task) if args.task else load_task()), None
     doc = read_plan(args.plan)
+    if args.task is None and not getattr(args, "trust_plan", False) and (note := plan_source(doc, str(args.plan))):
+        print(note)
     try:  # the plan's own grasp list where it embeds one, as the validator reads it
         return task_of_plan(doc, str(args.plan), load_task(args.task) if args.task else None), doc
     except ConfigError:
@@ -67,8 +71,7 @@ def _load(args):
 def run(args) -> int:
     task, doc = _load(args)
     out = _output_dir(Path(args.out))
-    for name in OUTPUTS:
-        (out / name).unlink(missing_ok=True)
+    clear_outputs(out, OUTPUTS)
     if doc is None:
         result = plan_task(task)
         if not result.solved:
@@ -76,6 +79,7 @@ def run(args) -> int:
             return EXIT_FAIL
         doc = plan_document(result)
         print(f"planned: {len(doc['steps'])} steps in {result.wall_s:.1f} s")
+    print(goal_line(task))
     violations = validate_plan(doc, task=task)
     if violations:
         print(f"INVALID plan: {violations[0]}")

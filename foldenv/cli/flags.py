@@ -47,6 +47,25 @@ def nonnegative(text: str) -> float:
                   "must be a finite number >= 0")
 
 
+# Sane ranges of the simulated perception noise: beyond them an estimate means nothing (at
+# 1e308 degrees, `observe` gave a joint estimate 134 degrees off and exited 0).
+MAX_NOISE_DEG = 30.0  # degrees of marker rotation noise
+MAX_NOISE_MM = 50.0  # mm of marker position noise
+
+
+def bounded(high: float, unit: str):
+    """An argparse type: a finite number in [0, high] (`unit` names it in the message)."""
+    def parse(text: str) -> float:
+        return _parse(text, float, lambda v: math.isfinite(v) and 0 <= v <= high, f"must be a number of {unit}",
+                      f"must be a number of {unit} in [0, {high:g}]")
+    parse.__name__ = f"number of {unit} in [0, {high:g}]"
+    return parse
+
+
+noise_deg = bounded(MAX_NOISE_DEG, "degrees")
+noise_mm = bounded(MAX_NOISE_MM, "mm")
+
+
 def _under_a_file(path: Path) -> Path | None:
     """The first existing ancestor of `path` that is a file, not a folder."""
     for parent in path.parents:
@@ -65,8 +84,14 @@ def output_file(text: str) -> str:
 
 
 def output_dir(text: str) -> str:
-    """A folder to write into (made if missing): not a file, not under a file, writable."""
+    """A folder to write into (made if missing): not a file, not under a file, writable, and not
+    the current folder or one above it (a run clears its own outputs there first: `--out ''` would
+    delete plan.json in the current folder)."""
     path = Path(text)
+    if not text.strip() or path.resolve() in (Path.cwd().resolve(), *Path.cwd().resolve().parents):
+        shown = repr(text) if not text.strip() or text in (".", "./") else f"{text} ({path.resolve()})"
+        raise argparse.ArgumentTypeError(f"{shown} is the current folder or above it: a run clears its outputs "
+                                         "there; give a folder of its own, e.g. runs/mine")
     if path.exists() and not path.is_dir():
         raise argparse.ArgumentTypeError(f"{text}: is a file, not a folder")
     _check_writable(path, text)

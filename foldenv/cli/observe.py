@@ -18,10 +18,12 @@ from foldenv.model.task import DEFAULT_TASK, load_task
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--task", default=str(DEFAULT_TASK), help="task file (default: %(default)s)")
-    parser.add_argument("--noise-deg", type=float, default=2.0,
-                        help="each marker's orientation error, degrees about a random axis (default: %(default)s)")
-    parser.add_argument("--noise-mm", type=float, default=2.0,
-                        help="each marker's position error, mm in a random direction (default: %(default)s)")
+    parser.add_argument("--noise-deg", type=flags.noise_deg, default=2.0,
+                        help=f"each marker's orientation error, degrees about a random axis, 0 to "
+                             f"{flags.MAX_NOISE_DEG:g} (default: %(default)s)")
+    parser.add_argument("--noise-mm", type=flags.noise_mm, default=2.0,
+                        help=f"each marker's position error, mm in a random direction, 0 to {flags.MAX_NOISE_MM:g} "
+                             "(default: %(default)s)")
     parser.add_argument("--seed", type=flags.seed, default=0, help="noise seed (default: %(default)s)")
     parser.add_argument("--missing", action="append", default=[], metavar="LINK",
                         help="a link whose marker is not seen (repeatable)")

@@ -9,7 +9,8 @@ from pathlib import Path
 from tqdm import tqdm
 
 from foldenv.cli import flags
-from foldenv.cli.common import EXIT_FAIL, output_dir
+from foldenv.cli.common import EXIT_FAIL, clear_outputs, output_dir
+from foldenv.core.loader import ConfigError
 from foldenv.execution.perception import estimate_start
 from foldenv.model.task import DEFAULT_TASK, load_task
 from foldenv.planning.plan_io import plan_document, write_plan
@@ -28,7 +29,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--model", default=None,
                    help="learned planner's model, a .safetensors model file (default: the shipped "
                         "models/candidate_policy.safetensors; an older index-based model such as "
-                        "models/fold_chair_policy.safetensors still guides its own task)")
+                        "models/fold_chair_policy.safetensors still guides its own task); only with --planner "
+                        "learned, an error with another planner")
     p.add_argument("--seed", type=flags.seed, default=None, help="seed (default: the task file's)")
     p.add_argument("--time-limit", type=flags.seconds, default=None,
                    help="search time budget in s (default: the task file's)")
@@ -43,19 +45,21 @@ PLAN_OUTPUTS = ("plan.json", "plan.invalid.json", "plan.gif")
 
 
 def run(args) -> int:
+    if args.model is not None and args.planner != "learned":
+        raise ConfigError(f"--model {args.model}: only --planner learned reads a model, not --planner {args.planner}; "
+                          "drop --model or add --planner learned")
     task = load_task(args.task)
     if args.seed is not None:
         task = task.with_seed(args.seed)
     out = output_dir(Path(args.out))
-    for name in PLAN_OUTPUTS:
-        (out / name).unlink(missing_ok=True)
+    clear_outputs(out, PLAN_OUTPUTS)
     if args.observe:
 
         start, report = estimate_start(task, seed=task.budget.seed)
         print("estimated start from simulated markers:")
         for j in report.joints:
             print(f"  {j.joint}: true {j.true:+.4f} rad, estimated {j.estimate:+.4f} rad")
-        task = replace(task, start=start)
+        task = replace(task, start=start, start_observed=True)
     limit = args.time_limit if args.time_limit is not None else task.budget.time_limit
     bar = tqdm(total=None, desc=f"{args.planner} search", unit="check", dynamic_ncols=True)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from foldenv.cli import flags
+from foldenv.core.assets import CONFIG_DIR
 from foldenv.core.loader import ConfigError
 from foldenv.model.task import DEFAULT_TASK
 from training.suite import write_drawn_suite, write_spec_suites
@@ -19,7 +20,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", type=flags.output_file, default="runs/suite.yaml",
                    help="suite file to write (YAML; default: %(default)s)")
     p.add_argument("--spec", default=None, metavar="FILE",
-                   help="instead: write the evaluation suites this spec file describes (configs/eval/suites.yaml); "
+                   help="instead: write the evaluation suites this spec file describes (the package's "
+                        f"{CONFIG_DIR / 'eval' / 'suites.yaml'}); "
                         "--n, --seed, --objects and --out are then the spec's")
     p.add_argument("--only", default=None, help="with --spec: comma-separated suite names to write (default: all)")
 

@@ -25,6 +25,21 @@ MODEL_DIR = DATA_ROOT / "models"
 REPO_ROOT = PACKAGE_ROOT.parent  # the checkout (in an installed wheel: site-packages); tests and benchmarks only
 
 
+def input_path(path: str | Path, beside: str | Path | None = None) -> Path:
+    """A file named inside a config file (an eval config's `tasks:`, a training task's `base:`, a
+    suite spec's `objects:`): as given where it exists (relative to the current folder), else beside
+    the config file (`beside`: that file's folder), else among the package's data (so the shipped
+    configs work from any folder, installed or not). None found: the path as given, for the
+    caller's "file not found"."""
+    p = Path(path)
+    if p.is_absolute() or p.exists():
+        return p
+    for root in ([Path(beside)] if beside is not None else []) + [DATA_ROOT]:
+        if (root / p).exists():
+            return root / p
+    return p
+
+
 @lru_cache(maxsize=1)
 def erd_share() -> Path:
     """The `share` folder holding example-robot-data (it is data only: no importable module)."""

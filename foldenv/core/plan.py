@@ -6,6 +6,11 @@ A plan file (schema version PLAN_VERSION) is a JSON object:
                    the same fields; both load)
     task           the task as `Task.to_dict` writes it (foldenv.model.task)
     grasps         the grasp list it was planned with (absent in older files)
+    source         where the task came from (absent in older files, and for a task not read from a
+                   file): `task_file` (its absolute path), `task_sha256` (of the file's text when it
+                   was planned), `grasps_sha256` (`grasps_sha256` of the embedded grasp list), and
+                   `start: observed` when the start was estimated (`foldenv plan --observe`);
+                   `foldenv validate` and `execute` check the embedded task against the file
     object_joints  the object's joint names: the order of every object waypoint
     robot_joints   the robot's arm joints, arm by arm: the order of every robot waypoint
     stats          the search's figures (`PlanResult.stats`): steps, reachability checks, work
@@ -19,6 +24,7 @@ physics is foldenv.validate's.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 from dataclasses import dataclass, field, fields
@@ -27,6 +33,15 @@ from pathlib import Path
 STEP_KINDS = ("grasp", "release", "move", "fold")
 PLAN_VERSION = 2
 READS_VERSIONS = (1, 2)  # 1: no "version" field (written up to 7c15d1f), same fields as 2
+
+
+def text_sha256(text: str | bytes) -> str:
+    return hashlib.sha256(text.encode() if isinstance(text, str) else text).hexdigest()
+
+
+def grasps_sha256(entries) -> str:
+    """The sha256 of a grasp list as canonical JSON (sorted keys, no spaces): what `source.grasps_sha256` holds."""
+    return text_sha256(json.dumps(entries, sort_keys=True, separators=(",", ":")))
 
 
 class PlanFileError(ValueError):
@@ -108,6 +123,12 @@ def check_plan(doc, where: str = "plan") -> None:
             raise PlanFileError(f"{where}: missing '{key}'")
     if not isinstance(doc["task"], dict):
         raise PlanFileError(f"{where}: task must be a mapping, got {_type(doc['task'])}")
+    if "source" in doc:
+        src = doc["source"]
+        if not isinstance(src, dict) or not all(isinstance(src.get(k), str) for k in ("task_file", "task_sha256")) \
+                or not all(isinstance(v, str) for v in src.values()):
+            raise PlanFileError(f"{where}: source must map task_file, task_sha256 (and grasps_sha256, start) to "
+                                f"strings, got {src!r}"[:300])
     for key in ("object_joints", "robot_joints"):
         names = doc[key]
         if not isinstance(names, list) or not names or not all(isinstance(n, str) for n in names):
@@ -226,6 +247,7 @@ class Plan:
     grasps: list | None = None
     stats: dict = field(default_factory=dict)
     version: int = PLAN_VERSION
+    source: dict | None = None  # the task file's path and hashes (see the module docstring)
 
     @classmethod
     def from_dict(cls, doc, where: str = "plan") -> Plan:
@@ -233,13 +255,16 @@ class Plan:
         check_plan(doc, where)
         steps = tuple(PlanStep(**{k: v for k, v in s.items() if k in _STEP_FIELDS}) for s in doc["steps"])
         return cls(task=doc["task"], object_joints=list(doc["object_joints"]), robot_joints=list(doc["robot_joints"]),
-                   steps=steps, grasps=doc.get("grasps"), stats=doc.get("stats", {}), version=doc.get("version", 1))
+                   steps=steps, grasps=doc.get("grasps"), stats=doc.get("stats", {}), version=doc.get("version", 1),
+                   source=doc.get("source"))
 
     def to_dict(self) -> dict:
         """The plan.json document, written at PLAN_VERSION (an older plan read in is written as the current one)."""
         out = {"version": PLAN_VERSION, "task": self.task}
         if self.grasps is not None:
             out["grasps"] = self.grasps
+        if self.source is not None:
+            out["source"] = self.source
         out |= {"object_joints": self.object_joints, "robot_joints": self.robot_joints, "stats": self.stats,
                 "steps": [s.to_dict() for s in self.steps]}
         return out
@@ -261,4 +286,4 @@ def as_plan_dict(plan) -> dict:
 
 
 __all__ = ["PLAN_VERSION", "READS_VERSIONS", "STEP_KINDS", "Plan", "PlanFileError", "PlanStep", "as_plan_dict",
-           "check_plan", "read_plan"]
+           "check_plan", "grasps_sha256", "read_plan", "text_sha256"]

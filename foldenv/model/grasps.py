@@ -53,9 +53,21 @@ class GraspFile:
     object: Str | None = None  # what the list is for (a comment the loader keeps)
 
 
-def load_grasps(path: str | Path, link_names: set[str] | frozenset[str]) -> dict[str, GraspPoint]:
-    """Read and validate a grasp list. Raises ConfigError naming the file and the entry."""
-    return _grasps(load(path, GraspFile), link_names, str(path))
+def load_grasps(path: str | Path, link_names: set[str] | frozenset[str],
+                object_names: tuple[str, ...] = (), task: str = "") -> dict[str, GraspPoint]:
+    """Read and validate a grasp list. Raises ConfigError naming the file and the entry.
+
+    `object_names`: the names the file's `object:` may give (the object's URDF `<robot name>`, the
+    task's name, as `foldenv grasps` wrote it before); its text before a " (" is the name, the rest a
+    note (`folding_chair (robot on its left)`). A file naming another object is refused, naming
+    `task` (the task file) too; a file without `object:` is not checked."""
+    data = load(path, GraspFile)
+    if object_names and data.object is not None:
+        name = data.object.split(" (")[0].strip()
+        if name not in object_names:
+            raise ConfigError(f"{path}: object: {name!r} is not the object of {task or 'the task'} "
+                              f"({object_names[0]!r}): a grasp list for another object")
+    return _grasps(data, link_names, str(path))
 
 
 def parse_grasps(entries, link_names: set[str] | frozenset[str], where: str) -> dict[str, GraspPoint]:

@@ -7,6 +7,7 @@ file and the field.
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, fields, replace
@@ -30,6 +31,7 @@ from foldenv.core.loader import (
     read_yaml,
     validate,
 )
+from foldenv.core.plan import grasps_sha256, text_sha256
 from foldenv.core.stance import RESOLUTION
 from foldenv.model.articulated import ArticulatedObject, ObjectError
 from foldenv.model.chair import ChairDims, chair_facts, chair_urdf
@@ -145,7 +147,12 @@ class Scene:
     def grasps(self) -> dict[str, GraspPoint]:
         if self.object.grasps_file is None:
             return auto_grasps(self)
-        return load_grasps(self.object.grasps_file, self.articulated.link_names)
+        return load_grasps(self.object.grasps_file, self.articulated.link_names)  # its `object:` checked at load_task
+
+    @property
+    def object_names(self) -> tuple[str, ...]:
+        """The names a grasp file's `object:` may give this object: its URDF's `<robot name>`."""
+        return (self.articulated.model.name,)
 
     def with_grasps(self, grasps: dict[str, GraspPoint]) -> Scene:
         """This scene with these grasps instead of its own list (a plan's embedded list,
@@ -192,6 +199,8 @@ class Task:
     goal: tuple[float, ...]
     budget: PlannerBudget = PlannerBudget()
     source: str = "<memory>"
+    source_sha256: str | None = None  # of the task file's text, when read from a file (load_task)
+    start_observed: bool = False  # the start estimated from markers (`foldenv plan --observe`), not the file's
 
     def fold_steps(self) -> tuple[float, ...]:
         """Per object joint, the lattice step of its folds: its own, else the planner's for its type."""
@@ -391,6 +400,9 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = DATA_ROOT, loc
         raise ConfigError(f"{at}: object.{what}: {exc.message}") from None
     if grasp_list is not None:
         scene.__dict__["grasps"] = grasp_list(obj.link_names)  # the cached property, set: not loaded or generated
+    elif grasps is not None:  # the file's `object:` names this object (or, as `foldenv grasps` wrote it, this task)
+        names = (*scene.object_names, *([f.name] if f.name else []))
+        scene.__dict__["grasps"] = load_grasps(grasps, obj.link_names, names, f"{at} (object.grasps)")
     try:
         scene.grasps  # validate (or generate) now, not mid-search  # noqa: B018
     except NoGraspError as exc:
@@ -437,7 +449,8 @@ def robot_pose(r: _Robot, at: str, base: Path, loc: tuple = ()) -> RobotPose:
 
 def load_task(path: str | Path = DEFAULT_TASK) -> Task:
     path = Path(path)
-    return task_from_dict(read_yaml(path), str(path), path.parent)
+    task = task_from_dict(read_yaml(path), str(path), path.parent)
+    return replace(task, source_sha256=text_sha256(path.read_bytes()))
 
 
 def load_tasks(path: str | Path) -> list[Task]:
@@ -446,6 +459,45 @@ def load_tasks(path: str | Path) -> list[Task]:
     data = read_yaml(path)
     suite = validate(_Suite, {"tasks": data} if isinstance(data, list) else data, str(path))
     return [task_from_dict(t, str(path), path.parent, ("tasks", i)) for i, t in enumerate(suite.tasks)]
+
+
+def _normalised(task: dict) -> dict:
+    """A task document with its file paths absolute (a relative one: to the current folder, else the package's data)."""
+    task = json.loads(json.dumps(task))
+    obj, robot = task.get("object", {}), task.get("robot", {})
+    for section, key in ((obj, "grasps"), (obj, "urdf"), (robot, "file")):
+        v = section.get(key)
+        if isinstance(v, str) and v != AUTO:
+            section[key] = str((Path(v) if Path(v).exists() else DATA_ROOT / v).resolve())
+    return {k: task.get(k) for k in ("name", "object", "robot", "start", "goal")}
+
+
+def plan_source(doc: dict, where: str = "plan") -> str:
+    """Check a plan's embedded task against the task file it records it was planned from.
+
+    Returns a one-line note when there is nothing to check against (an older plan recording no
+    source, or its file not found here); raises ConfigError naming the plan, the file and the first
+    field that differs when the embedded task (or grasp list) is not the one planned from the file."""
+    src = doc.get("source")
+    if src is None:
+        return f"note: {where} records no task source (written before plans did): judged against its embedded task"
+    if "grasps" in doc and src.get("grasps_sha256") not in (None, grasps_sha256(doc["grasps"])):
+        raise ConfigError(f"{where}: grasps: the embedded grasp list's sha256 is not the one recorded when it was "
+                          "planned (source.grasps_sha256): the plan was edited; --trust-plan to judge it as it is")
+    file = Path(src["task_file"])
+    if not file.is_file():
+        return f"note: {where}: its task file {file} is not here: judged against its embedded task"
+    changed = text_sha256(file.read_bytes()) != src["task_sha256"]
+    ours, theirs = _normalised(doc["task"]), _normalised(load_task(file).to_dict())
+    if src.get("start") == "observed":
+        ours.pop("start"), theirs.pop("start")
+    for key in ours:
+        if ours[key] != theirs[key]:
+            why = "the file changed since it was planned (its sha256 differs)" if changed else \
+                "the file is unchanged (same sha256): the plan was edited"
+            raise ConfigError(f"{where}: task.{key} {json.dumps(ours[key])[:120]} is not {file}'s "
+                              f"{json.dumps(theirs[key])[:120]}: {why}; --trust-plan to judge it as it is")
+    return ""
 
 
 def task_of_plan(doc: dict, where: str = "plan", task: Task | None = None) -> Task:

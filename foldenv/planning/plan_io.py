@@ -8,7 +8,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from foldenv.core.plan import STEP_KINDS, Plan, PlanFileError, PlanStep, check_plan, read_plan  # noqa: F401  (old path)
+from foldenv.core.plan import STEP_KINDS, Plan, PlanFileError, PlanStep, check_plan, grasps_sha256, read_plan  # noqa: F401
 from foldenv.core.stance import Stance
 from foldenv.model.grasps import grasp_entries
 from foldenv.model.task import task_of_plan  # noqa: F401  (old path)
@@ -66,9 +66,18 @@ def plan_of(result: PlanResult) -> Plan:
     """The search result as a typed Plan. `grasps` pins the plan to the grasp list it was planned
     with (generated or hand-written): the validator replays against it, not a list regenerated or
     re-read from a file that may have changed since."""
+    task = result.task
+    grasps = grasp_entries(task.scene.grasps)
+    source = None
+    if task.source_sha256 is not None:  # read from a file: validate and execute check the plan's task against it
+        source = {"task_file": str(Path(task.source).resolve()), "task_sha256": task.source_sha256,
+                  "grasps_sha256": grasps_sha256(grasps)}
+        if task.start_observed:
+            source["start"] = "observed"
     return Plan(
-        task=result.task.to_dict(),
-        grasps=grasp_entries(result.task.scene.grasps),
+        task=task.to_dict(),
+        grasps=grasps,
+        source=source,
         object_joints=result.task.scene.articulated.joint_names,
         robot_joints=result.task.scene.robot_model.joint_names,
         stats=result.stats(),

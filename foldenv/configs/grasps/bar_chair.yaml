@@ -5,7 +5,7 @@
 # Each is a pose of the tool frame in its link's frame (x approach, fingers close along y, the
 # part held runs along z; xyz in metres, rpy in radians, URDF convention). The robot stands on
 # the chair's right (-y) side.
-object: bar_folding_chair
+object: folding_chair (bar height, seat 0.76 m, back 1.10 m)
 grasps:
   # Back frame: the right tube (x = -tan(back_tilt) * z: on the tube's axis) and the backrest's top edge.
   - {id: back_right_tube_86, link: back_frame, xyz: [-0.2288, -0.2075, 0.8600], rpy: [-0.26, 0.0, 1.5708], note: "right tube at 0.86 m, from the robot's side"}
