@@ -89,6 +89,16 @@ def test_an_edited_grasp_list_and_a_changed_task_file_are_refused(sourced_plan, 
     assert "\n" not in str(err.value) and str(task) in str(err.value)
 
 
+def test_an_observed_start_is_not_compared_with_the_files(sourced_plan):
+    """`foldenv plan --observe` plans from an estimated start: the plan says so, and only that may differ."""
+    doc = json.loads(sourced_plan.read_text())
+    doc["task"]["start"] = {"rear_leg_hinge": 0.01, "seat_hinge": -0.02}
+    with pytest.raises(ConfigError, match=r"task.start "):
+        plan_source(doc, "p.json")
+    doc["source"]["start"] = "observed"
+    assert plan_source(doc, "p.json") == ""
+
+
 def test_an_old_plan_without_a_source_loads_with_a_note(sourced_plan):
     doc = json.loads(sourced_plan.read_text())
     del doc["source"]
