@@ -54,6 +54,19 @@ robot:
 """
 
 
+def replacing(base: str, extra: str) -> str:
+    """`base` with its top-level entries that `extra` gives again replaced by them (a key given
+    twice is an error, not the second winning)."""
+    top = {line.split(":")[0] for line in extra.splitlines() if line and not line[0].isspace()}
+    blocks: list[list[str]] = []
+    for line in base.splitlines(keepends=True):
+        if line[0].isspace():
+            blocks[-1].append(line)
+        else:
+            blocks.append([line])
+    return "".join(line for b in blocks if b[0].split(":")[0] not in top for line in b) + extra
+
+
 def test_small_task_file(tmp_path):
     task = load_task(write(tmp_path, BASE + "start: {seat_hinge: 0.5}\ngoal: folded\nplanner: {seed: 4, time_limit: 10}\n"))
     obj = task.scene.articulated
@@ -114,7 +127,7 @@ PLANNER_FIELDS = "arm_time_limit, fold_step, max_expansions, prismatic_fold_step
     ("object: {grasps: 3}\n", "object.grasps", "must be a string, got 3"),
 ])
 def test_bad_fields(tmp_path, extra, field, what):
-    path = write(tmp_path, BASE + extra)
+    path = write(tmp_path, replacing(BASE, extra))
     msg = one_line_error(path)
     prefix = f"{path}: {field}: " if field else f"{path}: "
     assert msg.startswith(prefix), msg

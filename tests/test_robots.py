@@ -18,7 +18,7 @@ from foldenv.model.gripper import calibration_of
 from foldenv.model.robots import RobotModel, load_robot
 from foldenv.model.task import load_task
 
-PR2_FILE = REPO_ROOT / "configs" / "robots" / "pr2.yaml"
+PR2_FILE = (REPO_ROOT / "configs" / "robots" / "pr2.yaml").resolve()  # load_robot resolves the configs symlink
 
 
 def test_the_pr2_file():

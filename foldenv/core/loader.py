@@ -7,6 +7,12 @@ field path, e.g. `configs/tasks/x.yaml: planner.fold_step: must be > 0, got 0`.
 
 Numbers, booleans and strings are strict: `bool("false")`, `int(1.5)` or a float given as
 the string "0.5" would be silent wrong answers, so they are errors. Floats are finite.
+
+The YAML itself is bounded before anything is built from it (`read_yaml`): a file of at
+most `MAX_FILE_BYTES`, nesting at most `MAX_DEPTH` deep, at most `MAX_NODES` values counted
+with every alias expanded (so a few lines of aliases cannot stand for a billion values), no
+alias to a value that contains it, and no key twice in one mapping (the second would
+silently win). Each refusal is one line naming the file and the line.
 """
 
 from __future__ import annotations
@@ -20,6 +26,7 @@ from typing import Annotated, Any, TypeVar
 
 import yaml
 from pydantic import ConfigDict, Field, Strict, TypeAdapter, ValidationError
+from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 T = TypeVar("T")
 
@@ -45,26 +52,153 @@ Fraction = Annotated[float, Strict(), Field(ge=0, le=1, allow_inf_nan=False)]
 FORBID = ConfigDict(extra="forbid")
 
 
+MAX_FILE_BYTES = 16 * 2**20  # the largest shipped file is under 20 KB
+MAX_DEPTH = 64  # nested mappings and lists; the shipped files nest at most 6 deep
+MAX_NODES = 1_000_000  # values, aliases expanded; the shipped files hold under 10 000
+
+
+class _Refused(yaml.YAMLError):
+    """A YAML file beyond the loader's bounds (or with a key twice); `line` is 1-based."""
+
+    def __init__(self, line: int, problem: str):
+        super().__init__(problem)
+        self.line, self.problem = line, problem
+
+
+class _BoundedLoader(yaml.SafeLoader):
+    """yaml.SafeLoader that refuses, while composing, nesting past MAX_DEPTH and more than
+    MAX_NODES nodes in the text (the composer recurses: 500 levels would be a RecursionError)."""
+
+    def __init__(self, stream):
+        super().__init__(stream)
+        self._depth = 0
+        self._nodes = 0
+
+    def compose_node(self, parent, index):
+        self._depth += 1
+        self._nodes += 1
+        mark = self.peek_event().start_mark
+        if self._depth > MAX_DEPTH:
+            raise _Refused(mark.line + 1, f"nested more than {MAX_DEPTH} deep")
+        if self._nodes > MAX_NODES:
+            raise _Refused(mark.line + 1, f"more than {MAX_NODES} values")
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+
+MERGE_TAG = "tag:yaml.org,2002:merge"
+
+
+def _check_tree(root: Node, loader: yaml.SafeLoader) -> None:
+    """Refuse a node graph that aliases make too deep or too large, or that contains itself,
+    and a mapping that has a key twice. Iterative: an alias chain may be long."""
+    size: dict[int, int] = {}  # id(node) -> nodes below it, itself included, aliases expanded
+    depth: dict[int, int] = {}
+    open_: set[int] = set()  # on the current path: an alias back to one is a cycle
+    stack: list[tuple[Node, bool, tuple]] = [(root, False, ())]
+    while stack:
+        node, done, loc = stack.pop()
+        key = id(node)
+        children = _children(node, loc, loader)
+        if done:
+            open_.discard(key)
+            size[key] = 1 + sum(size[id(c)] for c, _ in children)
+            depth[key] = 1 + max((depth[id(c)] for c, _ in children), default=0)
+            line = node.start_mark.line + 1
+            if depth[key] > MAX_DEPTH:
+                raise _Refused(line, f"nested more than {MAX_DEPTH} deep (with its aliases expanded)")
+            if size[key] > MAX_NODES:
+                raise _Refused(line, f"more than {MAX_NODES} values (with its aliases expanded)")
+            continue
+        if key in size:
+            continue
+        if key in open_:
+            raise _Refused(node.start_mark.line + 1, "an alias to a value that contains it")
+        if isinstance(node, MappingNode):
+            _check_keys(node, loc, loader)
+        open_.add(key)
+        stack.append((node, True, loc))
+        stack.extend((c, False, at) for c, at in children if id(c) not in size)
+
+
+def _scalar_key(node: Node, loader: yaml.SafeLoader) -> Any:
+    """A mapping key as Python sees it (`1` and `0x1`, `a` and "a" are one key)."""
+    if not isinstance(node, ScalarNode):
+        return None
+    try:
+        key = loader.construct_object(node)
+        hash(key)
+        return key
+    except (yaml.YAMLError, TypeError, ValueError):
+        return (node.tag, node.value)
+
+
+def _children(node: Node, loc: tuple, loader: yaml.SafeLoader) -> list[tuple[Node, tuple]]:
+    """The nodes directly inside `node`, each with where it sits (its field path)."""
+    if isinstance(node, SequenceNode):
+        return [(n, loc + (i,)) for i, n in enumerate(node.value)]
+    if isinstance(node, MappingNode):
+        out = []
+        for k, v in node.value:
+            name = _scalar_key(k, loader)
+            out += [(k, loc), (v, loc + (str(name),) if name is not None and k.tag != MERGE_TAG else loc)]
+        return out
+    return []
+
+
+def _check_keys(node: MappingNode, loc: tuple, loader: yaml.SafeLoader) -> None:
+    """A key given twice in one mapping (merge keys `<<` may be overridden: that is their use)."""
+    seen: dict[Any, int] = {}
+    for key_node, _ in node.value:
+        if key_node.tag == MERGE_TAG or (key := _scalar_key(key_node, loader)) is None:
+            continue
+        line = key_node.start_mark.line + 1
+        if key in seen:
+            raise _Refused(line, f"{field_path(loc + (str(key),))}: given twice (first at line {seen[key]}); "
+                                 "the second would silently win")
+        seen[key] = line
+
+
 def read_yaml(path: str | Path) -> Any:
-    """The YAML document in `path`; ConfigError (naming the file) when it cannot be read."""
+    """The YAML document in `path`; ConfigError (naming the file) when it cannot be read,
+    is not YAML, or is beyond the bounds above."""
     path = Path(path)
     if path.is_dir():
         raise ConfigError(f"{path}: is a folder, not a file")
     if not path.is_file():
         raise ConfigError(f"file not found: {path}")
     try:
+        if path.stat().st_size > MAX_FILE_BYTES:
+            raise ConfigError(f"{path}: larger than {MAX_FILE_BYTES // 2**20} MB; not read")
         text = path.read_bytes().decode("utf-8")
     except UnicodeDecodeError:
         raise ConfigError(f"{path}: not a text file (is it binary?)") from None
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read it ({exc.strerror})") from None
+    return parse_yaml(text, str(path))
+
+
+def parse_yaml(text: str, where: str) -> Any:
+    """The YAML document in `text`, with read_yaml's bounds; ConfigError names `where` and the
+    line (the problem as PyYAML says it, never the file's text around it)."""
+    loader = _BoundedLoader(text)
     try:
-        return yaml.safe_load(text)
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        _check_tree(node, loader)
+        return loader.construct_document(node)
+    except _Refused as exc:
+        raise ConfigError(f"{where}: line {exc.line}: {exc.problem}") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise ConfigError(f"{path}: not valid YAML{where}: {problem}") from None
+        where_in = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or type(exc).__name__
+        raise ConfigError(f"{where}: not valid YAML{where_in}: {problem}") from None
+    finally:
+        loader.dispose()
 
 
 def load(path: str | Path, schema: type[T]) -> T:

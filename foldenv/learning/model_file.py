@@ -32,11 +32,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 from gymnasium import spaces
 from safetensors import SafetensorError, safe_open
 
-from foldenv.core.loader import ConfigError
+from foldenv.core.loader import ConfigError, read_yaml
 from foldenv.envs.candidates import FEATURES
 
 FORMAT = "foldenv-model"
@@ -584,9 +583,9 @@ def run(args) -> int:
     training = None
     if cfg_path is not None:
         try:
-            training = yaml.safe_load(cfg_path.read_text())
-        except (OSError, yaml.YAMLError) as exc:
-            raise ConfigError(f"--train-config {cfg_path}: cannot read it as YAML ({_one_line(exc)})") from None
+            training = read_yaml(cfg_path)
+        except ConfigError as exc:
+            raise ConfigError(f"--train-config: {exc}") from None
         if not isinstance(training, dict):
             raise ConfigError(f"--train-config {cfg_path}: not a mapping")
     path = convert(old, args.new, training)
