@@ -191,7 +191,7 @@ def test_robot_renders_in_its_urdf_colours(world):
 
 
 @pytest.mark.parametrize("text, what", [
-    ("object: {grasps: auto, grasp_generation: {spacing: 0}}\n", "object.grasp_generation.spacing: must be > 0, got 0"),
+    ("object: {grasps: auto, grasp_generation: {spacing: 0}}\n", "object.grasp_generation.spacing: must be >= 0.01, got 0"),
     ("object: {grasps: auto, grasp_generation: {tilt: [0]}}\n", "object.grasp_generation.tilt: unknown field"),
     ("object: {grasp_generation: {spacing: 0.1}}\n", "object.grasp_generation: only for `grasps: auto`"),
     ("object: {grasps: autox}\n", "object.grasps: file not found"),

@@ -107,3 +107,88 @@ def test_every_shipped_yaml_file_is_within_the_bounds():
     assert len(files) > 20
     for f in files:
         read_yaml(f)
+
+
+# Sizes derived from an input -----------------------------------------------------------
+@pytest.mark.parametrize("text, field", [
+    ("planner: {fold_step: 1.0e-9}\n", "planner.fold_step: 1e-09 makes a fold lattice of 4.27e+18 values"),
+    ("planner: {fold_step: 1.0e-3}\n", "planner.fold_step: 0.001 makes a fold lattice of"),
+    ("object: {fold_step: {seat_hinge: 1.0e-5}}\n", "object.fold_step.seat_hinge: 1e-05 makes a fold lattice of"),
+])
+def test_a_fold_lattice_past_the_cap_is_refused_naming_the_step(tmp_path, text, field):
+    """planner.fold_step 1e-9 made the stance graph allocate 2.3e9 values (24 GB, then killed)."""
+    path = write(tmp_path, text)
+    msg = one_line_error(load_task, path)
+    assert msg.startswith(f"{path}: {field}") and "at most 1e+06" in msg, msg
+
+
+def test_the_lattice_cap_holds_for_tasks_built_in_memory():
+    from dataclasses import replace
+
+    from foldenv.model.task import MAX_LATTICE
+
+    task = load_task()
+    assert 1 < __import__("math").prod(task.lattice_counts()) <= MAX_LATTICE
+    fine = replace(task, budget=replace(task.budget, fold_step=1e-9))
+    with pytest.raises(ConfigError, match="planner.fold_step: 1e-09 makes a fold lattice"):
+        fine.check_lattice()
+
+
+@pytest.mark.parametrize("text, what", [
+    ("tasks: {n: 100000000}\n", "tasks.n: must be <= 10000, got 100000000"),
+    ("net_arch: [100000000]\n", "net_arch[0]: must be <= 2048, got 100000000"),
+    ("net_arch: [" + ", ".join(["8"] * 17) + "]\n", "net_arch: must have at most 16 item(s)"),
+    ("max_candidates: 1000000\n", "max_candidates: must be <= 4096, got 1000000"),
+    ("ppo: {timesteps: 1000000000000}\n", "ppo.timesteps: must be <= 100000000"),
+    ("ppo: {n_envs: 100000}\n", "ppo.n_envs: must be <= 64, got 100000"),
+    ("bc: {epochs: 1000000000}\n", "bc.epochs: must be <= 100000"),
+    ("ppo: {timesteps: 64, n_steps: 100000, n_envs: 64}\n", "ppo.n_steps: a rollout buffer of n_steps x n_envs x max_candidates"),
+])
+def test_train_config_sizes_are_bounded(tmp_path, text, what):
+    path = write(tmp_path, text)
+    msg = one_line_error(load_train_config, path)
+    assert msg.startswith(f"{path}: {what}"), msg
+
+
+@pytest.mark.parametrize("settings, what", [
+    ("{spacing: 1.0e-9}", "spacing: must be >= 0.01, got 1e-09"),
+    ("{mesh_samples: 1000000000}", "mesh_samples: must be <= 10000"),
+    ("{around: 100000}", "around: must be <= 16"),
+    ("{tilts: [0, 0, 0, 0, 0, 0, 0, 0, 0]}", "tilts: must have at most 8 item(s)"),
+])
+def test_grasp_generation_counts_are_bounded(tmp_path, settings, what):
+    path = write(tmp_path, f"object: {{grasps: auto, grasp_generation: {settings}}}\n")
+    msg = one_line_error(load_task, path)
+    assert msg.startswith(f"{path}: object.grasp_generation.{what}"), msg
+
+
+@pytest.mark.parametrize("argv, flag, what", [
+    (["suite", "--n", "100000000"], "--n", "must be an integer in [1, 10000], got '100000000'"),
+    (["execute", "--trials", "100000000"], "--trials", "must be an integer in [1, 10000]"),
+])
+def test_size_flags_are_bounded(capsys, argv, flag, what):
+    from foldenv.cli.main import main
+
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    assert info.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert f"argument {flag}: {what}" in err, err
+
+
+def test_suite_sizes_are_bounded_in_code_and_spec(tmp_path):
+    from training.suite import draw_suite, load_suite_specs
+
+    with pytest.raises(ConfigError, match=r"^--n: at most 10000 tasks in a suite, got 100000000$"):
+        draw_suite(100_000_000, 1, [load_task()])
+    spec = write(tmp_path, "suites: {a: {seed: 7, n: 100000000, objects: [x.yaml], tasks: out.yaml}}\n")
+    assert one_line_error(load_suite_specs, spec).startswith(f"{spec}: suites.a.n: must be <= 10000")
+
+
+def test_environment_shifts_are_bounded():
+    import gymnasium as gym
+
+    import foldenv  # noqa: F401  registers the environment
+
+    with pytest.raises(ConfigError, match="start_steps: must be <= 1000"):
+        gym.make("foldenv/FoldChair-v0", start_steps=10**12)

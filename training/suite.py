@@ -15,17 +15,23 @@ from typing import Annotated
 import numpy as np
 from pydantic import Field
 
-from foldenv.core.loader import FORBID, ConfigError, Name, PositiveInt, Seed, Str, load
+from foldenv.core.loader import FORBID, ConfigError, Name, Seed, Str, load, positive_int
 from foldenv.core.stance import Configuration, Stance
 from foldenv.model.task import Task, load_task
 from foldenv.sim.world import World
 from training.tasks import TaskRanges, draw_task, family, write_suite
+
+# A suite's size (docs/tasks.md, "Bad input"): 10 000 tasks are a 7 MB file that loads in a few
+# minutes; --n 100000000 drew without end.
+MAX_SUITE_TASKS = 10_000
 
 
 def draw_suite(n: int, seed: int, bases: list[Task], ranges: TaskRanges = TaskRanges(),
                prefix: str = "suite") -> list[Task]:
     if n < 1 or not bases:
         raise ConfigError(f"a suite needs n >= 1 and at least one object, got n={n}, {len(bases)} objects")
+    if n > MAX_SUITE_TASKS:
+        raise ConfigError(f"--n: at most {MAX_SUITE_TASKS} tasks in a suite, got {n}")
     rng = np.random.default_rng(seed)
     return [draw_task(bases[i % len(bases)], ranges, rng, f"{prefix}_{seed}_{i:03d}") for i in range(n)]
 
@@ -58,12 +64,12 @@ class SuiteSpec:
 
     __pydantic_config__ = FORBID
     seed: Seed
-    n: PositiveInt
+    n: positive_int(MAX_SUITE_TASKS)
     objects: Annotated[tuple[Name, ...], Field(min_length=1)]  # task files, taken in turn
     tasks: Name  # the suite file to write
     about: Str = ""  # one line for the suite file's header
     ranges: TaskRanges = TaskRanges()
-    max_draws: PositiveInt | None = None  # draws before giving up on n valid tasks (default 4n)
+    max_draws: positive_int(100 * MAX_SUITE_TASKS) | None = None  # draws before giving up on n valid tasks (default 4n)
 
 
 @dataclass(frozen=True)

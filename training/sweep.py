@@ -16,6 +16,7 @@ and payloads and results picklable.
 from __future__ import annotations
 
 import logging
+import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -86,6 +87,8 @@ def ray_module():
 
 def _run_ray(fn, payloads, workers: int, address: str | None, retries: int, done) -> None:
     ray = ray_module()
+    if address is None:  # a local instance: more workers than CPUs only multiply the memory (~0.5 GB each)
+        workers = min(workers, os.cpu_count() or 1)
     started = not ray.is_initialized()
     if started:
         # Workers inherit this environment (PYTHONPATH included); their output stays out of the

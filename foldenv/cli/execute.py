@@ -22,11 +22,15 @@ from foldenv.validate.replay import validate_plan
 OUTPUTS = ("results.csv", "summary.md", "run.json")
 
 
+MAX_TRIALS = 10_000  # each a run in pybullet dynamics (docs/tasks.md, "Bad input")
+
+
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--task", default=None, help=f"task file (default: the plan's embedded task, else {DEFAULT_TASK})")
     p.add_argument("--plan", default=None, help="plan.json to execute (default: plan the task first)")
     p.add_argument("--seed", type=flags.seed, default=0, help="seed of trial 0; trial k uses seed+k (default: 0)")
-    p.add_argument("--trials", type=flags.positive_int, default=1, help="number of trials (default: 1)")
+    p.add_argument("--trials", type=flags.positive_int_at_most(MAX_TRIALS), default=1,
+                   help=f"number of trials, at most {MAX_TRIALS} (default: 1)")
     p.add_argument("--base-offset", type=flags.nonnegative, default=0.0, metavar="M",
                    help="the object's real base this many metres off the planned one, in a random direction")
     p.add_argument("--base-yaw", type=flags.nonnegative, default=0.0, metavar="DEG",

@@ -41,6 +41,15 @@ def positive_int(text: str) -> int:
     return _parse(text, int, lambda v: v > 0, "must be an integer > 0", "must be an integer > 0")
 
 
+def positive_int_at_most(limit: int):
+    """A count bounded above (a size an input sets): an argparse type."""
+    def parse(text: str) -> int:
+        if positive_int(text) > limit:
+            raise argparse.ArgumentTypeError(f"must be an integer in [1, {limit}], got {text!r}")
+        return int(text)
+    return parse
+
+
 def nonnegative(text: str) -> float:
     """A perturbation magnitude: a finite number >= 0."""
     return _parse(text, float, lambda v: math.isfinite(v) and v >= 0, "must be a number >= 0",

@@ -7,11 +7,12 @@ import argparse
 from foldenv.cli import flags
 from foldenv.core.loader import ConfigError
 from foldenv.model.task import DEFAULT_TASK
-from training.suite import write_drawn_suite, write_spec_suites
+from training.suite import MAX_SUITE_TASKS, write_drawn_suite, write_spec_suites
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--n", type=flags.positive_int, default=100, help="number of tasks (default: %(default)s)")
+    p.add_argument("--n", type=flags.positive_int_at_most(MAX_SUITE_TASKS), default=100,
+                   help=f"number of tasks, at most {MAX_SUITE_TASKS} (default: %(default)s)")
     p.add_argument("--seed", type=flags.seed, default=0, help="seed of the draw (default: %(default)s)")
     p.add_argument("--objects", default=str(DEFAULT_TASK),
                    help="comma-separated task files, each giving an object and a robot placement to vary "

@@ -48,6 +48,18 @@ Str = Annotated[str, Strict()]
 Name = Annotated[str, Strict(), Field(min_length=1)]
 Bool = Annotated[bool, Strict()]
 Fraction = Annotated[float, Strict(), Field(ge=0, le=1, allow_inf_nan=False)]
+
+
+# Sizes an input sets (tasks drawn, network widths, samples): bounded where a larger value
+# could only be a typo that allocates GBs or runs without end; the error names the bound.
+def positive_int(at_most: int) -> Any:
+    return Annotated[int, Strict(), Field(gt=0, le=at_most)]
+
+
+def non_negative_int(at_most: int) -> Any:
+    return Annotated[int, Strict(), Field(ge=0, le=at_most)]
+
+
 # Every schema forbids unknown keys; put this in a dataclass as `__pydantic_config__`.
 FORBID = ConfigDict(extra="forbid")
 

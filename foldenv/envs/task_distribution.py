@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from foldenv.core.assets import CONFIG_DIR
-from foldenv.core.loader import FORBID, ConfigError, NonNegativeFloat, NonNegativeInt, read_yaml, validate
+from foldenv.core.loader import FORBID, ConfigError, NonNegativeFloat, non_negative_int, read_yaml, validate
 from foldenv.model.task import Task, chair_dims, load_task, load_tasks, start_is_goal
 
 DEFAULT_MAX_EPISODE_STEPS = 60
@@ -54,13 +54,17 @@ def _named_as(task: Task, values: tuple[float, ...]) -> str | None:
     return None
 
 
+MAX_SHIFT = 1000
+
+
 @dataclass(frozen=True)
 class DistributionOptions:
     """The variations a TaskDistribution draws (see its docstring), checked like a config file."""
 
     __pydantic_config__ = FORBID
-    start_steps: NonNegativeInt = 0
-    goal_steps: NonNegativeInt = 0
+    # Lattice steps a start or goal may move (a range of 2n + 1 shifts is listed): a fold is 10-20.
+    start_steps: non_negative_int(MAX_SHIFT) = 0
+    goal_steps: non_negative_int(MAX_SHIFT) = 0
     base_jitter: tuple[NonNegativeFloat, NonNegativeFloat, NonNegativeFloat] | None = None  # dx, dy, dyaw
     chair_variants: tuple[dict, ...] = ()
 

@@ -124,6 +124,7 @@ class StanceGraph:
         self.grasp_ids = [g for g, gp in reach.grasps.items() if gp.link in needed]
         self.robot = reach.robot
         self.arms = self.robot.arm_names
+        task.check_lattice()  # a task built in memory (a finer replanning step) is bounded too
         self.steps = task.fold_steps()  # per joint
         self.index = IntersectionIndex(task.budget.samples_per_intersection)
         self.goal = np.array(task.goal)

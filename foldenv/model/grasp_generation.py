@@ -27,8 +27,10 @@ import hashlib
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Annotated
 
 import numpy as np
+from pydantic import Field, Strict
 
 from foldenv.core.loader import (
     FORBID,
@@ -37,8 +39,7 @@ from foldenv.core.loader import (
     Fraction,
     NonNegativeFloat,
     NonNegativeInt,
-    PositiveFloat,
-    PositiveInt,
+    positive_int,
 )
 from foldenv.core.transforms import rpy_of
 from foldenv.model.articulated import ArticulatedObject
@@ -56,18 +57,28 @@ class NoGraspError(ValueError):
     """No part of the object fits the gripper: the message says why."""
 
 
+# Bounds on the candidate count (docs/tasks.md, "Bad input"): positions along a part x tilts x
+# directions around, each compared with the kept ones; far above the defaults (0.25 m, 3, 4, 200).
+MIN_SPACING = 0.01  # m
+MAX_TILTS = 8
+MAX_AROUND = 16
+MAX_MESH_SAMPLES = 10_000
+
+
 @dataclass(frozen=True)
 class GenerationSettings:
     """How candidates are laid out; a task file may set any of these in `object.grasp_generation`."""
 
     __pydantic_config__ = FORBID
-    spacing: PositiveFloat = 0.25  # m between grasps along a long part
+    # m between grasps along a long part; at least 1 cm (finer ones only give near-duplicates, and
+    # a 1e-9 spacing asked for 1e9 candidates)
+    spacing: Annotated[float, Strict(), Field(ge=MIN_SPACING, allow_inf_nan=False)] = 0.25
     # rad: approaches square to the part and turned about the closing axis toward either end of
     # it (a wrist turned along a leg follows it further as it swings)
-    tilts: tuple[Float, ...] = (0.0, math.pi / 4, -math.pi / 4)
-    around: PositiveInt = 4  # approach directions around a cylinder's or a mesh pair's closing axis
+    tilts: Annotated[tuple[Float, ...], Field(max_length=MAX_TILTS)] = (0.0, math.pi / 4, -math.pi / 4)
+    around: positive_int(MAX_AROUND) = 4  # approach directions around a cylinder's or a mesh pair's closing axis
     edge_fill: Fraction = 0.75  # share of the pads' depth a deep part (an edge) fills
-    mesh_samples: PositiveInt = 200  # surface points drawn per mesh
+    mesh_samples: positive_int(MAX_MESH_SAMPLES) = 200  # surface points drawn per mesh
     dedupe_distance: NonNegativeFloat = 0.02  # m: grasps closer than this ...
     dedupe_angle: NonNegativeFloat = math.radians(20.0)  # ... and turned less than this (rad) are the same
     end_grasps: Bool = False  # also grasp long parts end-on (from along their length)

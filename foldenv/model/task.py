@@ -39,7 +39,7 @@ from foldenv.model.gripper import calibration_of
 from foldenv.model.robot import RobotPose
 from foldenv.model.robots import DEFAULT_ROBOT, load_robot
 
-__all__ = ["AUTO", "ConfigError", "DEFAULT_GRASPS", "DEFAULT_TASK", "ObjectSpec", "PlannerBudget", "Scene", "Task",
+__all__ = ["AUTO", "ConfigError", "DEFAULT_GRASPS", "DEFAULT_TASK", "MAX_LATTICE", "ObjectSpec", "PlannerBudget", "Scene", "Task",
            "chair_dims", "load_task", "load_tasks", "start_is_goal", "task_from_dict"]
 
 DEFAULT_TASK = CONFIG_DIR / "tasks" / "fold_chair.yaml"
@@ -199,6 +199,29 @@ class Task:
         b = self.budget
         return tuple(j.fold_step or (b.prismatic_fold_step if j.prismatic else b.fold_step) for j in obj.joints)
 
+    def lattice_counts(self) -> tuple[int, ...]:
+        """Per object joint, how many values its fold lattice holds (its range over its step)."""
+        return tuple(lattice_count(j.upper - j.lower, step) for j, step in zip(self.scene.articulated.joints, self.fold_steps()))
+
+    def check_lattice(self, where: str | None = None) -> None:
+        """ConfigError naming the step's field when the fold lattice (the product over joints of
+        range / step) would hold more than MAX_LATTICE values: the stance graph builds each
+        joint's values as an array, and the search could visit every combination."""
+        counts = self.lattice_counts()
+        total = math.prod(counts)
+        if total <= MAX_LATTICE:
+            return
+        j = int(np.argmax(counts))
+        joint = self.scene.articulated.joints[j]
+        if dict(self.scene.object.fold_step).get(joint.name) is not None:
+            name = f"object.fold_step.{joint.name}"
+        else:
+            name = "planner.prismatic_fold_step" if joint.prismatic else "planner.fold_step"
+        step = self.fold_steps()[j]
+        raise ConfigError(f"{where or self.source}: {name}: {step:g} makes a fold lattice of {total:.3g} values "
+                          f"({joint.name}: {counts[j]:.3g}); at most {MAX_LATTICE:g} (the product over joints "
+                          "of range / step): use a larger step")
+
     def with_seed(self, seed: int) -> Task:
         return replace(self, budget=replace(self.budget, seed=seed))
 
@@ -233,6 +256,18 @@ class Task:
             "goal": obj.as_dict(self.goal),
             "planner": self.budget.__dict__.copy(),
         }
+
+
+# The fold lattice's cap: the product over an object's joints of range / step. The shipped
+# tasks hold at most a few hundred values; 1e6 is a search no time limit finishes, and far
+# below the memory it would take (planner.fold_step 1e-9 asked for 2.3e9 values: 24 GB).
+MAX_LATTICE = 1_000_000
+
+
+def lattice_count(span: float, step: float) -> int:
+    """Values of a lattice of `step` over a range `span` wide, the limits included (an int
+    however large: never an array)."""
+    return int(math.ceil(span / step)) + 2 if step > 0 and math.isfinite(span / step) else MAX_LATTICE + 1
 
 
 def _in_repo(path: Path) -> str:
@@ -406,7 +441,9 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = DATA_ROOT, loc
         raise ConfigError(str(exc)) from None
     if start_is_goal(start, goal):
         raise ConfigError(f"{at}: start equals goal ({obj.as_dict(start)}): there is nothing to plan")
-    return Task(f.name or Path(at).stem, scene, start, goal, f.planner, at)
+    task = Task(f.name or Path(at).stem, scene, start, goal, f.planner, at)
+    task.check_lattice()
+    return task
 
 
 def robot_pose(r: _Robot, at: str, base: Path, loc: tuple = ()) -> RobotPose:
