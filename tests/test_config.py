@@ -166,7 +166,7 @@ def test_missing_and_unreadable_files(tmp_path):
     binary = tmp_path / "model.zip"
     binary.write_bytes(bytes(range(256)) * 4)
     assert one_line_error(binary) == f"{binary}: not a text file (is it binary?)"
-    assert one_line_error(write(tmp_path, "- 1\n- 2\n", "list.yaml")).endswith("must be a mapping, got [1, 2]")
+    assert one_line_error(write(tmp_path, "- 1\n- 2\n", "list.yaml")).endswith("must be a mapping, got a list of 2 item(s)")
     assert one_line_error(write(tmp_path, "5\n", "five.yaml")).endswith("must be a mapping, got 5")
 
 

@@ -30,7 +30,7 @@ def one_line_error(loader, path) -> str:
     with pytest.raises(ConfigError) as info:
         loader(path)
     msg = str(info.value)
-    assert "\n" not in msg and len(msg) < 300, msg
+    assert "\n" not in msg and len(msg) < 400, msg
     return msg
 
 
@@ -192,3 +192,62 @@ def test_environment_shifts_are_bounded():
 
     with pytest.raises(ConfigError, match="start_steps: must be <= 1000"):
         gym.make("foldenv/FoldChair-v0", start_steps=10**12)
+
+
+# Paths and contents of the files read -------------------------------------------------
+EVIL_URDF = """<?xml version="1.0"?>
+<robot name="evil">
+  <link name="base"><collision><geometry><box size="0.4 0.4 0.05"/></geometry></collision></link>
+  <link name="lid">
+    <visual><geometry><mesh filename="{mesh}"/></geometry></visual>
+    <collision><geometry><box size="0.4 0.4 0.02"/></geometry></collision>
+  </link>
+  <joint name="hinge" type="revolute"><parent link="base"/><child link="lid"/>
+    <origin xyz="0 0 0.5"/><axis xyz="0 1 0"/><limit lower="0" upper="1.5" effort="1" velocity="1"/></joint>
+</robot>
+"""
+
+
+@pytest.mark.parametrize("mesh", ["../../../../../../etc/passwd", "/etc/passwd", "file:///etc/passwd",
+                                  "package://etc/passwd", "../outside.stl"])
+def test_an_object_mesh_outside_its_folder_is_refused(tmp_path, mesh):
+    """`<mesh filename="../../etc/passwd">` was followed out of the URDF's folder."""
+    (tmp_path / "outside.stl").write_text("solid x\nendsolid x\n")
+    (tmp_path / "obj").mkdir()
+    (tmp_path / "obj" / "evil.urdf").write_text(EVIL_URDF.format(mesh=mesh))
+    path = write(tmp_path / "obj", "object: {urdf: evil.urdf, grasps: auto}\nstart: {hinge: 0}\ngoal: {hinge: 1.5}\n",
+                 "task.yaml")
+    msg = one_line_error(load_task, path)
+    assert msg.startswith(f"{path}: object.urdf: {tmp_path / 'obj' / 'evil.urdf'}: mesh {mesh!r} resolves outside "
+                          "the URDF's folder"), msg
+
+
+def test_a_mesh_inside_the_folder_or_of_example_robot_data_is_read(tmp_path):
+    from foldenv.core.assets import erd_share
+    from foldenv.model.geometry import check_object_meshes
+
+    folder = tmp_path / "obj"
+    (folder / "meshes").mkdir(parents=True)
+    (folder / "meshes" / "lid.stl").write_text("solid x\nendsolid x\n")
+    check_object_meshes(EVIL_URDF.format(mesh="meshes/lid.stl"), folder)
+    check_object_meshes(EVIL_URDF.format(mesh="meshes/../meshes/lid.stl"), folder)
+    palm = "package://example-robot-data/robots/pr2_description/meshes/gripper_v0/gripper_palm.stl"
+    assert (erd_share() / palm.removeprefix("package://")).is_file()
+    check_object_meshes(EVIL_URDF.format(mesh=palm), folder)
+
+
+@pytest.mark.parametrize("kind", ["task", "eval", "train", "robot"])
+def test_a_text_file_given_as_a_config_is_not_quoted(tmp_path, kind):
+    """A text file (a key file, /etc/passwd) is one YAML string: the error says what it is, not what it says."""
+    path = write(tmp_path, "root:x:0:0:root:/root:/bin/bash\nSECRET_TOKEN=abcdef\n", "passwd")
+    msg = one_line_error(LOADERS[kind], path)
+    assert msg.startswith(f"{path}: must be a mapping, got a string of ") and msg.endswith(
+        " characters (is it a YAML file of `key: value` lines?)"), msg
+    assert "root" not in msg.removeprefix(str(path)) and "SECRET" not in msg
+
+
+def test_a_urdf_that_is_not_xml_is_named_not_quoted(tmp_path):
+    (tmp_path / "bad.urdf").write_text("<robot name='x'>SECRET_TOKEN <link\n")
+    path = write(tmp_path, "object: {urdf: bad.urdf, grasps: auto}\n", "task.yaml")
+    msg = one_line_error(load_task, path)
+    assert msg.startswith(f"{path}: object.urdf (") and "line 1, column 29" in msg and "SECRET" not in msg, msg

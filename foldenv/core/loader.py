@@ -278,7 +278,20 @@ def describe(err: dict, schema: type, where: str, loc: tuple = ()) -> str:
         "list_type": "must be a list",
         "tuple_type": "must be a list",
     }.get(kind, err["msg"])
-    return f"{head}{what}, got {_short(got)}"
+    # The whole document is quoted by kind only: a text file given as a config (a key file,
+    # /etc/passwd) is one long string, and an error message must not repeat it.
+    return f"{head}{what}, got {_short(got) if path else _kind_of(got)}"
+
+
+def _kind_of(value: Any) -> str:
+    """What a YAML document is, without its contents: 'a string of 70 characters', 'a list'."""
+    if isinstance(value, str):
+        return f"a string of {len(value)} characters (is it a YAML file of `key: value` lines?)"
+    if isinstance(value, list):
+        return f"a list of {len(value)} item(s)"
+    if isinstance(value, (bool, int, float)) or value is None:
+        return repr(value)
+    return type(value).__name__
 
 
 def _bound(x: Any) -> str:

@@ -19,7 +19,7 @@ import numpy as np
 from foldenv.core.assets import erd_share
 from foldenv.model.grasps import pose_matrix
 
-__all__ = ["Box", "Cylinder", "Mesh", "Shape", "Sphere", "link_shapes", "resolve_mesh"]
+__all__ = ["Box", "Cylinder", "Mesh", "Shape", "Sphere", "check_object_meshes", "link_shapes", "resolve_mesh"]
 
 CHUNK = 2_000_000  # line-triangle pairs tested at once on a mesh (~50 MB of temporaries)
 
@@ -263,6 +263,31 @@ def resolve_mesh(filename: str, base: Path | None) -> Path:
     if not path.is_file():
         raise ValueError(f"mesh file not found: {path}")
     return path
+
+
+def check_object_meshes(urdf_text: str, folder: Path) -> None:
+    """ValueError naming the mesh when an object URDF's mesh (visual or collision) resolves
+    outside the URDF's folder: `../../etc/passwd` or a `package://` found by walking up past it.
+    Meshes of example-robot-data (`package://example-robot-data/...`) are allowed; a missing
+    mesh is left to whoever reads it (it says so)."""
+    try:
+        root = ET.fromstring(urdf_text)
+    except ET.ParseError:
+        return  # reported, with its line, where the URDF is parsed
+    allowed = [folder.resolve()]
+    try:
+        allowed.append((erd_share() / "example-robot-data").resolve())
+    except FileNotFoundError:
+        pass
+    for mesh in root.iter("mesh"):
+        filename = mesh.get("filename") or ""
+        try:
+            real = resolve_mesh(filename, folder).resolve()
+        except (ValueError, OSError):
+            continue
+        if not any(real == a or a in real.parents for a in allowed):
+            raise ValueError(f"mesh {filename!r} resolves outside the URDF's folder (an object's meshes are "
+                             "read only from there or example-robot-data's package://)")
 
 
 def _load_mesh(path: Path, scale: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

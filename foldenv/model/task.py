@@ -33,6 +33,7 @@ from foldenv.core.loader import (
 from foldenv.core.stance import RESOLUTION
 from foldenv.model.articulated import ArticulatedObject, ObjectError
 from foldenv.model.chair import ChairDims, chair_facts, chair_urdf
+from foldenv.model.geometry import check_object_meshes
 from foldenv.model.grasp_generation import GenerationSettings, NoGraspError, generate, gripper_geometry, robot_gripper
 from foldenv.model.grasps import GraspPoint, load_grasps, parse_grasps
 from foldenv.model.gripper import calibration_of
@@ -404,6 +405,12 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = DATA_ROOT, loc
         urdf = _resolve(o.urdf, base)
         if not urdf.is_file():
             raise ConfigError(f"{at}: object.urdf: file not found: {urdf}")
+        try:
+            check_object_meshes(urdf.read_text(), urdf.parent)
+        except (OSError, UnicodeDecodeError):
+            raise ConfigError(f"{at}: object.urdf: {urdf}: cannot read it as text") from None
+        except ValueError as exc:
+            raise ConfigError(f"{at}: object.urdf: {urdf}: {exc}") from None
         if o.dims != _Dims():
             raise ConfigError(f"{at}: object.dims: only for the generated chair, not with object.urdf")
     grasps = None  # auto
