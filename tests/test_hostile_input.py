@@ -251,3 +251,61 @@ def test_a_urdf_that_is_not_xml_is_named_not_quoted(tmp_path):
     path = write(tmp_path, "object: {urdf: bad.urdf, grasps: auto}\n", "task.yaml")
     msg = one_line_error(load_task, path)
     assert msg.startswith(f"{path}: object.urdf (") and "line 1, column 29" in msg and "SECRET" not in msg, msg
+
+
+# Robots the simulator cannot load whole ------------------------------------------------
+INERTIAL = '<inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial>'
+
+
+def robot_file_for(tmp_path, urdf: str) -> object:
+    """The PR2's robot file with its URDF replaced (the link count is checked before anything else of it)."""
+    from foldenv.core.assets import CONFIG_DIR
+
+    text = (CONFIG_DIR / "robots" / "pr2.yaml").read_text()
+    lines = [ln for ln in text.splitlines() if not ln.startswith(("urdf:", "srdf:"))]
+    return write(tmp_path, "\n".join([f"urdf: {urdf}", *lines]) + "\n", "robot.yaml")
+
+
+@pytest.mark.parametrize("links", [129, 200])
+def test_a_robot_of_more_links_than_pybullet_loads_is_refused_when_read(tmp_path, links):
+    """TIAGo++ (130 links) passed the robot file's checks, then every command ended in
+    `pybullet.error: getLinkState failed` from the gripper calibration."""
+    body = "".join(f'<link name="l{i}">{INERTIAL}</link><joint name="j{i}" type="fixed"><parent link="base_footprint"/>'
+                   f'<child link="l{i}"/></joint>\n' for i in range(1, links))
+    (tmp_path / "many.urdf").write_text(f'<robot name="many"><link name="base_footprint">{INERTIAL}</link>\n{body}</robot>\n')
+    path = robot_file_for(tmp_path, tmp_path / "many.urdf")
+    assert one_line_error(load_robot, path) == (
+        f"{path}: urdf: pybullet loads at most 128 links per body (the root included); many.urdf has {links}")
+
+
+def test_the_tiago_dual_robot_is_refused_in_one_line(tmp_path):
+    from foldenv.core.assets import erd_share
+
+    urdf = erd_share() / "example-robot-data/robots/tiago_description/robots/tiago_dual.urdf"
+    if not urdf.is_file():
+        pytest.skip(f"example-robot-data ships no {urdf.name} here")
+    path = robot_file_for(tmp_path, urdf)
+    assert one_line_error(load_robot, path).endswith(": urdf: pybullet loads at most 128 links per body "
+                                                     "(the root included); tiago_dual.urdf has 130")
+
+
+def test_the_link_cap_is_pybullets(tmp_path):
+    """128 links, the root included, load and answer getLinkState; 129 load and do not."""
+    from foldenv.core.bullet import pybullet as p
+
+    client = p.connect(p.DIRECT)
+    try:
+        for links, loads in ((128, True), (129, False)):
+            body = "".join(f'<link name="l{i}">{INERTIAL}</link><joint name="j{i}" type="fixed"><parent link="l0"/>'
+                           f'<child link="l{i}"/></joint>\n' for i in range(1, links))
+            urdf = tmp_path / f"chain{links}.urdf"
+            urdf.write_text(f'<?xml version="1.0"?>\n<robot name="c"><link name="l0">{INERTIAL}</link>\n{body}</robot>\n')
+            body_id = p.loadURDF(str(urdf), physicsClientId=client)
+            assert p.getNumJoints(body_id, physicsClientId=client) == links - 1
+            if loads:
+                p.getLinkState(body_id, links - 2, physicsClientId=client)
+            else:
+                with pytest.raises(p.error, match="getLinkState failed"):
+                    p.getLinkState(body_id, 0, physicsClientId=client)
+    finally:
+        p.disconnect(client)

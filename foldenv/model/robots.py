@@ -109,6 +109,11 @@ class UrdfJoint:
     velocity: float | None = None
 
 
+# pybullet's cap on one multibody: a URDF of 129 links (TIAGo++ has 130) loads, and then
+# getLinkState fails for every link (measured with pybullet 3.2.7).
+MAX_BULLET_LINKS = 128
+
+
 def parse_urdf(text: str) -> tuple[dict[str, UrdfJoint], list[str]]:
     """The URDF's joints by name and its link names (as the file gives them)."""
     root = ET.fromstring(text)
@@ -200,6 +205,9 @@ class RobotModel:
             joints, links = parse_urdf(self.urdf_text)
         except (OSError, ET.ParseError, ValueError, AttributeError) as exc:
             raise bad("urdf", f"cannot read {self.urdf} as a URDF ({exc})") from None
+        if len(links) > MAX_BULLET_LINKS:  # it would load, then every getLinkState fail
+            raise bad("urdf", f"pybullet loads at most {MAX_BULLET_LINKS} links per body (the root included); "
+                              f"{self.urdf.name} has {len(links)}")
         self.urdf_joints, self.urdf_links = joints, links
         link_set = set(links)
         if spec.base_link not in link_set:
