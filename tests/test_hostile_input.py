@@ -17,7 +17,8 @@ from foldenv.cli.main import build_parser, main
 from foldenv.core.assets import CONFIG_DIR, DATA_ROOT
 from foldenv.core.loader import ConfigError
 from foldenv.core.plan import grasps_sha256, text_sha256
-from foldenv.model.task import DEFAULT_TASK, load_task, plan_source
+from foldenv.model.embedded_task import plan_source
+from foldenv.model.task import DEFAULT_TASK, load_task
 
 OLD_PLAN = Path(__file__).parent / "data" / "plan_7c15d1f.json.gz"
 

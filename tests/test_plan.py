@@ -196,25 +196,29 @@ def test_plan_with_a_planner_bug_exits_2_and_keeps_the_invalid_plan(tmp_path, he
     """The original bug put back (every free-arm move shortcut to one unchecked straight line):
     `plan` must not report success, and keeps the plan under another name for debugging."""
     monkeypatch.setattr(ArmMotionPlanner, "shorten", lambda self, path, seed, rounds=None: [path[0], path[-1]])
-    (tmp_path / "plan.json").write_text("from an older run")
+    run = tmp_path / "run"  # a folder of foldenv's outputs only: a run may clear it
+    run.mkdir()
+    (run / "plan.json").write_text("from an older run")
     assert main(["plan", "--task", _task_file(tmp_path, heldout["heldout_1000_003"]), "--no-render",
-                 "--out", str(tmp_path)]) == 2
+                 "--out", str(run)]) == 2
     out = capsys.readouterr().out
     assert "INVALID plan" in out and "collision" in out
-    assert not (tmp_path / "plan.json").exists()
-    kept = json.loads((tmp_path / "plan.invalid.json").read_text())
+    assert not (run / "plan.json").exists()
+    kept = json.loads((run / "plan.invalid.json").read_text())
     assert validate_plan(kept) and kept["stats"]["status"] == "solved"
 
 
 @pytest.mark.slow
 def test_plan_no_render_writes_a_valid_plan_and_removes_an_old_gif(tmp_path, heldout, capsys):
+    run = tmp_path / "run"  # a folder of foldenv's outputs only: a run may clear it
+    run.mkdir()
     for name in ("plan.gif", "plan.invalid.json"):
-        (tmp_path / name).write_text("from an older run")
+        (run / name).write_text("from an older run")
     assert main(["plan", "--task", _task_file(tmp_path, heldout["heldout_1000_003"]), "--no-render",
-                 "--out", str(tmp_path)]) == 0
+                 "--out", str(run)]) == 0
     assert "valid: replayed densely" in capsys.readouterr().out
-    assert not (tmp_path / "plan.gif").exists() and not (tmp_path / "plan.invalid.json").exists()
-    assert main(["validate", str(tmp_path / "plan.json")]) == 0
+    assert not (run / "plan.gif").exists() and not (run / "plan.invalid.json").exists()
+    assert main(["validate", str(run / "plan.json")]) == 0
 
 
 def test_chair_from_its_left_side(tmp_path, capsys):

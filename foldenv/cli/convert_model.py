@@ -4,10 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import yaml
-
-from foldenv.core.loader import ConfigError
-from foldenv.learning.model_file import SUFFIX, _one_line
+from foldenv.core.loader import ConfigError, read_yaml
+from foldenv.learning.model_file import SUFFIX
 from foldenv.learning.model_save import convert
 
 
@@ -27,9 +25,9 @@ def run(args) -> int:
     training = None
     if cfg_path is not None:
         try:
-            training = yaml.safe_load(cfg_path.read_text())
-        except (OSError, yaml.YAMLError) as exc:
-            raise ConfigError(f"--train-config {cfg_path}: cannot read it as YAML ({_one_line(exc)})") from None
+            training = read_yaml(cfg_path)
+        except ConfigError as exc:
+            raise ConfigError(f"--train-config: {exc}") from None
         if not isinstance(training, dict):
             raise ConfigError(f"--train-config {cfg_path}: not a mapping")
     path = convert(old, args.new, training)

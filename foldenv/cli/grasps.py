@@ -19,10 +19,11 @@ from foldenv.cli import flags
 from foldenv.core.loader import ConfigError
 from foldenv.graph.grasp_validity import check_grasps, validity_figure
 from foldenv.graph.reachability import Reachability
+from foldenv.model.auto_grasps import generated_grasps
 from foldenv.model.grasp_generation import Generated, gripper_geometry, robot_gripper
 from foldenv.model.grasps import write_grasps
 from foldenv.model.gripper import calibration_of, fit_grasps
-from foldenv.model.task import DEFAULT_TASK, generated_grasps, load_task
+from foldenv.model.task import DEFAULT_TASK, load_task
 from foldenv.sim.world import World
 
 

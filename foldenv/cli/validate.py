@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 
 from foldenv.cli.common import EXIT_FAIL, goal_line, trust_arg
-from foldenv.model.task import load_task, plan_source, task_of_plan
+from foldenv.model.embedded_task import plan_source, task_of_plan
+from foldenv.model.task import load_task
 from foldenv.planning.plan_io import read_plan
 from foldenv.validate.replay import validate_plan
 

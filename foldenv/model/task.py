@@ -7,7 +7,6 @@ file and the field.
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, fields, replace
@@ -31,17 +30,18 @@ from foldenv.core.loader import (
     read_yaml,
     validate,
 )
-from foldenv.core.plan import grasps_sha256, text_sha256
+from foldenv.core.plan import text_sha256
 from foldenv.core.stance import RESOLUTION
 from foldenv.model.articulated import ArticulatedObject, ObjectError
+from foldenv.model.auto_grasps import auto_grasps
 from foldenv.model.chair import ChairDims, chair_facts, chair_urdf
-from foldenv.model.grasp_generation import GenerationSettings, NoGraspError, generate, gripper_geometry, robot_gripper
-from foldenv.model.grasps import GraspPoint, load_grasps, parse_grasps
-from foldenv.model.gripper import calibration_of
+from foldenv.model.geometry import check_object_meshes
+from foldenv.model.grasp_generation import GenerationSettings, NoGraspError
+from foldenv.model.grasps import GraspPoint, load_grasps
 from foldenv.model.robot import RobotPose
 from foldenv.model.robots import DEFAULT_ROBOT, load_robot
 
-__all__ = ["AUTO", "ConfigError", "DEFAULT_GRASPS", "DEFAULT_TASK", "ObjectSpec", "PlannerBudget", "Scene", "Task",
+__all__ = ["AUTO", "ConfigError", "DEFAULT_GRASPS", "DEFAULT_TASK", "MAX_LATTICE", "ObjectSpec", "PlannerBudget", "Scene", "Task",
            "chair_dims", "load_task", "load_tasks", "start_is_goal", "task_from_dict"]
 
 DEFAULT_TASK = CONFIG_DIR / "tasks" / "fold_chair.yaml"
@@ -162,35 +162,6 @@ class Scene:
         return out
 
 
-def auto_grasps(scene: Scene) -> dict[str, GraspPoint]:
-    """`grasps: auto`: the grasp points `generated_grasps` gives."""
-    return {g.grasp.id: g.grasp for g in generated_grasps(scene)}
-
-
-def generated_grasps(scene: Scene, fresh: bool = False) -> list:
-    """`grasps: auto`: candidates generated from the links' collision geometry for the robot's
-    gripper, the list the robot's side of a symmetric object calls for, as
-    `foldenv.model.grasp_generation.Generated`.
-    `fresh`: generate again, not from this process's cache (to time it)."""
-    spec = scene.object
-    base = scene.robot_base_position()
-    # The robot matters only by its side of the root link's planes (and its gripper): spec's
-    # equality leaves out `named`.
-    side = tuple(np.sign(np.round(np.linalg.solve(spec.pose_matrix(), [*base, 1.0])[:3], 9)))
-    key = (spec, repr(spec.named), scene.robot.file, side)
-    if fresh or key not in _AUTO_CACHE:
-
-        gripper = robot_gripper(scene.robot_model)
-        _AUTO_CACHE[key] = generate(spec.urdf_text(), gripper_geometry(gripper), spec.generation, obj=scene.articulated,
-                                    base=spec.urdf_dir, calib=calibration_of(gripper), toward=base)
-    return list(_AUTO_CACHE[key])
-
-
-# Generated lists per (object section, robot file, robot's side): the same object in many tasks
-# of a process (a suite, the tests) is generated once per side.
-_AUTO_CACHE: dict = {}
-
-
 @dataclass(frozen=True)
 class Task:
     name: str
@@ -207,6 +178,29 @@ class Task:
         obj = self.scene.articulated
         b = self.budget
         return tuple(j.fold_step or (b.prismatic_fold_step if j.prismatic else b.fold_step) for j in obj.joints)
+
+    def lattice_counts(self) -> tuple[int, ...]:
+        """Per object joint, how many values its fold lattice holds (its range over its step)."""
+        return tuple(lattice_count(j.upper - j.lower, step) for j, step in zip(self.scene.articulated.joints, self.fold_steps()))
+
+    def check_lattice(self, where: str | None = None) -> None:
+        """ConfigError naming the step's field when the fold lattice (the product over joints of
+        range / step) would hold more than MAX_LATTICE values: the stance graph builds each
+        joint's values as an array, and the search could visit every combination."""
+        counts = self.lattice_counts()
+        total = math.prod(counts)
+        if total <= MAX_LATTICE:
+            return
+        j = int(np.argmax(counts))
+        joint = self.scene.articulated.joints[j]
+        if dict(self.scene.object.fold_step).get(joint.name) is not None:
+            name = f"object.fold_step.{joint.name}"
+        else:
+            name = "planner.prismatic_fold_step" if joint.prismatic else "planner.fold_step"
+        step = self.fold_steps()[j]
+        raise ConfigError(f"{where or self.source}: {name}: {step:g} makes a fold lattice of {total:.3g} values "
+                          f"({joint.name}: {counts[j]:.3g}); at most {MAX_LATTICE:g} (the product over joints "
+                          "of range / step): use a larger step")
 
     def with_seed(self, seed: int) -> Task:
         return replace(self, budget=replace(self.budget, seed=seed))
@@ -242,6 +236,18 @@ class Task:
             "goal": obj.as_dict(self.goal),
             "planner": self.budget.__dict__.copy(),
         }
+
+
+# The fold lattice's cap: the product over an object's joints of range / step. The shipped
+# tasks hold at most a few hundred values; 1e6 is a search no time limit finishes, and far
+# below the memory it would take (planner.fold_step 1e-9 asked for 2.3e9 values: 24 GB).
+MAX_LATTICE = 1_000_000
+
+
+def lattice_count(span: float, step: float) -> int:
+    """Values of a lattice of `step` over a range `span` wide, the limits included (an int
+    however large: never an array)."""
+    return int(math.ceil(span / step)) + 2 if step > 0 and math.isfinite(span / step) else MAX_LATTICE + 1
 
 
 def _in_repo(path: Path) -> str:
@@ -378,6 +384,12 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = DATA_ROOT, loc
         urdf = _resolve(o.urdf, base)
         if not urdf.is_file():
             raise ConfigError(f"{at}: object.urdf: file not found: {urdf}")
+        try:
+            check_object_meshes(urdf.read_text(), urdf.parent)
+        except (OSError, UnicodeDecodeError):
+            raise ConfigError(f"{at}: object.urdf: {urdf}: cannot read it as text") from None
+        except ValueError as exc:
+            raise ConfigError(f"{at}: object.urdf: {urdf}: {exc}") from None
         if o.dims != _Dims():
             raise ConfigError(f"{at}: object.dims: only for the generated chair, not with object.urdf")
     grasps = None  # auto
@@ -418,7 +430,9 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = DATA_ROOT, loc
         raise ConfigError(str(exc)) from None
     if start_is_goal(start, goal):
         raise ConfigError(f"{at}: start equals goal ({obj.as_dict(start)}): there is nothing to plan")
-    return Task(f.name or Path(at).stem, scene, start, goal, f.planner, at)
+    task = Task(f.name or Path(at).stem, scene, start, goal, f.planner, at)
+    task.check_lattice()
+    return task
 
 
 def robot_pose(r: _Robot, at: str, base: Path, loc: tuple = ()) -> RobotPose:
@@ -459,57 +473,3 @@ def load_tasks(path: str | Path) -> list[Task]:
     data = read_yaml(path)
     suite = validate(_Suite, {"tasks": data} if isinstance(data, list) else data, str(path))
     return [task_from_dict(t, str(path), path.parent, ("tasks", i)) for i, t in enumerate(suite.tasks)]
-
-
-def _normalised(task: dict) -> dict:
-    """A task document with its file paths absolute (a relative one: to the current folder, else the package's data)."""
-    task = json.loads(json.dumps(task))
-    obj, robot = task.get("object", {}), task.get("robot", {})
-    for section, key in ((obj, "grasps"), (obj, "urdf"), (robot, "file")):
-        v = section.get(key)
-        if isinstance(v, str) and v != AUTO:
-            section[key] = str((Path(v) if Path(v).exists() else DATA_ROOT / v).resolve())
-    return {k: task.get(k) for k in ("name", "object", "robot", "start", "goal")}
-
-
-def plan_source(doc: dict, where: str = "plan") -> str:
-    """Check a plan's embedded task against the task file it records it was planned from.
-
-    Returns a one-line note when there is nothing to check against (an older plan recording no
-    source, or its file not found here); raises ConfigError naming the plan, the file and the first
-    field that differs when the embedded task (or grasp list) is not the one planned from the file."""
-    src = doc.get("source")
-    if src is None:
-        return f"note: {where} records no task source (written before plans did): judged against its embedded task"
-    if "grasps" in doc and src.get("grasps_sha256") not in (None, grasps_sha256(doc["grasps"])):
-        raise ConfigError(f"{where}: grasps: the embedded grasp list's sha256 is not the one recorded when it was "
-                          "planned (source.grasps_sha256): the plan was edited; --trust-plan to judge it as it is")
-    file = Path(src["task_file"])
-    if not file.is_file():
-        return f"note: {where}: its task file {file} is not here: judged against its embedded task"
-    changed = text_sha256(file.read_bytes()) != src["task_sha256"]
-    ours, theirs = _normalised(doc["task"]), _normalised(load_task(file).to_dict())
-    if src.get("start") == "observed":
-        ours.pop("start"), theirs.pop("start")
-    for key in ours:
-        if ours[key] != theirs[key]:
-            why = "the file changed since it was planned (its sha256 differs)" if changed else \
-                "the file is unchanged (same sha256): the plan was edited"
-            raise ConfigError(f"{where}: task.{key} {json.dumps(ours[key])[:120]} is not {file}'s "
-                              f"{json.dumps(theirs[key])[:120]}: {why}; --trust-plan to judge it as it is")
-    return ""
-
-
-def task_of_plan(doc: dict, where: str = "plan", task: Task | None = None) -> Task:
-    """The task a plan is checked against: its embedded task (or `task`), with the plan's
-    embedded grasps when it has them (older plans have none: their task's own grasps).
-    Raises ConfigError naming `where` and the field."""
-    if "grasps" not in doc:
-        return task or task_from_dict(doc["task"], f"{where}: task")
-
-    def embedded(link_names) -> dict[str, GraspPoint]:
-        return parse_grasps(doc["grasps"], link_names, where)
-
-    if task is None:
-        return task_from_dict(doc["task"], f"{where}: task", grasp_list=embedded)
-    return replace(task, scene=task.scene.with_grasps(embedded(task.scene.articulated.link_names)))

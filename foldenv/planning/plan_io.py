@@ -10,8 +10,8 @@ from pathlib import Path
 
 from foldenv.core.plan import STEP_KINDS, Plan, PlanFileError, PlanStep, check_plan, grasps_sha256, read_plan  # noqa: F401
 from foldenv.core.stance import Stance
+from foldenv.model.embedded_task import task_of_plan  # noqa: F401  (old path)
 from foldenv.model.grasps import grasp_entries
-from foldenv.model.task import task_of_plan  # noqa: F401  (old path)
 from foldenv.planning.plan_task import PlanResult
 
 

@@ -35,10 +35,11 @@ import numpy as np
 from foldenv.core.bullet import pybullet as p
 from foldenv.core.plan import PlanFileError, check_plan
 from foldenv.core.stance import RESOLUTION, Stance
+from foldenv.model.embedded_task import task_of_plan
 from foldenv.model.kinematics import arm_kinematics
 from foldenv.model.robots import RobotModel
 from foldenv.model.rules import hold_needs, may_move
-from foldenv.model.task import Task, task_of_plan
+from foldenv.model.task import Task
 from foldenv.sim.world import World
 
 POS_TOL = 0.005  # m

@@ -1,7 +1,7 @@
 """`foldenv view`: a plan, an execution's results or a task's grasps in 3-D, in the browser (viser).
 
 The scene is the validator's: a `World` (foldenv.sim.world) of the plan's embedded task (the
-plan's own grasp list, foldenv.model.task.task_of_plan) is put in each waypoint's state with
+plan's own grasp list, foldenv.model.embedded_task.task_of_plan) is put in each waypoint's state with
 the calls the replay makes (`set_robot`, `set_object`, `set_fingers`), and every link is drawn
 where pybullet puts it, with the meshes pybullet loaded (no second kinematics).
 

@@ -1,7 +1,7 @@
 """The viewer: a viser server with the scene, a timeline over the plan and its GUI panel.
 
 `open_viewer(plan, ...)` reads the plan (foldenv.core.plan.read_plan), takes its embedded task
-with its own grasp list (foldenv.model.task.task_of_plan), replays it with the validator
+with its own grasp list (foldenv.model.embedded_task.task_of_plan), replays it with the validator
 (foldenv.validate.validate_plan) unless told not to, and starts a `Viewer`; without a plan it
 shows a task's start and which of its grasps an arm reaches (foldenv.graph.grasp_validity).
 The server runs in its own threads until `Viewer.close()`.
@@ -16,7 +16,8 @@ from pathlib import Path
 from foldenv.core.plan import as_plan_dict, read_plan
 from foldenv.graph.grasp_validity import Verdict, check_grasps
 from foldenv.graph.reachability import Reachability
-from foldenv.model.task import Task, load_task, task_of_plan
+from foldenv.model.embedded_task import task_of_plan
+from foldenv.model.task import Task, load_task
 from foldenv.sim.world import World
 from foldenv.validate import Violation, validate_plan
 from foldenv.view.scene import GREEN, RED, GraspFrames, SceneDrawing, camera
