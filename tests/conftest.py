@@ -7,9 +7,12 @@ after each test. Tests that add bodies or change collision filters use `fresh_wo
 
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 import pytest
 
+from foldenv.core.loader import ConfigError
 from foldenv.graph.reachability import Reachability
 from foldenv.model.robots import load_robot
 from foldenv.model.task import load_task
@@ -86,3 +89,19 @@ def arms(shared_reach):
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+def write(tmp_path, text: str, name: str = "config.yaml"):
+    """A file of the dedented text in tmp_path (the bad-input tests' configs)."""
+    path = tmp_path / name
+    path.write_text(textwrap.dedent(text))
+    return path
+
+
+def one_line_error(loader, path) -> str:
+    """The ConfigError `loader(path)` raises, asserted to be one line (and not a file's worth)."""
+    with pytest.raises(ConfigError) as info:
+        loader(path)
+    msg = str(info.value)
+    assert "\n" not in msg and len(msg) < 400, msg
+    return msg

@@ -7,9 +7,8 @@ Each is refused in one line naming the file (or flag) and the field or line.
 
 from __future__ import annotations
 
-import textwrap
-
 import pytest
+from conftest import one_line_error, write
 
 from foldenv.core.assets import CONFIG_DIR, MODEL_DIR
 from foldenv.core.loader import MAX_DEPTH, MAX_NODES, ConfigError, read_yaml
@@ -18,21 +17,6 @@ from foldenv.model.robots import load_robot
 from foldenv.model.task import load_task
 from training.config import load_train_config
 from training.evaluate import load_eval_config
-
-
-def write(tmp_path, text: str, name: str = "config.yaml"):
-    path = tmp_path / name
-    path.write_text(textwrap.dedent(text))
-    return path
-
-
-def one_line_error(loader, path) -> str:
-    with pytest.raises(ConfigError) as info:
-        loader(path)
-    msg = str(info.value)
-    assert "\n" not in msg and len(msg) < 400, msg
-    return msg
-
 
 LOADERS = {
     "task": load_task,

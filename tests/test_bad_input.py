@@ -7,11 +7,11 @@ from __future__ import annotations
 
 import subprocess
 import sys
-import textwrap
 from dataclasses import replace
 
 import gymnasium as gym
 import pytest
+from conftest import one_line_error, write
 
 import foldenv  # noqa: F401  registers the environment
 from foldenv.cli.main import main
@@ -20,20 +20,6 @@ from foldenv.core.loader import ConfigError
 from foldenv.model.task import load_task
 from training.config import load_train_config
 from training.evaluate import load_eval_config
-
-
-def write(tmp_path, text: str, name: str = "config.yaml"):
-    path = tmp_path / name
-    path.write_text(textwrap.dedent(text))
-    return path
-
-
-def one_line_error(loader, path) -> str:
-    with pytest.raises(ConfigError) as info:
-        loader(path)
-    msg = str(info.value)
-    assert "\n" not in msg, msg
-    return msg
 
 
 @pytest.mark.parametrize("text, field, what", [
