@@ -14,6 +14,8 @@ $(STAMP): pyproject.toml constraints.txt
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -c constraints.txt torch==2.13.0
 	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[test,ray]'
+	# Compile the planner's numba kernels once into their on-disk cache (about 25 s; else the first plan pays it).
+	$(BIN)/python -c "from foldenv.graph.state_checks import warm_up; print(f'compiled the planner kernels in {warm_up():.0f} s')"
 	touch $(STAMP)
 
 demo: setup

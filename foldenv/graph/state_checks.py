@@ -9,10 +9,16 @@ Every check is counted in the world's work: `collision_checks` (all), `collision
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
+from foldenv.model.kinematics import arm_kinematics
+from foldenv.model.task import load_task
 from foldenv.sim.sphere_model import CLEAR, HIT, Context, sphere_model
 from foldenv.sim.world import World
+from planners.ik import solve_ik
+from planners.serial_chain import tool_pose
 
 
 class StateChecks:
@@ -82,3 +88,27 @@ class StateChecks:
             return np.full(len(Q), -1)
         v = ctx.check_many(Q, margin)
         return np.where(v == CLEAR, 1, np.where(v == HIT, 0, -1))
+
+
+def warm_up() -> float:
+    """Compile the planner's numba kernels (sphere model, arm chains) into numba's on-disk cache by
+    running each once on the default task; returns the seconds it took. Without it the first
+    planning process on a machine spends about 20 s compiling (`make setup` runs this)."""
+    t = time.perf_counter()
+    task = load_task()
+    world = World(task.scene)
+    try:
+        checks = StateChecks(world, task.scene.grasps)
+        arm = world.robot_model.arm_names[0]
+        k = world.robot_model.arm(arm)
+        world.set_object(task.start)
+        ctx = checks.context(arm)
+        q = np.array(k.home, float)
+        if ctx is not None:
+            ctx.check(q, 0.0)
+            ctx.check_many(np.stack([q, q]), 0.0)
+        chain = arm_kinematics(world.robot_model, arm, task.scene.robot)
+        solve_ik(chain, chain.base @ tool_pose(chain.chain, q), q, np.random.default_rng(0))
+    finally:
+        world.close()
+    return time.perf_counter() - t
