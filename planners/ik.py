@@ -24,6 +24,33 @@ class IKSettings:
     restarts: int = 8
 
 
+class SeedMemo:
+    """What the descent from a seed gave, per (target, seed, settings): a solution or a miss.
+
+    The descent from a seed is deterministic, so a repeat of the same query (the search asks
+    most of its IK queries again, from other stances) is answered without descending; random
+    restarts depend on the draws and are never memoised. Keys are the exact values (no
+    rounding): an answer is the one the descent would give. Bounded: cleared when full."""
+
+    MISS = np.empty(0)
+
+    def __init__(self, cap: int = 200_000):
+        self.cap = cap
+        self.hits = 0
+        self._table: dict = {}
+
+    def get(self, key):
+        out = self._table.get(key)
+        if out is not None:
+            self.hits += 1
+        return out
+
+    def put(self, key, value) -> None:
+        if len(self._table) >= self.cap:
+            self._table.clear()
+        self._table[key] = value
+
+
 def _wrap(theta: np.ndarray, continuous, near: np.ndarray | None = None) -> np.ndarray:
     """Continuous joints: the equivalent angle nearest `near` (or nearest 0)."""
     for k in continuous:
@@ -38,10 +65,12 @@ def solve_ik(
     seed: np.ndarray | None,
     rng: np.random.Generator,
     settings: IKSettings = IKSettings(),
+    memo: SeedMemo | None = None,
 ) -> np.ndarray | None:
     """Joint angles putting the tool frame at `target` (4x4, world), or None.
 
-    Tries the seed first, then `settings.restarts` random starts drawn from `rng`.
+    Tries the seed first, then `settings.restarts` random starts drawn from `rng` (drawn
+    whatever happens, so that `rng` moves on alike). `memo` answers a repeated seed's descent.
     """
     target = np.asarray(target, dtype=float)
     if target.shape != (4, 4):
@@ -53,8 +82,18 @@ def solve_ik(
     goal = arm.base_inv @ target
     starts = [] if seed is None else [np.asarray(seed, dtype=float)]
     starts += [arm.sample(rng) for _ in range(settings.restarts + (seed is None))]
+    key = None  # the memo's key while the seed's descent is still to be made
+    if memo is not None and seed is not None:
+        key = (target.tobytes(), starts[0].tobytes(), settings)
+        known = memo.get(key)
+        if known is not None:
+            if len(known):
+                return known.copy()
+            starts, key = starts[1:], None  # the seed's descent fails: on to the restarts
     for start in starts:
         theta = _descend(arm, goal, np.clip(start, arm.lower, arm.upper), settings)
+        if key is not None and theta is None:
+            memo.put(key, SeedMemo.MISS)
         if theta is not None:
             # Nearest the seed, so a chain of seeded solves moves continuously.
             theta = _wrap(theta, arm.continuous, None if seed is None else np.asarray(seed, float))
@@ -63,7 +102,11 @@ def solve_ik(
                     theta[k] -= 2 * np.pi
                 elif theta[k] < arm.lower[k]:
                     theta[k] += 2 * np.pi
-            return np.clip(theta, arm.lower, arm.upper)
+            theta = np.clip(theta, arm.lower, arm.upper)
+            if key is not None:
+                memo.put(key, theta.copy())
+            return theta
+        key = None  # past the seed: restarts depend on the draws
     return None
 
 

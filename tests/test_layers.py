@@ -34,9 +34,10 @@ LAYERS = [
     "foldenv.cli",
     "foldenv.config", "foldenv.set_policy", "foldenv.plan_io",
 ]
-# Imports inside functions: optional or heavy dependencies a caller may not need.
+# Imports inside functions: optional or heavy dependencies a caller may not need
+# (toppra pulls matplotlib.pyplot: ~3 s on every CLI start that never times a path).
 LAZY_OK = {"torch", "ray", "sb3_contrib", "stable_baselines3", "matplotlib", "imageio", "PIL", "coal", "trimesh", "safetensors",
-           "viser"}
+           "viser", "toppra"}
 # Own modules that import torch at module level: loaded inside the function that needs a model.
 HEAVY = {"foldenv.learning.set_policy"}
 

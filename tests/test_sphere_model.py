@@ -12,10 +12,14 @@ import pytest
 from conftest import HOME_Q, reset
 from scipy.spatial import ConvexHull
 
+from foldenv.core.bullet import pybullet as p
 from foldenv.core.stance import Configuration, Stance, WorldState
-from foldenv.sim.sphere_fit import _slab_spheres
-from foldenv.sim.sphere_model import CLEAR, HIT, UNSURE, sphere_model
-from foldenv.sim.world import PLAN_MARGIN, World
+from foldenv.graph.reachability import Reachability
+from foldenv.sim.convex_distance import APART, BETWEEN, CLOSER, classify_gap, overlap_bound
+from foldenv.sim.sphere_fit import _box_piece, _slab_spheres
+from foldenv.sim.sphere_kernels import _exact
+from foldenv.sim.sphere_model import CLEAR, EXACT_HIT_PAD, EXACT_PAD, HIT, UNSURE, sphere_model
+from foldenv.sim.world import PENETRATION_TOL, PLAN_MARGIN, World
 
 
 @pytest.fixture
@@ -118,3 +122,175 @@ def test_a_scene_it_cannot_fit_falls_back_to_pybullet(tmp_path, task, monkeypatc
             assert sm.sphere_model(w) is None
     finally:
         w.close()
+
+
+def _near_contact_states(w, r, arm, rng, n):
+    """Arm configurations from centimetres to fractions of a millimetre from a collision: the
+    midpoints of a bisection between a colliding and a free configuration."""
+    out = []
+    while len(out) < n:
+        a, b = r.arms[arm].sample(rng), r.arms[arm].sample(rng)
+        w.set_arm(arm, a)
+        ca = w.collision() is not None
+        w.set_arm(arm, b)
+        if ca == (w.collision() is not None):
+            continue
+        hit, free = (a, b) if ca else (b, a)
+        for k in range(12):
+            mid = 0.5 * (hit + free)
+            w.set_arm(arm, mid)
+            if w.collision() is None:
+                free = mid
+            else:
+                hit = mid
+            if k >= 4:
+                out.append(mid)
+    return out
+
+
+def test_the_exact_stage_agrees_with_pybullet_near_contact(shared_world, shared_reach, task):
+    """Near contact the spheres are unsure and the convex pieces (GJK) decide: a CLEAR there is
+    clear in pybullet too, at every threshold the planner uses, and most such states get an answer."""
+    w, r = shared_world, shared_reach
+    rng = np.random.default_rng(11)
+    counts = {CLEAR: 0, HIT: 0, UNSURE: 0}
+    try:
+        reset(w, task)
+        for arm in r.robot.arm_names:
+            ctx = r.checks.context(arm)
+            ctx.static_margin = PLAN_MARGIN  # the scene without the arm is clear (reset puts it so)
+            links = r.robot.arm(arm).links
+            for q in _near_contact_states(w, r, arm, rng, 40):
+                for margin in (0.0, PENETRATION_TOL, PLAN_MARGIN):
+                    v = ctx.check(q, margin)
+                    counts[v] += 1
+                    w.set_arm(arm, q)
+                    exact = w.collision(margin=margin)
+                    if v == CLEAR:
+                        assert not _moving_hit(exact, links), f"CLEAR near contact where pybullet finds: {exact}"
+                    if v == HIT:
+                        assert exact is not None
+    finally:
+        reset(w, task)
+    n = sum(counts.values())
+    assert counts[UNSURE] < 0.5 * n, counts  # the spheres alone leave most of these unsure
+
+
+def test_piece_distances_are_pybullets(shared_world, shared_reach, task):
+    """Each link pair's distance by its fitted pieces (GJK) is pybullet's closest distance: never
+    above it by EXACT_PAD (so CLEAR is pybullet's), never below it by EXACT_HIT_PAD (so HIT is)."""
+    w, r = shared_world, shared_reach
+    m = r.checks.spheres
+    rng = np.random.default_rng(5)
+    compared = overlapped = 0
+    try:
+        reset(w, task)
+        for trial in range(32):
+            arm = r.robot.arm_names[trial % 2]
+            ctx = r.checks.context(arm)
+            q = r.arms[arm].sample(rng)
+            ctx.check(q, 0.0)  # places the moving links' poses
+            w.set_arm(arm, q)
+
+            def exact(a, b, apart, closer, ctx=ctx):
+                return _exact(a, b, 0, apart, closer, False, *ctx.exact)
+
+            for a, b, kind in ctx.pairs:
+                if kind == 2:
+                    continue
+                on_object = b >= m.n_robot
+                la = w.robot_links[m.robot_links[a]]
+                lb = w.object_links[m.object_links[b - m.n_robot]] if on_object else w.robot_links[m.robot_links[b]]
+                pts = p.getClosestPoints(bodyA=w.robot, bodyB=w.object_body if on_object else w.robot, distance=0.03,
+                                         linkIndexA=la, linkIndexB=lb, physicsClientId=w.client)
+                if not pts:
+                    assert exact(a, b, 0.03 - 1e-3, -1.0) == CLEAR, "GJK closer than pybullet's search radius"
+                    continue
+                d = min(pt[8] for pt in pts)
+                assert exact(a, b, d + EXACT_PAD, -1.0) != CLEAR, f"GJK farther than pybullet ({d:.4f})"
+                assert exact(a, b, 1.0, d - EXACT_HIT_PAD) != HIT, f"GJK closer than pybullet ({d:.4f})"
+                if d > 0:
+                    assert exact(a, b, d - 1e-3, -1.0) == CLEAR, f"GJK much closer than pybullet ({d:.4f})"
+                    compared += 1
+                else:
+                    overlapped += 1
+    finally:
+        reset(w, task)
+    assert compared > 20 and overlapped > 5, (compared, overlapped)
+
+
+def test_gjk_on_boxes():
+    """Two unit boxes a known distance apart, turned about the axis between them."""
+    A = np.eye(4)
+    for gap in (0.3, 0.01, 0.0005):
+        for turn in (0.0, 0.4, np.pi / 4):
+            B = np.eye(4)
+            c, s = np.cos(turn), np.sin(turn)
+            B[:3, :3] = [[1, 0, 0], [0, c, -s], [0, s, c]]
+            B[0, 3] = 1.0 + gap
+            pa, pb = _box_piece(np.eye(4), np.full(3, 0.5)), _box_piece(np.eye(4), np.full(3, 0.5))
+            v = np.vstack([pa.verts, pb.verts])
+            args = (v, 0, 8, 0.0, A, v, 8, 16, 0.0, B)
+            assert classify_gap(*args, gap - 1e-6, -1.0) == APART
+            assert classify_gap(*args, 1.0, gap + 1e-6) == CLOSER
+            assert classify_gap(*args, gap + 1e-6, gap - 1e-6) == BETWEEN
+            ax = np.vstack([pa.axes, pb.axes])
+            assert overlap_bound(*args, ax, 0, 3, ax, 3, 6) == pytest.approx(-gap)
+    B = np.eye(4)
+    B[0, 3] = 0.99  # 1 cm deep
+    pa = _box_piece(np.eye(4), np.full(3, 0.5))
+    v = np.vstack([pa.verts, pa.verts])
+    args = (v, 0, 8, 0.0, A, v, 8, 16, 0.0, B)
+    assert classify_gap(*args, 0.0, -1.0) == BETWEEN  # the raw boxes overlap: no depth from GJK
+    assert classify_gap(v, 0, 8, 0.001, A, v, 8, 16, 0.001, B, 0.0, -0.001) == CLOSER  # grown by 1 mm each
+    ax = np.vstack([pa.axes, pa.axes])
+    assert overlap_bound(v, 0, 8, 0.0, A, v, 8, 16, 0.0, B, ax, 0, 3, ax, 3, 6) == pytest.approx(0.01)
+
+
+def test_fold_waypoints_checked_by_the_model_are_pybullets(task, default_plan):
+    """The scene check of a fold (both arms and the object moving) answers CLEAR only where
+    pybullet finds the whole scene clear: on the default plan's fold waypoints, and on the same
+    waypoints with the object turned off them (the arms then strain against it, or miss)."""
+    w = World(task.scene)
+    try:
+        checks = Reachability(w, seed=0).checks
+        rng = np.random.default_rng(2)
+        folds = [seg for step in default_plan.plan for seg in step.path.segments if seg.kind == "fold"]
+        assert folds
+        fast = total = 0
+        for seg in folds:
+            for robot, obj in zip(seg.robot, seg.object):
+                for off in (0.0, 0.05, -0.05):
+                    obj_q = np.array(obj) + off * rng.uniform(-1, 1, len(obj))
+                    before = w.work["collision_checks_fast"]
+                    reason = checks.scene_collision(seg.grasped_before, robot, obj_q)
+                    if off == 0.0:  # the plan's own waypoints: the model should answer them
+                        fast += w.work["collision_checks_fast"] - before
+                        total += 1
+                    w.set_object(obj_q)
+                    w.set_robot(robot)
+                    w.set_grasped(seg.grasped_before)
+                    assert (reason is None) == (w.collision() is None), (reason, off)
+        assert fast > 0.8 * total, (fast, total)
+    finally:
+        w.close()
+
+
+def test_the_ik_memo_answers_as_a_fresh_descent(shared_reach):
+    """A repeated seed's descent comes from the memo: the same solution, the same draws taken."""
+    from planners.ik import SeedMemo, solve_ik
+    from planners.serial_chain import tool_pose
+
+    k = shared_reach.arms["right"]
+    rng = np.random.default_rng(4)
+    queries = [(k.base @ tool_pose(k.chain, k.sample(rng)), k.sample(rng)) for _ in range(30)]
+    memo = SeedMemo()
+    for _ in range(2):
+        for target, seed in queries:
+            a, b = np.random.default_rng(9), np.random.default_rng(9)
+            with_memo, plain = solve_ik(k, target, seed, a, memo=memo), solve_ik(k, target, seed, b)
+            assert (with_memo is None) == (plain is None)
+            if plain is not None:
+                assert np.array_equal(with_memo, plain)
+            assert a.random() == b.random()  # the restarts were drawn either way
+    assert memo.hits == len(queries)

@@ -6,9 +6,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import toppra as ta
-import toppra.algorithm as algo
-import toppra.constraint as constraint
 
 from foldenv.execution.settings import ExecSettings
 from foldenv.model.robots import load_robot
@@ -59,6 +56,10 @@ def step_phases(step: dict, vlim: np.ndarray, alim: np.ndarray, finger_speed: fl
 
 
 def _timed_path(robot, fingers, objq, vlim, alim) -> Phase:
+    import toppra as ta  # it imports matplotlib.pyplot (seconds): only where a path is timed
+    import toppra.algorithm as algo  # as above
+    import toppra.constraint as constraint  # as above
+
     # Densify so the cubic spline through the waypoints stays within millimetres of the checked
     # straight segments between them (its overshoot is a fraction of the spacing).
     rows = [np.hstack([robot[0], fingers[0], objq[0]])]

@@ -26,7 +26,7 @@ from foldenv.model.rules import hold_needs, may_move
 from foldenv.sim.world import PENETRATION_TOL, PLAN_MARGIN, World
 from planners.arm_motion import ArmMotionPlanner, ArmMotionSettings, densify
 from planners.closed_chain import ClosedChainSettings, interpolate_closed_chain
-from planners.ik import IKSettings, solve_ik
+from planners.ik import IKSettings, SeedMemo, solve_ik
 from planners.search import Failure
 from planners.serial_chain import tool_pose
 
@@ -100,6 +100,9 @@ class Reachability:
         self.work = world.work
         self.robot = world.robot_model
         self.arms = {arm: arm_kinematics(self.robot, arm, world.scene.robot) for arm in self.robot.arm_names}
+        # The search asks most IK queries again (the same grasp, object and seed from another
+        # stance): a seed's descent is answered from here (`work.ik_cache_hits`).
+        self._ik_memo = {arm: SeedMemo() for arm in self.robot.arm_names}
         self._grasp_pose = {g: gp.pose() for g, gp in self.grasps.items()}
         # A fold's waypoints are `chain.object_step` rad apart, and `chain.prismatic_step` m for a prismatic joint.
         c = settings.chain
@@ -131,7 +134,11 @@ class Reachability:
         The chain is the model pybullet moves: `_check_kinematics` compared them once."""
         self.work["ik_solves"] += 1
         k = self.arms[arm]
-        q = solve_ik(k, target, seed, rng, settings or self.settings.ik)
+        memo = self._ik_memo[arm]
+        hits = memo.hits
+        q = solve_ik(k, target, seed, rng, settings or self.settings.ik, memo)
+        if memo.hits > hits:
+            self.work["ik_cache_hits"] += 1
         if q is None:
             self.work["ik_failures"] += 1
             return None
@@ -264,12 +271,13 @@ class Reachability:
         """Finger values per arm (arm order): closed on each held grasp, open when free, or as given."""
         return tuple(angles.get(arm, self.world.holding_angle(arm, held.get(arm))) for arm in self.robot.arm_names)
 
-    def _sweep_fingers(self, arm: str, a0: float, a1: float) -> str | None:
-        """Check the fingers moving from a0 to a1 where the world stands; None when clear."""
+    def _sweep_fingers(self, arm: str, a0: float, a1: float, q) -> str | None:
+        """Check the fingers moving from a0 to a1, the arm at q and the rest where the world
+        stands; None when clear."""
         c = self.world.calibration[arm]
         n = max(1, int(np.ceil(abs(a1 - a0) / FINGER_STEP)), int(np.ceil(abs(c.gap(a1) - c.gap(a0)) / FINGER_GAP_STEP)))
         ctx = self.checks.context(arm)
-        q = np.array(self.world.get_robot())[self.robot.slot(arm)]
+        q = np.asarray(q, float)
         for k in range(n + 1):
             reason = self.checks.collision(ctx, arm, q, 0.0, finger=a0 + (a1 - a0) * k / n)
             if reason:
@@ -372,11 +380,11 @@ class Reachability:
         opened = self.world.calibration[arm].open
         # Open fingers narrowed to clear the part at the pre-grasp pose, the approach, then closing.
         reason = (self._straight(arm, [q_pre], rest, obj_q, held_before, opened)
-                  or self._sweep_fingers(arm, opened, fit.clear)
+                  or self._sweep_fingers(arm, opened, fit.clear, q_pre)
                   or self._straight(arm, line, rest, obj_q, held_before, fit.clear))
         if not reason:
             self.world.set_grasped(held_after)
-            reason = self._sweep_fingers(arm, fit.clear, fit.closed)
+            reason = self._sweep_fingers(arm, fit.clear, fit.closed, line[-1])
         if reason:
             return Failure(f"collision approaching {g} with the {arm} gripper: {reason}", "collision")
         planner = self.arm_planner(arm, rest, obj_q, held_before)
@@ -411,9 +419,9 @@ class Reachability:
         # The pads leave the part as the fingers open to clear it; the retreat and the full
         # opening are checked with the gripper holding nothing.
         self.place(a)
-        reason = (self._sweep_fingers(arm, fit.closed, fit.clear)
+        reason = (self._sweep_fingers(arm, fit.closed, fit.clear, q_grasp)
                   or self._straight(arm, line, rest, obj_q, after, fit.clear)
-                  or self._sweep_fingers(arm, fit.clear, opened))
+                  or self._sweep_fingers(arm, fit.clear, opened, line[-1]))
         if reason:
             return Failure(f"collision retreating from {g} with the {arm} gripper: {reason}", "collision")
         robot = [a.robot_q] + [joined(rest, arm, q) for q in line] + [joined(rest, arm, q_pre)]
@@ -459,8 +467,8 @@ class Reachability:
                 robot[slot] = r
             return robot
 
-        def check(q, robot):
-            return self.state_collision(WorldState(Configuration(a.stance, tuple(q)), tuple(robot)))
+        def check(q, robot):  # the whole scene moves: the sphere model's scene check, pybullet where unsure
+            return self.checks.scene_collision(held, robot, q)
 
         stops = [np.array(a.object_q)] + [np.array(x) for x in (stops or [])] + [np.array(b.object_q)]
         path = interpolate_closed_chain(stops, np.array(a.robot_q), solve, check, self.settings.chain, self._chain_scale)

@@ -32,10 +32,14 @@ class StateChecks:
         # None where the scene has shapes the model cannot fit: then every state goes to pybullet.
         self.spheres = sphere_model(world)
         self._contexts: dict = {}
+        self._bodies = world.body_count()  # the bodies the model knows: with any other, pybullet answers
+
+    def _modelled(self) -> bool:
+        return self.spheres is not None and self.world.body_count() == self._bodies
 
     def context(self, arm: str) -> Context | None:
         """The sphere model's context for `arm` moving in the world as it stands now (cached)."""
-        if self.spheres is None:
+        if not self._modelled():
             return None
         w = self.world
         robot_q = w.get_robot()
@@ -81,6 +85,45 @@ class StateChecks:
         if reason is None and ctx is not None:
             ctx.static_margin = max(ctx.static_margin, margin)  # the standing pairs are clear at this margin
         return reason
+
+    def scene_collision(self, held: dict[str, str], robot_q, object_q) -> str | None:
+        """What the world state (robot_q, the object at object_q, `held`: arm -> grasp id) hits,
+        in pybullet's words, or None: the whole scene at margin 0, as World.collision after
+        placing it. The sphere model answers CLEAR for the holding arms and the object moving
+        together (a fold's waypoint); anything else is pybullet's check, which is left placed."""
+        ctx = self._scene_context(held, robot_q, object_q)
+        if ctx is not None and ctx.static_margin >= 0.0:
+            row = [x for arm in ctx.arms for x in (*self.robot.arm_q(robot_q, arm), ctx.fingers[arm])]
+            if ctx.check(np.array(row + list(object_q), float), 0.0) == CLEAR:
+                self._fast(True)
+                return None
+        w = self.world
+        w.set_object(object_q)
+        w.set_robot(robot_q)
+        w.set_grasped(held)
+        reason = w.collision()
+        if reason is None and ctx is not None:
+            ctx.static_margin = max(ctx.static_margin, 0.0)
+        return reason
+
+    def _scene_context(self, held: dict[str, str], robot_q, object_q) -> Context | None:
+        """The context of the holding arms and the object moving (cached per stance and the
+        standing arms' joints)."""
+        if not held or not self._modelled():
+            return None
+        w, rm = self.world, self.robot
+        arms = tuple(a for a in rm.arm_names if a in held)
+        fingers = {a: w.holding_angle(a, held.get(a)) for a in rm.arm_names}
+        standing = tuple(v for a in rm.arm_names if a not in held for v in rm.arm_q(robot_q, a))
+        key = ("scene", tuple(sorted(held.items())), standing)
+        ctx = self._contexts.get(key)
+        if ctx is None:
+            if len(self._contexts) >= 512:
+                self._contexts.clear()
+            pads = frozenset((pad, self.grasps[g].link) for a, g in held.items() for pad in rm.arm(a).gripper.pad_links)
+            ctx = self._contexts[key] = self.spheres.context(arms, robot_q, object_q, fingers, pads, object_moves=True)
+            ctx.fingers = fingers
+        return ctx
 
     def sure_many(self, ctx: Context | None, Q: np.ndarray, margin: float) -> np.ndarray:
         """The model's sure answers for rows of Q: 1 free, 0 collides, -1 not sure (or not vouched)."""

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
@@ -124,6 +124,41 @@ def _slab_spheres(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarra
     return np.array(outer_c), np.array(outer_r), np.array(inner_c).reshape(-1, 3), np.array(inner_r)
 
 
+# pybullet grows a mesh's convex hull by a collision margin: the distances it reports between two
+# meshes are their hulls' less 2 mm, between a mesh and a box less 1 mm (measured on the PR2's
+# links). The exact stage's pieces carry it as their radius, so their distances are pybullet's.
+MESH_MARGIN = 1e-3
+_MAX_AXES = 48  # face normals kept per piece for overlap_bound (any subset still bounds the depth)
+
+
+@dataclass(frozen=True)
+class Piece:
+    """One convex collision shape of a link, in the link's frame: the hull of `verts` grown by
+    `radius` contains the shape (equals it for meshes' hulls, boxes and spheres; a cylinder is
+    its circumscribed prism), and `axes` are face normals to project on."""
+
+    verts: np.ndarray  # (n, 3)
+    radius: float
+    axes: np.ndarray  # (k, 3), unit
+
+
+def _hull_piece(points: np.ndarray) -> Piece:
+    points = np.unique(np.round(np.asarray(points, float), 9), axis=0)
+    try:
+        hull = ConvexHull(points)
+    except (QhullError, ValueError):  # flat: every point, no face normals of its own
+        return Piece(points, MESH_MARGIN, np.zeros((0, 3)))
+    normals = np.unique(np.round(hull.equations[:, :3], 6), axis=0)
+    if len(normals) > _MAX_AXES:  # the largest faces' normals carry the tightest bounds; keep an even spread
+        normals = normals[np.linspace(0, len(normals) - 1, _MAX_AXES).astype(int)]
+    return Piece(points[hull.vertices], MESH_MARGIN, normals / np.linalg.norm(normals, axis=1, keepdims=True))
+
+
+def _box_piece(T: np.ndarray, h: np.ndarray) -> Piece:
+    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float) * h
+    return Piece(corners @ T[:3, :3].T + T[:3, 3], 0.0, T[:3, :3].T.copy())
+
+
 @dataclass
 class Part:
     """One link's collision shapes in its link frame: outer and inner spheres, and boxes
@@ -140,6 +175,7 @@ class Part:
     obb_h: np.ndarray  # its half extents
     planes: np.ndarray  # (k, 4): the faces n.x + d <= 0 of the convex hull of all the link's shapes
     solid: bool  # the hull is the link's one shape (a point inside it is inside the shape)
+    pieces: list = field(default_factory=list)  # Piece per shape: the exact stage's (convex_distance)
 
     def bound(self) -> tuple[np.ndarray, float]:
         """A sphere around everything (centre in the link frame, radius)."""
@@ -195,7 +231,7 @@ def link_parts(urdf_text: str, resolve, boxes_exact: bool) -> dict[str, Part]:
     root = ET.fromstring(urdf_text)
     out = {}
     for link in root.iter("link"):
-        oc, orr, ic, ir, bT, bh, hull_pts = [], [], [], [], [], [], []
+        oc, orr, ic, ir, bT, bh, hull_pts, pieces = [], [], [], [], [], [], [], []
         for col in link.findall("collision"):
             T = _origin(col)
             g = col.find("geometry")
@@ -204,6 +240,7 @@ def link_parts(urdf_text: str, resolve, boxes_exact: bool) -> dict[str, Part]:
             shape = g[0]
             if shape.tag == "box":
                 h = np.array([float(v) for v in shape.get("size").split()]) / 2
+                pieces.append(_box_piece(T, h))
                 if boxes_exact:
                     bT.append(T)
                     bh.append(h)
@@ -215,6 +252,7 @@ def link_parts(urdf_text: str, resolve, boxes_exact: bool) -> dict[str, Part]:
                 orr.append([r])
                 ic.append(T[None, :3, 3])
                 ir.append([r])
+                pieces.append(Piece(T[None, :3, 3].copy(), r, np.zeros((0, 3))))
                 hull_pts.append(T[None, :3, 3] + r * np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1)
                                                                 for sz in (-1, 1)], float))  # its bounding cube
                 continue
@@ -230,6 +268,8 @@ def link_parts(urdf_text: str, resolve, boxes_exact: bool) -> dict[str, Part]:
                 raise ValueError(f"unsupported collision geometry <{shape.tag}> in link {link.get('name')}")
             pts = pts @ T[:3, :3].T + T[:3, 3]
             hull_pts.append(pts)
+            if shape.tag != "box":
+                pieces.append(_hull_piece(pts))
             c, r, cin, rin = _slab_spheres(pts)
             oc.append(c)
             orr.append(r)
@@ -240,7 +280,8 @@ def link_parts(urdf_text: str, resolve, boxes_exact: bool) -> dict[str, Part]:
                 np.vstack(oc) if oc else np.zeros((0, 3)), np.concatenate(orr) if orr else np.zeros(0),
                 np.vstack(ic) if ic else np.zeros((0, 3)), np.concatenate(ir) if ir else np.zeros(0),
                 np.array(bT).reshape(-1, 4, 4), np.array(bh).reshape(-1, 3),
-                _dop(hull_pts, bT, bh), *_obb(hull_pts, bT, bh), *_hull_planes(hull_pts, bT, bh, len(oc) + len(bT)))
+                _dop(hull_pts, bT, bh), *_obb(hull_pts, bT, bh), *_hull_planes(hull_pts, bT, bh, len(oc) + len(bT)),
+                pieces)
     return out
 
 

@@ -13,7 +13,11 @@ import math
 import numpy as np
 from numba import njit
 
+from foldenv.sim import kernel_cache
+from foldenv.sim.convex_distance import APART, CLOSER, classify_gap, overlap_bound
 from planners.serial_chain import mul4
+
+kernel_cache.refresh()  # before any kernel here or in the modules it calls loads its cache
 
 CLEAR, HIT, UNSURE = 0, 1, 2
 
@@ -174,24 +178,67 @@ def place_parts(poses, parts, oc_l, os_, ic_l, is_, bT_l, bs, bound_c, oc, ic, b
 
 
 @njit(cache=True)
+def _exact(a, b, kind, apart, closer, depth, poses, pp, pv, pvs, prad, pax, paxs):
+    """The exact stage for parts a and b, piece by piece (GJK): CLEAR where every pair of pieces
+    is provably farther apart than `apart` (kind >= 2: part a's lowest point above the floor
+    z = apart), HIT where one is provably closer than `closer`, else UNSURE. With `depth`, pieces
+    that overlap are still CLEAR where they provably interpenetrate less than -apart."""
+    if pp[a] == pp[a + 1] or pp[b] == pp[b + 1]:
+        return UNSURE
+    Ta = poses[a]
+    if kind >= 2:
+        low = 1e300
+        for i in range(pp[a], pp[a + 1]):
+            for k in range(pvs[i], pvs[i + 1]):
+                low = min(low, Ta[2, 0] * pv[k, 0] + Ta[2, 1] * pv[k, 1] + Ta[2, 2] * pv[k, 2] + Ta[2, 3] - prad[i])
+        return CLEAR if low > apart else (HIT if low < closer else UNSURE)
+    Tb = poses[b]
+    out = CLEAR
+    for i in range(pp[a], pp[a + 1]):
+        for j in range(pp[b], pp[b + 1]):
+            r = classify_gap(pv, pvs[i], pvs[i + 1], prad[i], Ta, pv, pvs[j], pvs[j + 1], prad[j], Tb, apart, closer)
+            if r == APART:
+                continue
+            if r == CLOSER:
+                return HIT
+            if depth and overlap_bound(pv, pvs[i], pvs[i + 1], prad[i], Ta, pv, pvs[j], pvs[j + 1], prad[j], Tb,
+                                       pax, paxs[i], paxs[i + 1], pax, paxs[j], paxs[j + 1]) < -apart:
+                continue
+            out = UNSURE  # another piece pair may still show a collision
+    return out
+
+
+@njit(cache=True)
 def _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pad_thr, clear_pad, hit_pad,
-             dop_n, dop_o, fixed, obbT, obb_h, aabb_lo, aabb_hi, near, hp, hs, solid):
+             dop_n, dop_o, fixed, obbT, obb_h, aabb_lo, aabb_hi, near, hp, hs, solid, exact, exact_pad, exact_hit_pad):
     """CLEAR, HIT or UNSURE for the part pairs (a, b, kind), the parts already placed.
 
-    kind 0: a pair that collides closer than `thr`; kind 1: a pad on the link it holds
-    (closer than `pad_thr`); kind 2: part a against the floor (z = 0), closer than `thr`.
+    kind 0: a pair that collides closer than `thr`; kind 1: a pad on the link it holds, or two
+    of the object's links (closer than `pad_thr`); kind 2: part a against the floor (z = 0),
+    closer than `thr`; kind 3: the same closer than `pad_thr` (the object's links).
     """
     unsure = False
     for p in range(pairs.shape[0]):
         a, b, kind = pairs[p, 0], pairs[p, 1], pairs[p, 2]
-        if kind == 2:
+        if kind >= 2:  # part a against the floor: an arm's link (kind 2), an object's (kind 3)
+            t = thr if kind == 2 else pad_thr
+            low = 1e9  # the lowest point of its outer spheres and boxes (exact)
             for i in range(os_[a], os_[a + 1]):
-                if oc[i, 2] - orr[i] <= thr + clear_pad:
-                    for k in range(is_[a], is_[a + 1]):
-                        if ic[k, 2] - irr[k] < thr - hit_pad:
-                            return HIT
-                    unsure = True
-                    break
+                low = min(low, oc[i, 2] - orr[i])
+            for j in range(bs[a], bs[a + 1]):
+                z = bT[j, 2, 3] - abs(bT[j, 2, 0]) * bh[j, 0] - abs(bT[j, 2, 1]) * bh[j, 1] - abs(bT[j, 2, 2]) * bh[j, 2]
+                if z < t - hit_pad:
+                    return HIT
+                low = min(low, z)
+            if low > t + clear_pad:
+                continue
+            for k in range(is_[a], is_[a + 1]):
+                if ic[k, 2] - irr[k] < t - hit_pad:
+                    return HIT
+            v = _exact(a, a, kind, t + exact_pad, min(t, 0.0) - exact_hit_pad, False, *exact)
+            if v == HIT:
+                return HIT
+            unsure = unsure or v == UNSURE
             continue
         t = thr if kind == 0 else pad_thr
         if fixed[b]:  # the moving link's bounding sphere against the fixed part's box, by index (no views)
@@ -219,17 +266,23 @@ def _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pa
                     break
             if apart and os_[b + 1] == os_[b]:
                 continue
-        if fixed[b] and _dop_clear(a, b, oc, orr, os_, bc, bound_r, dop_n, dop_o, t + clear_pad):
+        # The sphere tests see part a's spheres only: a part with boxes (a moving object link) goes on.
+        spheres_only = bs[a + 1] == bs[a]
+        if spheres_only and fixed[b] and _dop_clear(a, b, oc, orr, os_, bc, bound_r, dop_n, dop_o, t + clear_pad):
             continue
-        if fixed[b] and _hull_clear(a, b, oc, orr, os_, hp, hs, t + clear_pad):
+        if spheres_only and fixed[b] and _hull_clear(a, b, oc, orr, os_, hp, hs, t + clear_pad):
             continue
-        if _pair_sd(a, b, oc, orr, os_, ic, irr, is_, bT, bh, bs, False) > t + clear_pad:
+        if spheres_only and _pair_sd(a, b, oc, orr, os_, ic, irr, is_, bT, bh, bs, False) > t + clear_pad:
             continue
         if _pair_sd(a, b, oc, orr, os_, ic, irr, is_, bT, bh, bs, True) < t - hit_pad:
             return HIT
         if fixed[b] and solid[b] and _hull_hit(a, b, ic, irr, is_, hp, hs, t - hit_pad):
             return HIT
-        unsure = True
+        # Only a pad on its held link touches by design: elsewhere an overlap is left to pybullet.
+        v = _exact(a, b, kind, t + exact_pad, min(t, 0.0) - exact_hit_pad, kind == 1, *exact)
+        if v == HIT:
+            return HIT
+        unsure = unsure or v == UNSURE
     return UNSURE if unsure else CLEAR
 
 
@@ -237,7 +290,7 @@ def _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pa
 def verdicts(Q, poses, mov_part, mov_parent, mov_origin, mov_revolute, mov_axis, mov_qi, mov_scale, mov_offset,
              oc_l, orr, os_, ic_l, irr, is_, bT_l, bh, bs, bound_c, bound_r, oc, ic, bT, bc,
              pairs, thr, pad_thr, clear_pad, hit_pad, dop_n, dop_o, fixed, obbT_l, obb_h, obbT,
-             aabb_lo, aabb_hi, hp, hs, solid, out):
+             aabb_lo, aabb_hi, hp, hs, solid, exact, exact_pad, exact_hit_pad, out):
     """out[k]: the verdict for the moving arm at Q[k] (the fixed parts placed beforehand).
 
     A fixed part is looked at only where the box around the moving parts' bounding spheres
@@ -268,7 +321,8 @@ def verdicts(Q, poses, mov_part, mov_parent, mov_origin, mov_revolute, mov_axis,
                 gap += e * e
             near[b] = math.sqrt(gap) <= reach
         out[k] = _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pad_thr,
-                          clear_pad, hit_pad, dop_n, dop_o, fixed, obbT, obb_h, aabb_lo, aabb_hi, near, hp, hs, solid)
+                          clear_pad, hit_pad, dop_n, dop_o, fixed, obbT, obb_h, aabb_lo, aabb_hi, near, hp, hs, solid,
+                          exact, exact_pad, exact_hit_pad)
 
 
 @njit(cache=True)

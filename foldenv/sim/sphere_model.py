@@ -32,9 +32,13 @@ from foldenv.sim.sphere_fit import DOP_DIRECTIONS, Part, link_parts, motion, urd
 from foldenv.sim.sphere_kernels import CLEAR, HIT, UNSURE, place_parts, verdicts
 from foldenv.sim.world import PENETRATION_TOL
 
-__all__ = ["CLEAR", "CLEAR_PAD", "HIT", "HIT_PAD", "UNSURE", "Context", "SphereModel", "sphere_model"]
+__all__ = ["CLEAR", "CLEAR_PAD", "EXACT_HIT_PAD", "EXACT_PAD", "HIT", "HIT_PAD", "UNSURE", "Context", "SphereModel", "sphere_model"]
 
 CLEAR_PAD = 3e-3  # m added to the outer spheres: pybullet's 1 mm hull margin and a safety buffer
+EXACT_PAD = 0.25e-3  # m beyond the threshold the convex pieces must be apart: pybullet's rounding
+# m within the threshold the pieces must come for a certain collision: pybullet's distances run up
+# to 0.7 mm above the pieces' (measured), never more than 4 um below.
+EXACT_HIT_PAD = 1e-3
 HIT_PAD = 2e-3  # m an inner sphere must penetrate beyond the threshold to be a certain collision
 
 
@@ -60,6 +64,8 @@ class SphereModel:
 
         self.robot_model = robot_model
         self.obj = articulated
+        self.obj_urdf = scene_object.urdf_text()
+        self.obj_may_touch = {frozenset(pair) for pair in articulated.may_touch}
         robot_parts = link_parts(robot_model.urdf_text, resolve_robot, boxes_exact=True)
         object_parts = link_parts(scene_object.urdf_text(), resolve_object, boxes_exact=True)
         self.robot_links = list(robot_parts)
@@ -103,6 +109,14 @@ class SphereModel:
         self.bound_c = np.array([b[0] for b in bounds]).reshape(-1, 3)
         self.bound_r = np.array([b[1] for b in bounds])
         self.n_parts = len(parts)
+        # The exact stage's convex pieces (foldenv.sim.convex_distance), in their links' frames.
+        pieces = [pc for p in parts for pc in p.pieces]
+        self.pp = np.cumsum([0] + [len(p.pieces) for p in parts]).astype(np.int64)
+        self.pv = stack([pc.verts for pc in pieces], (-1, 3))
+        self.pvs = np.cumsum([0] + [len(pc.verts) for pc in pieces]).astype(np.int64)
+        self.prad = np.array([pc.radius for pc in pieces], float)
+        self.pax = stack([pc.axes for pc in pieces], (-1, 3))
+        self.paxs = np.cumsum([0] + [len(pc.axes) for pc in pieces]).astype(np.int64)
 
     def robot_link_poses(self, values: dict[str, float]) -> dict[str, np.ndarray]:
         """World pose of every robot link for joint values by name (others at 0)."""
@@ -120,21 +134,39 @@ class SphereModel:
             pending = rest
         return poses
 
-    def context(self, arm: str, robot_q, object_q, fingers: dict[str, float], pads_on: frozenset[tuple[str, str]]):
-        return Context(self, arm, robot_q, object_q, fingers, pads_on)
+    def context(self, arms, robot_q, object_q, fingers: dict[str, float], pads_on: frozenset[tuple[str, str]],
+                object_moves: bool = False):
+        return Context(self, arms, robot_q, object_q, fingers, pads_on, object_moves)
+
+
+def _moving_order(joints, moving_set):
+    """The joints that carry the moving links, parents first, and each link's child joints."""
+    children: dict[str, list] = {}
+    for j in joints:
+        children.setdefault(j.parent, []).append(j)
+    order = []
+    frontier = [j for j in joints if j.child in moving_set and j.parent not in moving_set]
+    while frontier:
+        j = frontier.pop(0)
+        order.append(j)
+        frontier += [c for c in children.get(j.child, []) if c.child in moving_set]
+    return order, children
 
 
 class Context:
-    """One arm moves, everything else stands: the fixed parts' poses and the pairs to check.
+    """Some parts move, the rest stands: the standing parts' poses and the pairs to check.
 
-    `check(q, margin)` answers CLEAR, HIT or UNSURE for the pairs with a moving link. The pairs
+    A free-arm context moves one arm (`arms=(arm,)`); a fold's moves every holding arm and the
+    object's links but its root (`object_moves`). A state is one row: each moving arm's joints
+    then its finger value, in `arms` order, then (if the object moves) the object's joint values.
+    `check(q, margin)` answers CLEAR, HIT or UNSURE for the pairs with a moving part. The pairs
     without one are the same in every state of the context; `static_margin` is the largest margin
     at which an exact check in this context found the whole scene clear, which vouches for them.
     """
 
-    def __init__(self, model: SphereModel, arm: str, robot_q, object_q, fingers, pads_on):
+    def __init__(self, model: SphereModel, arms, robot_q, object_q, fingers, pads_on, object_moves: bool = False):
         rm = model.robot_model
-        spec = rm.arm(arm)
+        arms = (arms,) if isinstance(arms, str) else tuple(arms)
         values = dict(model._locked)
         for a in rm.arm_names:
             for name, v in zip(rm.arm(a).joints, rm.arm_q(robot_q, a)):
@@ -142,74 +174,78 @@ class Context:
             for name, m, o in rm.arm(a).gripper.linkage():
                 values[name] = m * fingers[a] + o
         link_pose = model.robot_link_poses(values)
-        poses = np.zeros((model.n_parts + 1, 4, 4))
-        for i, n in enumerate(model.robot_links):
-            poses[i] = link_pose[n]
         obj = model.obj.link_poses(object_q)
+        # Where each moving joint reads its value in a state's row, with its scale and offset.
+        column: dict[str, tuple[int, float, float]] = {}
+        width = 0
+        for a in arms:
+            spec = rm.arm(a)
+            for k, name in enumerate(spec.joints):
+                column[name] = (width + k, 1.0, 0.0)
+            for name, m, o in spec.gripper.linkage():
+                column[name] = (width + spec.dof, m, o)
+            width += spec.dof + 1
+        moving = {n for a in arms for n in rm.arm(a).links}
+        chains = [(model.joints, "robot", moving)]
+        if object_moves:
+            ojoints = urdf_joints(model.obj_urdf)
+            for k, name in enumerate(model.obj.joint_names):
+                column[name] = (width + k, 1.0, 0.0)
+            width += len(model.obj.joint_names)
+            chains.append((ojoints, "object", {j.child for j in ojoints}))
+        self.width = width
+        extra: dict[tuple[str, str], int] = {}  # slots for the poses of links without a shape
+        n_slots = model.n_parts
+        mov = [[] for _ in range(8)]
+        for joints, body, moving_set in chains:
+            order, children = _moving_order(joints, moving_set)
+            shaped = {n for n in moving_set if (body, n) in model.index}
+            needed = set()
+            for j in reversed(order):  # links that carry no shape and hold none further out need no pose
+                if j.child in shaped or any(c.child in needed for c in children.get(j.child, [])):
+                    needed.add(j.child)
+            slot = {}
+            for j in [j for j in order if j.child in needed]:
+                part = model.index.get((body, j.child))
+                if part is None:
+                    part = extra.setdefault((body, j.child), n_slots + len(extra))
+                slot[j.child] = len(mov[0])
+                if j.parent in slot:
+                    parent = slot[j.parent]
+                else:
+                    fixed = model.index.get((body, j.parent))
+                    if fixed is None:
+                        fixed = extra.setdefault((body, j.parent), n_slots + len(extra))
+                    parent = -1 - fixed
+                col = column.get(j.name)
+                mov[0].append(part)
+                mov[1].append(parent)
+                if col is not None:  # a joint a state sets
+                    mov[2].append(j.origin)
+                    mov[5].append(col[0])
+                else:  # a fixed joint, or one no state changes
+                    mov[2].append(j.origin @ motion(j, values.get(j.name, 0.0)))
+                    mov[5].append(-1)
+                mov[3].append(j.type in ("revolute", "continuous"))
+                mov[4].append(j.axis)
+                mov[6].append(col[1] if col else 1.0)
+                mov[7].append(col[2] if col else 0.0)
+        all_poses = np.zeros((n_slots + len(extra), 4, 4))
+        for i, n in enumerate(model.robot_links):
+            all_poses[i] = link_pose[n]
         for i, n in enumerate(model.object_links):
-            poses[model.n_robot + i] = obj[n]
-        moving = [n for n in spec.links]
-        moving_set = set(moving)
-        # The moving links in topological order, with the joint that carries each.
-        order = []
-        frontier = [j for j in model.joints if j.child in moving_set and j.parent not in moving_set]
-        children = {}
-        for j in model.joints:
-            children.setdefault(j.parent, []).append(j)
-        while frontier:
-            j = frontier.pop(0)
-            order.append(j)
-            frontier += [c for c in children.get(j.child, []) if c.child in moving_set]
-        # Links that carry no shape and hold none further out need no pose.
-        shaped = {n for n in moving_set if ("robot", n) in model.index}
-        needed = set()
-        for j in reversed(order):
-            if j.child in shaped or any(c.child in needed for c in children.get(j.child, [])):
-                needed.add(j.child)
-        order = [j for j in order if j.child in needed]
-        arm_index = {name: k for k, name in enumerate(spec.joints)}
-        # Poses of links that have no collision shape (and fixed parents) get their own slots.
-        extra = {}
-        slot = {}
-        fingers_of = {name: (m, o) for name, m, o in spec.gripper.linkage()}
-        mov_part, mov_parent, mov_origin, mov_rev, mov_axis, mov_qi, mov_scale, mov_offset = [], [], [], [], [], [], [], []
-        for k, j in enumerate(order):
-            if ("robot", j.child) in model.index:
-                part = model.index[("robot", j.child)]
-            else:
-                part = model.n_parts + len(extra)
-                extra[j.child] = part
-            slot[j.child] = k
-            if j.parent in slot:
-                mov_parent.append(slot[j.parent])
-            else:
-                fixed = model.index.get(("robot", j.parent))
-                if fixed is None:
-                    fixed = model.n_parts + len(extra)
-                    extra[j.parent] = fixed
-                mov_parent.append(-1 - fixed)
-            mov_part.append(part)
-            scale, offset = fingers_of.get(j.name, (1.0, 0.0))
-            if j.name in arm_index or j.name in fingers_of:  # the arm's joints, then its finger value
-                mov_origin.append(j.origin)
-                mov_qi.append(arm_index.get(j.name, spec.dof))
-            else:  # a fixed joint, or one no state changes
-                mov_origin.append(j.origin @ motion(j, values.get(j.name, 0.0)))
-                mov_qi.append(-1)
-            mov_scale.append(scale)
-            mov_offset.append(offset)
-            mov_rev.append(j.type in ("revolute", "continuous"))
-            mov_axis.append(j.axis)
-        all_poses = np.zeros((model.n_parts + len(extra), 4, 4))
-        all_poses[:model.n_parts] = poses[:model.n_parts]
-        for name, i in extra.items():
-            all_poses[i] = link_pose[name]
+            all_poses[model.n_robot + i] = obj[n]
+        for (body, name), i in extra.items():
+            all_poses[i] = (link_pose if body == "robot" else obj)[name]
         self.poses = all_poses
-        self.mov = (np.array(mov_part, np.int64), np.array(mov_parent, np.int64), np.array(mov_origin).reshape(-1, 4, 4),
-                    np.array(mov_rev, bool), np.array(mov_axis, float).reshape(-1, 3), np.array(mov_qi, np.int64),
-                    np.array(mov_scale, float), np.array(mov_offset, float))
-        self.finger = float(fingers[arm])  # the moving gripper's value where a check gives none
+        self.mov = (np.array(mov[0], np.int64), np.array(mov[1], np.int64), np.array(mov[2]).reshape(-1, 4, 4),
+                    np.array(mov[3], bool), np.array(mov[4], float).reshape(-1, 3), np.array(mov[5], np.int64),
+                    np.array(mov[6], float), np.array(mov[7], float))
+        self.arms = arms
+        self.finger = float(fingers[arms[0]])  # a one-arm context's gripper value where a check gives none
         robot_moving = {model.index[("robot", n)] for n in moving if ("robot", n) in model.index}
+        object_moving = ({model.index[("object", n)] for n in model.object_links if n != model.obj.base_link}
+                         if object_moves else set())
         pairs = []
         for a, b in model.robot_pairs:
             ia, ib = model.index[("robot", a)], model.index[("robot", b)]
@@ -217,17 +253,30 @@ class Context:
                 pairs.append((ia, ib, 0) if ia in robot_moving else (ib, ia, 0))
         for n in model.robot_links:
             ia = model.index[("robot", n)]
-            if ia not in robot_moving:
-                continue
             for o in model.object_links:
-                pairs.append((ia, model.index[("object", o)], 1 if (n, o) in pads_on else 0))
-            if n in model.floor_links:
+                io = model.index[("object", o)]
+                if ia in robot_moving:
+                    pairs.append((ia, io, 1 if (n, o) in pads_on else 0))
+                elif io in object_moving:  # the standing body against a moving link of the object
+                    pairs.append((io, ia, 0))
+            if ia in robot_moving and n in model.floor_links:
                 pairs.append((ia, ia, 2))
+        if object_moves:  # the object's own contacts: its links with each other and the floor
+            olinks = model.object_links
+            for i, a in enumerate(olinks):
+                ia = model.index[("object", a)]
+                for b in olinks[i + 1:]:
+                    ib = model.index[("object", b)]
+                    if frozenset((a, b)) in model.obj_may_touch or not ({ia, ib} & object_moving):
+                        continue
+                    pairs.append((ia, ib, 1) if ia in object_moving else (ib, ia, 1))
+                if ia in object_moving and a in model.obj.on_floor:
+                    pairs.append((ia, ia, 3))
         self.pairs = np.array(pairs, np.int64).reshape(-1, 3)
         self.model = model
         P = model.n_parts
         self.fixed = np.ones(P, bool)
-        self.fixed[list(robot_moving)] = False
+        self.fixed[list(robot_moving | object_moving)] = False
         self.oc, self.ic = np.empty_like(model.oc), np.empty_like(model.ic)
         self.bT, self.bc = np.empty_like(model.bT), np.empty_like(model.bound_c)
         place_parts(all_poses, np.arange(P), model.oc, model.os, model.ic, model.is_, model.bT, model.bs,
@@ -243,28 +292,41 @@ class Context:
         nw = np.einsum("kij,kj->ki", Rw, model.planes[:, :3])
         self.hull = np.hstack([nw, (model.planes[:, 3] - np.einsum("ki,ki->k", nw, tw))[:, None]])
         self._out = np.empty(1, np.int64)
+        self._row = np.empty((1, self.width))
         R, t = all_poses[:P, :3, :3], all_poses[:P, :3, 3]
         self.dop_n = np.einsum("pij,kj->pki", R, DOP_DIRECTIONS)  # the planes' normals in the world
         self.dop_o = model.dop + np.einsum("pki,pi->pk", self.dop_n, t)
+        self.exact = (self.poses, model.pp, model.pv, model.pvs, model.prad, model.pax, model.paxs)
         self.static_margin = -np.inf  # the largest margin at which an exact check here found all clear
 
     def check(self, q, margin: float, finger: float | None = None) -> int:
-        """The verdict for the moving arm at q, its gripper at `finger` (default: the context's)."""
-        out = self._out
-        self.check_many(np.asarray(q, float)[None], margin, out, finger)
-        return int(out[0])
+        """The verdict for one state (a row of `check_many`)."""
+        row = self._row
+        n = len(q)
+        row[0, :n] = q
+        if n < self.width:  # a one-arm context's joints alone: its gripper as given or the context's
+            row[0, n] = self.finger if finger is None else finger
+        self._verdicts(row, margin, self._out)
+        return int(self._out[0])
 
     def check_many(self, Q: np.ndarray, margin: float, out: np.ndarray | None = None,
                    finger: float | None = None) -> np.ndarray:
-        """Verdicts for many arm configurations (rows of Q) in one call."""
-        m = self.model
+        """Verdicts for many states in one call: rows of Q, each a row as the class says, or for a
+        one-arm context the arm's joints alone (its gripper at `finger`, default the context's)."""
         out = np.empty(len(Q), np.int64) if out is None else out
-        Q = np.hstack([np.asarray(Q, float), np.full((len(Q), 1), self.finger if finger is None else finger)])
+        Q = np.asarray(Q, float)
+        if Q.shape[1] == self.width - 1 and len(self.arms) == 1:
+            Q = np.hstack([Q, np.full((len(Q), 1), self.finger if finger is None else finger)])
+        self._verdicts(Q, margin, out)
+        return out
+
+    def _verdicts(self, Q: np.ndarray, margin: float, out: np.ndarray) -> None:
+        m = self.model
         verdicts(Q, self.poses, *self.mov, m.oc, m.orr, m.os, m.ic, m.irr, m.is_, m.bT, m.bh, m.bs,
                  m.bound_c, m.bound_r, self.oc, self.ic, self.bT, self.bc, self.pairs,
                  margin - PENETRATION_TOL, -PENETRATION_TOL, CLEAR_PAD, HIT_PAD, self.dop_n, self.dop_o,
-                 self.fixed, m.obb_T, m.obb_h, self.obbT, self.aabb_lo, self.aabb_hi, self.hull, m.hs, m.solid, out)
-        return out
+                 self.fixed, m.obb_T, m.obb_h, self.obbT, self.aabb_lo, self.aabb_hi, self.hull, m.hs, m.solid,
+                 self.exact, EXACT_PAD, EXACT_HIT_PAD, out)
 
 
 

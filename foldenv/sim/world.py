@@ -144,6 +144,10 @@ class World(BulletClient):
         self.grasped = dict(grasped)
         self._pads_on = frozenset((pad, self.object_links[link]) for arm, link in links.items() for pad in self.pad_links[arm])
 
+    def body_count(self) -> int:
+        """Bodies in the scene: the robot, the object, the floor, and any a caller added."""
+        return p.getNumBodies(physicsClientId=self.client)
+
     def get_robot(self) -> tuple[float, ...]:
         return tuple(s[0] for s in p.getJointStates(self.robot, self._robot_joints, physicsClientId=self.client))
 
