@@ -172,8 +172,8 @@ class ArmMotionPlanner:
             checks[0] += 1
             return check(q)
 
-        def tick() -> None:
-            checks[0] += 1
+        def tick(n: int = 1) -> None:  # n states answered without a call to check
+            checks[0] += n
 
         ss, space = self._setup(start, goal, seed, counted, tick)
         ss.setStartAndGoalStates(self._state(space, start), self._state(space, goal))
@@ -270,24 +270,33 @@ class _SureMotions(ob.MotionValidator):
         steps = _discrete_order(nd)
         Q = a + (b - a) * (steps / nd)[:, None]  # OMPL's interpolation: from + (to - from) * t
         Q[0] = b
-        work = self.planner.work
         verdict = np.empty(len(Q), np.int64)
-        done = 0
-        for k in range(len(Q)):
+        k = done = 0
+        while k < len(Q):
             if k == done:  # the next chunk: most failing motions fail at their end or near it
                 done = min(len(Q), max(1, 4 * done))
                 verdict[k:done] = self.planner.sure(Q[k:done])
-            v = verdict[k]
-            if v == 1 or (v == 0 and (self.near is None or not self.near(Q[k]))):
-                if self.tick is not None:
-                    self.tick()
-                work["collision_checks"] += 1
-                work["collision_checks_fast"] += 1
-                if v == 0:
-                    return False
-            elif not self.check(Q[k]):
+            unsure = np.flatnonzero(verdict[k:done] != 1)
+            j = k + (int(unsure[0]) if len(unsure) else done - k)
+            self._fast(j - k)  # the sure-clear run, counted as one state each
+            if j == done:
+                k = j
+                continue
+            if verdict[j] == 0 and (self.near is None or not self.near(Q[j])):
+                self._fast(1)
                 return False
+            if not self.check(Q[j]):
+                return False
+            k = j + 1
         return True
+
+    def _fast(self, n: int) -> None:
+        if n:
+            if self.tick is not None:
+                self.tick(n)
+            work = self.planner.work
+            work["collision_checks"] += n
+            work["collision_checks_fast"] += n
 
 
 def densify(path: list[np.ndarray], step: float) -> list[np.ndarray]:

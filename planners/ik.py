@@ -81,7 +81,7 @@ def solve_ik(
         return None
     goal = arm.base_inv @ target
     starts = [] if seed is None else [np.asarray(seed, dtype=float)]
-    starts += [arm.sample(rng) for _ in range(settings.restarts + (seed is None))]
+    starts += list(arm.sample(rng, settings.restarts + (seed is None)))  # in one call: a solve is microseconds
     key = None  # the memo's key while the seed's descent is still to be made
     if memo is not None and seed is not None:
         key = (target.tobytes(), starts[0].tobytes(), settings)

@@ -192,3 +192,22 @@ def test_ik_rejects_bad_input(arms, rng):
         solve_ik(k, np.eye(3), None, rng)
     with pytest.raises(ValueError, match="7"):
         solve_ik(k, np.eye(4), np.zeros(6), rng)
+
+
+def test_sampling_n_rows_draws_as_n_single_samples(arms):
+    k = arms["right"]
+    a, b = np.random.default_rng(7), np.random.default_rng(7)
+    rows = k.sample(a, 9)
+    singles = np.array([k.sample(b) for _ in range(9)])
+    assert rows.shape == (9, k.dof) and np.array_equal(rows, singles)
+    assert a.random() == b.random()  # and the stream goes on alike
+
+
+def test_a_sample_is_what_generator_uniform_draws(arms):
+    # The search's random stream (and so its plans) was recorded with Generator.uniform.
+    k = arms["left"]
+    lo, hi = k.lower.copy(), k.upper.copy()
+    lo[list(k.continuous)], hi[list(k.continuous)] = -np.pi, np.pi
+    a, b = np.random.default_rng(3), np.random.default_rng(3)
+    for _ in range(200):
+        assert np.array_equal(k.sample(a), b.uniform(lo, hi))

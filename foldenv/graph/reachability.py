@@ -104,6 +104,7 @@ class Reachability:
         # stance): a seed's descent is answered from here (`work.ik_cache_hits`).
         self._ik_memo = {arm: SeedMemo() for arm in self.robot.arm_names}
         self._grasp_pose = {g: gp.pose() for g, gp in self.grasps.items()}
+        self._targets: dict = {}  # (grasp, object_q) -> the tool pose holding it
         # A fold's waypoints are `chain.object_step` rad apart, and `chain.prismatic_step` m for a prismatic joint.
         c = settings.chain
         self._chain_scale = np.array([c.object_step / c.prismatic_step if j.prismatic else 1.0 for j in self.obj.joints])
@@ -124,8 +125,16 @@ class Reachability:
 
     # Building blocks ---------------------------------------------------------------
     def grasp_target(self, grasp: str, object_q) -> np.ndarray:
-        g = self.grasps[grasp]
-        return self.obj.link_pose(object_q, g.link) @ self._grasp_pose[grasp]
+        """The tool pose that holds `grasp` at object_q (memoised on the exact values: the search
+        asks for the same few again and again)."""
+        key = (grasp, tuple(map(float, object_q)))
+        T = self._targets.get(key)
+        if T is None:
+            if len(self._targets) >= 100_000:
+                self._targets.clear()
+            g = self.grasps[grasp]
+            T = self._targets[key] = self.obj.link_pose(object_q, g.link) @ self._grasp_pose[grasp]
+        return T.copy()
 
     def ik(self, arm: str, target: np.ndarray, seed, rng: np.random.Generator,
            settings: IKSettings | None = None) -> np.ndarray | None:

@@ -95,6 +95,9 @@ class ArmKinematics:
         self.base_inv = np.linalg.inv(self.base)
         self.lower = np.array(spec.lower, dtype=float)
         self.upper = np.array(spec.upper, dtype=float)
+        lo, hi = self.lower.copy(), self.upper.copy()
+        lo[list(self.continuous)], hi[list(self.continuous)] = -math.pi, math.pi
+        self._sample_range = (lo, hi - lo)
         self._q = pin.neutral(self.model)
         # A ball around the shoulder holding every tool position: targets outside it are
         # rejected before any IK iteration (most failed IK calls are out of reach).
@@ -154,7 +157,10 @@ class ArmKinematics:
     def within_limits(self, theta: np.ndarray, tol: float = 1e-9) -> bool:
         return bool(np.all(theta >= self.lower - tol) and np.all(theta <= self.upper + tol))
 
-    def sample(self, rng: np.random.Generator) -> np.ndarray:
-        lo, hi = self.lower.copy(), self.upper.copy()
-        lo[list(self.continuous)], hi[list(self.continuous)] = -math.pi, math.pi
-        return rng.uniform(lo, hi)
+    def sample(self, rng: np.random.Generator, n: int | None = None) -> np.ndarray:
+        """Uniform joint values (continuous joints in [-pi, pi]): one row, or n rows drawn as n
+        single draws would be (numpy fills them in order from the same stream)."""
+        lo, span = self._sample_range
+        # Generator.uniform's own formula (low + (high - low) * u): the same values, bit for bit,
+        # without its per-call argument checks (a solve draws 9 rows in microseconds).
+        return lo + span * rng.random(self.dof if n is None else (n, self.dof))

@@ -253,11 +253,19 @@ def _verdict(oc, orr, os_, ic, irr, is_, bT, bh, bs, bc, bound_r, pairs, thr, pa
         d = math.sqrt((bc[a, 0] - bc[b, 0]) ** 2 + (bc[a, 1] - bc[b, 1]) ** 2 + (bc[a, 2] - bc[b, 2]) ** 2)
         if d - bound_r[a] - bound_r[b] > t + clear_pad:
             continue
+        # Cheapest first: each bounding sphere against the other's DOP or box, then box against it.
         if fixed[b]:
+            if _dop_gap(bc[a], b, dop_n, dop_o) - bound_r[a] > t + clear_pad:
+                continue
             if _obb_dop_gap(obbT[a], obb_h[a], b, dop_n, dop_o) > t + clear_pad:
                 continue
-        elif _obb_gap(obbT[a], obb_h[a], obbT[b], obb_h[b]) > t + clear_pad:
-            continue
+        else:
+            if _box_sd(bc[a], obbT[b], obb_h[b]) - bound_r[a] > t + clear_pad:
+                continue
+            if _box_sd(bc[b], obbT[a], obb_h[a]) - bound_r[b] > t + clear_pad:
+                continue
+            if _obb_gap(obbT[a], obb_h[a], obbT[b], obb_h[b]) > t + clear_pad:
+                continue
         if bs[b + 1] > bs[b]:  # boxes: the oriented box against each of them
             apart = True
             for j in range(bs[b], bs[b + 1]):

@@ -79,6 +79,7 @@ class SphereModel:
         self.child_joint = {j.child: j for j in self.joints}
         self.root = next(iter({j.parent for j in self.joints} - {j.child for j in self.joints}))
         self.base = robot_pose.transform()
+        self.joint_order = _parents_first(self.root, self.joints)
         # Every robot link with a collision shape may touch every other but these.
         disabled = set(robot_model.disabled_pairs) | {frozenset((j.parent, j.child)) for j in self.joints}
         self.robot_pairs = [(a, b) for ia, a in enumerate(self.robot_links) for b in self.robot_links[ia + 1:]
@@ -121,22 +122,30 @@ class SphereModel:
     def robot_link_poses(self, values: dict[str, float]) -> dict[str, np.ndarray]:
         """World pose of every robot link for joint values by name (others at 0)."""
         poses = {self.root: self.base}
-        pending = list(self.joints)
-        while pending:  # URDF joints need not be listed parent first
-            rest = []
-            for j in pending:
-                if j.parent in poses:
-                    poses[j.child] = poses[j.parent] @ j.origin @ motion(j, values.get(j.name, 0.0))
-                else:
-                    rest.append(j)
-            if len(rest) == len(pending):
-                break
-            pending = rest
+        for j in self.joint_order:
+            poses[j.child] = poses[j.parent] @ j.origin @ motion(j, values.get(j.name, 0.0))
         return poses
 
     def context(self, arms, robot_q, object_q, fingers: dict[str, float], pads_on: frozenset[tuple[str, str]],
                 object_moves: bool = False):
         return Context(self, arms, robot_q, object_q, fingers, pads_on, object_moves)
+
+
+def _parents_first(root: str, joints) -> list:
+    """The joints reachable from the root link, parents first (URDF joints need not be)."""
+    known, order, pending = {root}, [], list(joints)
+    while pending:
+        rest = []
+        for j in pending:
+            if j.parent in known:
+                order.append(j)
+                known.add(j.child)
+            else:
+                rest.append(j)
+        if len(rest) == len(pending):
+            break
+        pending = rest
+    return order
 
 
 def _moving_order(joints, moving_set):
@@ -298,6 +307,13 @@ class Context:
         self.dop_o = model.dop + np.einsum("pki,pi->pk", self.dop_n, t)
         self.exact = (self.poses, model.pp, model.pv, model.pvs, model.prad, model.pax, model.paxs)
         self.static_margin = -np.inf  # the largest margin at which an exact check here found all clear
+        # The kernel's arguments but the states and the margin, gathered once (a check is microseconds).
+        m = model
+        self._head = (self.poses, *self.mov, m.oc, m.orr, m.os, m.ic, m.irr, m.is_, m.bT, m.bh, m.bs,
+                      m.bound_c, m.bound_r, self.oc, self.ic, self.bT, self.bc, self.pairs)
+        self._tail = (-PENETRATION_TOL, CLEAR_PAD, HIT_PAD, self.dop_n, self.dop_o, self.fixed, m.obb_T, m.obb_h,
+                      self.obbT, self.aabb_lo, self.aabb_hi, self.hull, m.hs, m.solid, self.exact, EXACT_PAD,
+                      EXACT_HIT_PAD)
 
     def check(self, q, margin: float, finger: float | None = None) -> int:
         """The verdict for one state (a row of `check_many`)."""
@@ -321,12 +337,7 @@ class Context:
         return out
 
     def _verdicts(self, Q: np.ndarray, margin: float, out: np.ndarray) -> None:
-        m = self.model
-        verdicts(Q, self.poses, *self.mov, m.oc, m.orr, m.os, m.ic, m.irr, m.is_, m.bT, m.bh, m.bs,
-                 m.bound_c, m.bound_r, self.oc, self.ic, self.bT, self.bc, self.pairs,
-                 margin - PENETRATION_TOL, -PENETRATION_TOL, CLEAR_PAD, HIT_PAD, self.dop_n, self.dop_o,
-                 self.fixed, m.obb_T, m.obb_h, self.obbT, self.aabb_lo, self.aabb_hi, self.hull, m.hs, m.solid,
-                 self.exact, EXACT_PAD, EXACT_HIT_PAD, out)
+        verdicts(Q, *self._head, margin - PENETRATION_TOL, *self._tail, out)
 
 
 
