@@ -157,7 +157,13 @@ def test_cli_serves_the_page_until_interrupted(short_plan):
         with urllib.request.urlopen(url, timeout=30) as r:
             assert r.status == 200 and b"<html" in r.read().lower()
         proc.send_signal(signal.SIGINT)
-        assert proc.wait(timeout=30) == 0
+        try:
+            code = proc.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            code = None
+        rest = proc.stdout.read()
+        assert code == 0 and "stopped" in rest, f"exit {code}; output after the URL:\n{rest}"
     finally:
         if proc.poll() is None:
             proc.kill()
