@@ -16,7 +16,7 @@ from foldenv.core.bullet import pybullet as p
 from foldenv.core.stance import Configuration, Stance, WorldState
 from foldenv.graph.reachability import Reachability
 from foldenv.sim.convex_distance import APART, BETWEEN, CLOSER, classify_gap, overlap_bound
-from foldenv.sim.sphere_fit import _box_piece, _slab_spheres
+from foldenv.sim.sphere_fit import _box_piece, _slab_spheres, link_parts
 from foldenv.sim.sphere_kernels import _exact
 from foldenv.sim.sphere_model import CLEAR, EXACT_HIT_PAD, EXACT_PAD, HIT, UNSURE, sphere_model
 from foldenv.sim.world import PENETRATION_TOL, PLAN_MARGIN, World
@@ -294,3 +294,17 @@ def test_the_ik_memo_answers_as_a_fresh_descent(shared_reach):
                 assert np.array_equal(with_memo, plain)
             assert a.random() == b.random()  # the restarts were drawn either way
     assert memo.hits == len(queries)
+
+
+def test_only_a_mesh_or_box_hull_counts_as_solid():
+    """A point inside a link's hull planes proves a collision only where the hull is the shape:
+    a sphere's planes are its bounding cube, a cylinder's a prism around it. (Baxter's head
+    sphere and elbow cylinder 2 mm apart were called a HIT when the sphere counted as solid.)"""
+    def urdf(geometry):
+        return (f'<robot name="r"><link name="a"><collision><geometry>{geometry}</geometry></collision></link>'
+                '</robot>')
+
+    solid = {tag: link_parts(urdf(g), None, boxes_exact=False)["a"].solid
+             for tag, g in [("sphere", '<sphere radius="0.2"/>'), ("cylinder", '<cylinder radius="0.06" length="0.3"/>'),
+                            ("box", '<box size="0.1 0.2 0.3"/>')]}
+    assert solid == {"sphere": False, "cylinder": False, "box": True}

@@ -213,8 +213,10 @@ def _obb(hull_pts: list[np.ndarray], box_T: list[np.ndarray], box_h: list[np.nda
     return T, 0.5 * (hi - lo)
 
 
-def _hull_planes(hull_pts: list[np.ndarray], box_T: list[np.ndarray], box_h: list[np.ndarray], shapes: int):
-    """The faces of the convex hull around a link's shapes, coplanar ones merged."""
+def _hull_planes(hull_pts: list[np.ndarray], box_T: list[np.ndarray], box_h: list[np.ndarray], solid: bool):
+    """The faces of the convex hull around a link's shapes, coplanar ones merged, and whether
+    the hull is the shape itself (`solid`: one mesh or box; a sphere's planes are its bounding
+    cube and a cylinder's a prism around it, so a point inside them need not be inside it)."""
     corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
     pts = np.vstack(list(hull_pts) + [corners * h @ T[:3, :3].T + T[:3, 3] for T, h in zip(box_T, box_h)])
     try:
@@ -223,7 +225,7 @@ def _hull_planes(hull_pts: list[np.ndarray], box_T: list[np.ndarray], box_h: lis
         return np.zeros((0, 4)), False
     eq = np.unique(np.round(eq, 7), axis=0)
     eq[:, 3] = [float((pts @ n).max()) * -1 for n in eq[:, :3]]  # each plane through its farthest point
-    return eq, shapes == 1 and len(box_T) == 0
+    return eq, solid
 
 
 def link_parts(urdf_text: str, resolve, boxes_exact: bool) -> dict[str, Part]:
@@ -231,13 +233,14 @@ def link_parts(urdf_text: str, resolve, boxes_exact: bool) -> dict[str, Part]:
     root = ET.fromstring(urdf_text)
     out = {}
     for link in root.iter("link"):
-        oc, orr, ic, ir, bT, bh, hull_pts, pieces = [], [], [], [], [], [], [], []
+        oc, orr, ic, ir, bT, bh, hull_pts, pieces, tags = [], [], [], [], [], [], [], [], []
         for col in link.findall("collision"):
             T = _origin(col)
             g = col.find("geometry")
             if g is None or len(g) == 0:
                 continue
             shape = g[0]
+            tags.append(shape.tag)
             if shape.tag == "box":
                 h = np.array([float(v) for v in shape.get("size").split()]) / 2
                 pieces.append(_box_piece(T, h))
@@ -280,7 +283,7 @@ def link_parts(urdf_text: str, resolve, boxes_exact: bool) -> dict[str, Part]:
                 np.vstack(oc) if oc else np.zeros((0, 3)), np.concatenate(orr) if orr else np.zeros(0),
                 np.vstack(ic) if ic else np.zeros((0, 3)), np.concatenate(ir) if ir else np.zeros(0),
                 np.array(bT).reshape(-1, 4, 4), np.array(bh).reshape(-1, 3),
-                _dop(hull_pts, bT, bh), *_obb(hull_pts, bT, bh), *_hull_planes(hull_pts, bT, bh, len(oc) + len(bT)),
+                _dop(hull_pts, bT, bh), *_obb(hull_pts, bT, bh), *_hull_planes(hull_pts, bT, bh, tags in (["mesh"], ["box"]) and not bT),
                 pieces)
     return out
 
