@@ -141,8 +141,11 @@ def test_cli_refuses_a_bad_port_and_a_trace_without_its_plan(capsys):
 @pytest.mark.slow
 def test_cli_serves_the_page_until_interrupted(short_plan):
     """`foldenv view PLAN --port 0` prints its URL, serves the page and stops on Ctrl-C (SIGINT)."""
+    # Ctrl-C as in a terminal: a job started in the background (`make test &`) inherits SIGINT
+    # ignored, and Python then installs no KeyboardInterrupt for it.
     proc = subprocess.Popen([sys.executable, "-m", "foldenv.cli", "view", str(short_plan), "--port", "0",
-                             "--no-check"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                             "--no-check"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         url, seen = None, []
         deadline = time.monotonic() + 120

@@ -19,7 +19,6 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import threading
 import time
 import webbrowser
 
@@ -61,18 +60,7 @@ def run(args) -> int:
         while True:
             time.sleep(3600)
     except KeyboardInterrupt:
-        _close_within(viewer, 10.0)
         print("stopped", flush=True)
-        sys.stderr.flush()
-        # Ctrl-C ends the process: viser's worker threads may outlive its stop(), and the
-        # interpreter's exit would wait on them.
-        os._exit(0)
+        return 0
     finally:
         viewer.close()
-
-
-def _close_within(viewer, seconds: float) -> None:
-    """Close the viewer, waiting at most `seconds` for its server threads."""
-    t = threading.Thread(target=viewer.close, name="foldenv-view-close", daemon=True)
-    t.start()
-    t.join(seconds)
