@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from foldenv.model.robot import ArmKinematics
-from planners.serial_chain import descend
+from planners.serial_chain import descend, tool_pose
 
 
 @dataclass(frozen=True)
@@ -25,14 +25,16 @@ class IKSettings:
 
 
 class SeedMemo:
-    """What the descent from a seed gave, per (target, seed, settings): a solution or a miss.
+    """What the descent from a seed gave, per (target, seed, settings, position_tol): a solution,
+    a miss, or a solution off the position tolerance.
 
     The descent from a seed is deterministic, so a repeat of the same query (the search asks
     most of its IK queries again, from other stances) is answered without descending; random
     restarts depend on the draws and are never memoised. Keys are the exact values (no
     rounding): an answer is the one the descent would give. Bounded: cleared when full."""
 
-    MISS = np.empty(0)
+    MISS = np.empty(0)  # the seed's descent fails: on to the restarts
+    OFF = np.empty((0, 0))  # it converges but off `position_tol` once limited: no solution
 
     def __init__(self, cap: int = 200_000):
         self.cap = cap
@@ -66,11 +68,14 @@ def solve_ik(
     rng: np.random.Generator,
     settings: IKSettings = IKSettings(),
     memo: SeedMemo | None = None,
+    position_tol: float | None = None,
 ) -> np.ndarray | None:
     """Joint angles putting the tool frame at `target` (4x4, world), or None.
 
     Tries the seed first, then `settings.restarts` random starts drawn from `rng` (drawn
     whatever happens, so that `rng` moves on alike). `memo` answers a repeated seed's descent.
+    `position_tol`: the first solution found (wrapped and clipped to the limits) must put the
+    tool within it of the target, else None (no further restarts); memoised with the solution.
     """
     target = np.asarray(target, dtype=float)
     if target.shape != (4, 4):
@@ -84,9 +89,11 @@ def solve_ik(
     starts += list(arm.sample(rng, settings.restarts + (seed is None)))  # in one call: a solve is microseconds
     key = None  # the memo's key while the seed's descent is still to be made
     if memo is not None and seed is not None:
-        key = (target.tobytes(), starts[0].tobytes(), settings)
+        key = (target.tobytes(), starts[0].tobytes(), settings, position_tol)
         known = memo.get(key)
         if known is not None:
+            if known is SeedMemo.OFF:
+                return None
             if len(known):
                 return known.copy()
             starts, key = starts[1:], None  # the seed's descent fails: on to the restarts
@@ -103,6 +110,12 @@ def solve_ik(
                 elif theta[k] < arm.lower[k]:
                     theta[k] += 2 * np.pi
             theta = np.clip(theta, arm.lower, arm.upper)
+            if position_tol is not None:
+                err = np.linalg.norm((arm.base @ tool_pose(arm.chain, theta))[:3, 3] - target[:3, 3])
+                if err > position_tol:
+                    if key is not None:
+                        memo.put(key, SeedMemo.OFF)  # the seed's answer is off target: None again
+                    return None
             if key is not None:
                 memo.put(key, theta.copy())
             return theta

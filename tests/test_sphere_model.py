@@ -276,8 +276,10 @@ def test_fold_waypoints_checked_by_the_model_are_pybullets(task, default_plan):
         w.close()
 
 
-def test_the_ik_memo_answers_as_a_fresh_descent(shared_reach):
-    """A repeated seed's descent comes from the memo: the same solution, the same draws taken."""
+@pytest.mark.parametrize("tol", [None, 2e-3, -1.0])
+def test_the_ik_memo_answers_as_a_fresh_descent(shared_reach, tol):
+    """A repeated seed's descent comes from the memo: the same solution (or none, where it is off
+    the position tolerance: every one at tol -1), the same draws taken."""
     from planners.ik import SeedMemo, solve_ik
     from planners.serial_chain import tool_pose
 
@@ -288,8 +290,10 @@ def test_the_ik_memo_answers_as_a_fresh_descent(shared_reach):
     for _ in range(2):
         for target, seed in queries:
             a, b = np.random.default_rng(9), np.random.default_rng(9)
-            with_memo, plain = solve_ik(k, target, seed, a, memo=memo), solve_ik(k, target, seed, b)
+            with_memo = solve_ik(k, target, seed, a, memo=memo, position_tol=tol)
+            plain = solve_ik(k, target, seed, b, position_tol=tol)
             assert (with_memo is None) == (plain is None)
+            assert tol != -1.0 or plain is None
             if plain is not None:
                 assert np.array_equal(with_memo, plain)
             assert a.random() == b.random()  # the restarts were drawn either way

@@ -145,16 +145,11 @@ class Reachability:
         k = self.arms[arm]
         memo = self._ik_memo[arm]
         hits = memo.hits
-        q = solve_ik(k, target, seed, rng, settings or self.settings.ik, memo)
+        q = solve_ik(k, target, seed, rng, settings or self.settings.ik, memo, position_tol=self.settings.grasp_tol)
         if memo.hits > hits:
             self.work["ik_cache_hits"] += 1
         if q is None:
             self.work["ik_failures"] += 1
-            return None
-        err = np.linalg.norm((k.base @ tool_pose(k.chain, q))[:3, 3] - target[:3, 3])
-        if err > self.settings.grasp_tol:
-            self.work["ik_failures"] += 1
-            return None
         return q
 
     def grasp_ik(self, arm: str, grasp: str, object_q, seed, rng, settings=None) -> "np.ndarray | Failure":
