@@ -312,3 +312,19 @@ def test_only_a_mesh_or_box_hull_counts_as_solid():
              for tag, g in [("sphere", '<sphere radius="0.2"/>'), ("cylinder", '<cylinder radius="0.06" length="0.3"/>'),
                             ("box", '<box size="0.1 0.2 0.3"/>')]}
     assert solid == {"sphere": False, "cylinder": False, "box": True}
+
+
+def test_robot_link_poses_match_the_joint_chain(shared_reach):
+    """The compiled pose of every robot link (a context's standing links) is the URDF chain's."""
+    from foldenv.sim.sphere_fit import motion
+
+    model = sphere_model(shared_reach.world)
+    rng = np.random.default_rng(2)
+    for _ in range(5):
+        values = {j.name: float(rng.uniform(-1, 1)) for j in model.joint_order}
+        got = model.robot_link_poses(values)
+        want = {model.root: model.base}
+        for j in model.joint_order:
+            want[j.child] = want[j.parent] @ j.origin @ motion(j, values[j.name])
+        assert got.keys() == want.keys()
+        assert max(np.abs(got[n] - want[n]).max() for n in want) < 1e-12

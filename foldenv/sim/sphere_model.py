@@ -29,7 +29,7 @@ import numpy as np
 
 from foldenv.core.assets import erd_share
 from foldenv.sim.sphere_fit import DOP_DIRECTIONS, Part, link_parts, motion, urdf_joints
-from foldenv.sim.sphere_kernels import CLEAR, HIT, UNSURE, place_parts, verdicts
+from foldenv.sim.sphere_kernels import CLEAR, HIT, UNSURE, moving_poses, place_parts, verdicts
 from foldenv.sim.world import PENETRATION_TOL
 
 __all__ = ["CLEAR", "CLEAR_PAD", "EXACT_HIT_PAD", "EXACT_PAD", "HIT", "HIT_PAD", "UNSURE", "Context", "SphereModel", "sphere_model"]
@@ -80,6 +80,8 @@ class SphereModel:
         self.root = next(iter({j.parent for j in self.joints} - {j.child for j in self.joints}))
         self.base = robot_pose.transform()
         self.joint_order = _parents_first(self.root, self.joints)
+        self._chain = _chain_arrays(self.joint_order)
+        self._structures: dict = {}
         # Every robot link with a collision shape may touch every other but these.
         disabled = set(robot_model.disabled_pairs) | {frozenset((j.parent, j.child)) for j in self.joints}
         self.robot_pairs = [(a, b) for ia, a in enumerate(self.robot_links) for b in self.robot_links[ia + 1:]
@@ -120,15 +122,44 @@ class SphereModel:
         self.paxs = np.cumsum([0] + [len(pc.axes) for pc in pieces]).astype(np.int64)
 
     def robot_link_poses(self, values: dict[str, float]) -> dict[str, np.ndarray]:
-        """World pose of every robot link for joint values by name (others at 0)."""
-        poses = {self.root: self.base}
-        for j in self.joint_order:
-            poses[j.child] = poses[j.parent] @ j.origin @ motion(j, values.get(j.name, 0.0))
-        return poses
+        """World pose of every robot link for joint values by name (others at 0), compiled: a
+        context needs them all."""
+        order = self.joint_order
+        poses = np.empty((len(order) + 1, 4, 4))
+        poses[0] = self.base
+        moving_poses(poses, *self._chain, np.array([values.get(j.name, 0.0) for j in order], float))
+        out = {j.child: poses[k + 1] for k, j in enumerate(order)}
+        out[self.root] = poses[0]
+        return out
+
+    def structure(self, arms: tuple[str, ...], pads_on: frozenset, object_moves: bool) -> _Structure:
+        """What a Context of these moving arms (and object) shares whatever the joint values:
+        its moving chain, state row layout and pairs (built once per arms, pads and object)."""
+        key = (arms, pads_on, object_moves)
+        st = self._structures.get(key)
+        if st is None:
+            if len(self._structures) >= 256:
+                self._structures.clear()
+            st = self._structures[key] = _Structure(self, arms, pads_on, object_moves)
+        return st
 
     def context(self, arms, robot_q, object_q, fingers: dict[str, float], pads_on: frozenset[tuple[str, str]],
                 object_moves: bool = False):
         return Context(self, arms, robot_q, object_q, fingers, pads_on, object_moves)
+
+
+def _chain_arrays(order: list) -> tuple:
+    """moving_poses' arrays for joints in parents-first order: joint k places pose slot k + 1
+    from its parent's slot (slot 0, the root, is given), at value k of a state."""
+    slot = {j.child: k for k, j in enumerate(order)}
+    n = len(order)
+    part = np.arange(1, n + 1, dtype=np.int64)
+    parent = np.array([slot[j.parent] if j.parent in slot else -1 for j in order], np.int64)
+    moves = [j.type in ("revolute", "continuous", "prismatic") for j in order]
+    return (part, parent, np.array([j.origin for j in order], float).reshape(-1, 4, 4),
+            np.array([j.type in ("revolute", "continuous") for j in order], bool),
+            np.array([j.axis for j in order], float).reshape(-1, 3),
+            np.array([k if m else -1 for k, m in enumerate(moves)], np.int64), np.ones(n), np.zeros(n))
 
 
 def _parents_first(root: str, joints) -> list:
@@ -162,28 +193,12 @@ def _moving_order(joints, moving_set):
     return order, children
 
 
-class Context:
-    """Some parts move, the rest stands: the standing parts' poses and the pairs to check.
+class _Structure:
+    """The part of a Context that depends on which parts move, not on where they are."""
 
-    A free-arm context moves one arm (`arms=(arm,)`); a fold's moves every holding arm and the
-    object's links but its root (`object_moves`). A state is one row: each moving arm's joints
-    then its finger value, in `arms` order, then (if the object moves) the object's joint values.
-    `check(q, margin)` answers CLEAR, HIT or UNSURE for the pairs with a moving part. The pairs
-    without one are the same in every state of the context; `static_margin` is the largest margin
-    at which an exact check in this context found the whole scene clear, which vouches for them.
-    """
-
-    def __init__(self, model: SphereModel, arms, robot_q, object_q, fingers, pads_on, object_moves: bool = False):
+    def __init__(self, model: SphereModel, arms: tuple[str, ...], pads_on: frozenset, object_moves: bool):
         rm = model.robot_model
-        arms = (arms,) if isinstance(arms, str) else tuple(arms)
-        values = dict(model._locked)
-        for a in rm.arm_names:
-            for name, v in zip(rm.arm(a).joints, rm.arm_q(robot_q, a)):
-                values[name] = float(v)
-            for name, m, o in rm.arm(a).gripper.linkage():
-                values[name] = m * fingers[a] + o
-        link_pose = model.robot_link_poses(values)
-        obj = model.obj.link_poses(object_q)
+        values = model._locked  # joints no state sets keep these (or 0)
         # Where each moving joint reads its value in a state's row, with its scale and offset.
         column: dict[str, tuple[int, float, float]] = {}
         width = 0
@@ -239,19 +254,9 @@ class Context:
                 mov[4].append(j.axis)
                 mov[6].append(col[1] if col else 1.0)
                 mov[7].append(col[2] if col else 0.0)
-        all_poses = np.zeros((n_slots + len(extra), 4, 4))
-        for i, n in enumerate(model.robot_links):
-            all_poses[i] = link_pose[n]
-        for i, n in enumerate(model.object_links):
-            all_poses[model.n_robot + i] = obj[n]
-        for (body, name), i in extra.items():
-            all_poses[i] = (link_pose if body == "robot" else obj)[name]
-        self.poses = all_poses
         self.mov = (np.array(mov[0], np.int64), np.array(mov[1], np.int64), np.array(mov[2]).reshape(-1, 4, 4),
                     np.array(mov[3], bool), np.array(mov[4], float).reshape(-1, 3), np.array(mov[5], np.int64),
                     np.array(mov[6], float), np.array(mov[7], float))
-        self.arms = arms
-        self.finger = float(fingers[arms[0]])  # a one-arm context's gripper value where a check gives none
         robot_moving = {model.index[("robot", n)] for n in moving if ("robot", n) in model.index}
         object_moving = ({model.index[("object", n)] for n in model.object_links if n != model.obj.base_link}
                          if object_moves else set())
@@ -282,10 +287,48 @@ class Context:
                 if ia in object_moving and a in model.obj.on_floor:
                     pairs.append((ia, ia, 3))
         self.pairs = np.array(pairs, np.int64).reshape(-1, 3)
+        self.fixed = np.ones(model.n_parts, bool)
+        self.fixed[list(robot_moving | object_moving)] = False
+        self.n_slots = n_slots + len(extra)
+        self.extra = extra
+
+
+class Context:
+    """Some parts move, the rest stands: the standing parts' poses and the pairs to check.
+
+    A free-arm context moves one arm (`arms=(arm,)`); a fold's moves every holding arm and the
+    object's links but its root (`object_moves`). A state is one row: each moving arm's joints
+    then its finger value, in `arms` order, then (if the object moves) the object's joint values.
+    `check(q, margin)` answers CLEAR, HIT or UNSURE for the pairs with a moving part. The pairs
+    without one are the same in every state of the context; `static_margin` is the largest margin
+    at which an exact check in this context found the whole scene clear, which vouches for them.
+    """
+
+    def __init__(self, model: SphereModel, arms, robot_q, object_q, fingers, pads_on, object_moves: bool = False):
+        rm = model.robot_model
+        arms = (arms,) if isinstance(arms, str) else tuple(arms)
+        values = dict(model._locked)
+        for a in rm.arm_names:
+            for name, v in zip(rm.arm(a).joints, rm.arm_q(robot_q, a)):
+                values[name] = float(v)
+            for name, m, o in rm.arm(a).gripper.linkage():
+                values[name] = m * fingers[a] + o
+        link_pose = model.robot_link_poses(values)
+        obj = model.obj.link_poses(object_q)
+        st = model.structure(arms, pads_on, object_moves)
+        all_poses = np.zeros((st.n_slots, 4, 4))
+        for i, n in enumerate(model.robot_links):
+            all_poses[i] = link_pose[n]
+        for i, n in enumerate(model.object_links):
+            all_poses[model.n_robot + i] = obj[n]
+        for (body, name), i in st.extra.items():
+            all_poses[i] = (link_pose if body == "robot" else obj)[name]
+        self.poses = all_poses
+        self.width, self.mov, self.pairs, self.fixed = st.width, st.mov, st.pairs, st.fixed
+        self.arms = arms
+        self.finger = float(fingers[arms[0]])  # a one-arm context's gripper value where a check gives none
         self.model = model
         P = model.n_parts
-        self.fixed = np.ones(P, bool)
-        self.fixed[list(robot_moving | object_moving)] = False
         self.oc, self.ic = np.empty_like(model.oc), np.empty_like(model.ic)
         self.bT, self.bc = np.empty_like(model.bT), np.empty_like(model.bound_c)
         place_parts(all_poses, np.arange(P), model.oc, model.os, model.ic, model.is_, model.bT, model.bs,
