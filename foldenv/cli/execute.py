@@ -83,6 +83,9 @@ def run(args) -> int:
             print(f"planning failed: {result.search.reason}")
             return EXIT_FAIL
         doc = plan_document(result)
+        task = result.task  # placed, if the planner chose where the robot stands
+        if result.base is not None:
+            print(result.base.line())
         print(f"planned: {len(doc['steps'])} steps in {result.wall_s:.1f} s")
     print(goal_line(task))
     violations = validate_plan(doc, task=task)

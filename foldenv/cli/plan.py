@@ -69,6 +69,9 @@ def run(args) -> int:
 
     result = plan_task(task, args.planner, model=args.model, on_progress=progress, time_limit=limit)
     bar.close()
+    task = result.task  # placed, if the planner chose where the robot stands
+    if result.base is not None:
+        print(result.base.line())
     stats = result.stats()
     summary = (f"{result.search.status}: {result.search.reason}\n"
                f"  steps {stats['steps']} | reachability checks {stats['reachability_checks']} "

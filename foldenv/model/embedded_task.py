@@ -44,7 +44,17 @@ def plan_source(doc: dict, where: str = "plan") -> str:
     if not file.is_file():
         return f"note: {where}: its task file {file} is not here: judged against its embedded task"
     changed = text_sha256(file.read_bytes()) != src["task_sha256"]
-    ours, theirs = _normalised(doc["task"]), _normalised(load_task(file).to_dict())
+    planned = load_task(file)
+    ours, theirs = _normalised(doc["task"]), _normalised(planned.to_dict())
+    if planned.base_region is not None:  # the planner chose the base: any pose within the file's region
+        base = (ours.get("robot") or {}).pop("base", None)
+        (theirs.get("robot") or {}).pop("base", None)
+        xyz = [base.get(k) for k in ("x", "y", "yaw")] if isinstance(base, dict) else []
+        if not (len(xyz) == 3 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in xyz)
+                and planned.base_region.contains(*xyz)):
+            region = json.dumps(planned.base_region.to_dict())
+            raise ConfigError(f"{where}: task.robot.base {json.dumps(base)[:120]} is not a pose within {file}'s "
+                              f"robot.base {region}: the plan was edited; --trust-plan to judge it as it is")
     if src.get("start") == "observed":
         ours.pop("start"), theirs.pop("start")
     for key in ours:

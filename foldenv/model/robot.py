@@ -17,7 +17,7 @@ import pinocchio as pin
 
 from foldenv.model.robots import CONTINUOUS_RANGE, DEFAULT_ROBOT, RobotModel, load_robot
 
-__all__ = ["ArmKinematics", "CONTINUOUS_RANGE", "RobotPose", "base_transform"]
+__all__ = ["ArmKinematics", "BaseRegion", "CONTINUOUS_RANGE", "RobotPose", "base_transform"]
 
 
 def base_transform(x: float, y: float, yaw: float) -> np.ndarray:
@@ -57,6 +57,30 @@ class RobotPose:
         """The same placement with these locked joints set."""
         merged = {**dict(self.joints), **{k: float(v) for k, v in values.items()}}
         return replace(self, joints=tuple(sorted(merged.items())))
+
+
+@dataclass(frozen=True)
+class BaseRegion:
+    """Where the planner may place the robot's base (a task without a base pose): ranges
+    (lo, hi) of x, y (m) and yaw (rad), lo == hi fixing that coordinate; None: anywhere around
+    the object (x, y) or any heading (yaw). The chooser is foldenv.graph.base_placement."""
+
+    x: tuple[float, float] | None = None
+    y: tuple[float, float] | None = None
+    yaw: tuple[float, float] | None = None
+
+    def contains(self, x: float, y: float, yaw: float, tol: float = 1e-6) -> bool:
+        for r, v in ((self.x, x), (self.y, y)):
+            if r is not None and not r[0] - tol <= v <= r[1] + tol:
+                return False
+        if self.yaw is None:
+            return True
+        lo, hi = self.yaw  # a heading a whole turn away is the same heading
+        return any(lo - tol <= yaw + k * 2 * math.pi <= hi + tol for k in (-2, -1, 0, 1, 2))
+
+    def to_dict(self) -> dict:
+        """As a task file gives it: a range as [lo, hi], a fixed coordinate as its number."""
+        return {k: (r[0] if r[0] == r[1] else list(r)) for k in ("x", "y", "yaw") if (r := getattr(self, k)) is not None}
 
 
 class ArmKinematics:

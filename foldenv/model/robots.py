@@ -91,6 +91,10 @@ class _RobotFile(_File):
     base_link: Name
     base_height: NonNegativeFloat = 0.0  # m: the base link's height above the floor (a robot on a pedestal)
     placement: _Placement = _Placement()
+    # Whether the base drives (the PR2's omnidirectional base); a robot without one (Baxter on its
+    # pedestal) stands where it is placed. Either way a task without robot.base gets the one
+    # placement the planner chooses (foldenv.graph.base_placement) for the whole plan.
+    mobile_base: Bool = True
     locked: dict[Name, Float] = {}
     torso: Name | None = None
     arms: Annotated[dict[Name, _Arm], Field(min_length=1)]
@@ -218,6 +222,7 @@ class RobotModel:
         self.base_link = spec.base_link
         self.base_height = float(spec.base_height)
         self.placement = (spec.placement.x, spec.placement.y, spec.placement.yaw)
+        self.mobile_base = bool(spec.mobile_base)
         children: dict[str, list[UrdfJoint]] = {}
         for j in joints.values():
             children.setdefault(j.parent, []).append(j)

@@ -38,7 +38,7 @@ from foldenv.model.chair import ChairDims, chair_facts, chair_urdf
 from foldenv.model.geometry import check_object_meshes
 from foldenv.model.grasp_generation import GenerationSettings, NoGraspError
 from foldenv.model.grasps import GraspPoint, load_grasps
-from foldenv.model.robot import RobotPose
+from foldenv.model.robot import BaseRegion, RobotPose
 from foldenv.model.robots import DEFAULT_ROBOT, load_robot
 
 __all__ = ["AUTO", "ConfigError", "DEFAULT_GRASPS", "DEFAULT_TASK", "MAX_LATTICE", "ObjectSpec", "PlannerBudget", "Scene", "Task",
@@ -172,6 +172,10 @@ class Task:
     source: str = "<memory>"
     source_sha256: str | None = None  # of the task file's text, when read from a file (load_task)
     start_observed: bool = False  # the start estimated from markers (`foldenv plan --observe`), not the file's
+    # Where the planner chooses the base (the file gives no base pose, or ranges): None when the
+    # file places the robot. Until chosen, scene.robot stands at the robot file's placement
+    # (clipped into the region), which is what a World built from an unchosen task shows.
+    base_region: BaseRegion | None = None
 
     def fold_steps(self) -> tuple[float, ...]:
         """Per object joint, the lattice step of its folds: its own, else the planner's for its type."""
@@ -226,12 +230,16 @@ class Task:
                 section[key] = dict(getattr(spec, key))
         if spec.named:
             section["named"] = dict(spec.named)
+        robot: dict[str, Any] = {"file": _in_repo(self.scene.robot.file)}
+        if self.base_region is None:
+            robot["base"] = {"x": self.scene.robot.x, "y": self.scene.robot.y, "yaw": self.scene.robot.yaw}
+        elif self.base_region != BaseRegion():  # no base at all: the planner chooses anywhere
+            robot["base"] = self.base_region.to_dict()
+        robot["joints"] = self.scene.robot_model.locked_values(self.scene.robot)
         return {
             "name": self.name,
             "object": section,
-            "robot": {"file": _in_repo(self.scene.robot.file),
-                      "base": {"x": self.scene.robot.x, "y": self.scene.robot.y, "yaw": self.scene.robot.yaw},
-                      "joints": self.scene.robot_model.locked_values(self.scene.robot)},
+            "robot": robot,
             "start": obj.as_dict(self.start),
             "goal": obj.as_dict(self.goal),
             "planner": self.budget.__dict__.copy(),
@@ -291,6 +299,9 @@ JointValues = Annotated[str | dict, PlainValidator(_joint_values)]
 # Sane bounds: anything beyond them is a typo, and 1e308 would overflow the geometry.
 MAX_LENGTH = 3.0  # m, any chair dimension
 MAX_PLACEMENT = 10.0  # m, the robot's distance from the chair frame's origin along x or y
+# The widest x or y range of a base region: the planner samples a bounded number of candidate
+# placements in it (foldenv.graph.base_placement.MAX_CANDIDATES), and a wider one spreads them thin.
+MAX_REGION = 4.0  # m
 _ANGLES = {"back_tilt", "rear_fold"}
 _Dims = create_model("ChairDimsFile", __config__=FORBID, **{
     f.name: (Annotated[float, Strict(), Field(gt=0, le=math.pi if f.name in _ANGLES else MAX_LENGTH,
@@ -303,10 +314,36 @@ class _File(BaseModel):
     model_config = FORBID
 
 
-class _Base(_File):  # a missing value is the robot file's `placement`
-    x: Placement | None = None
-    y: Placement | None = None
-    yaw: Annotated[float, Strict(), Field(ge=-2 * math.pi, le=2 * math.pi, allow_inf_nan=False)] | None = None
+def _coordinate(limit: float, span: float, unit: str):
+    """A base coordinate: a number within +-limit, or a range [lo, hi] at most `span` wide."""
+    def bounded(x):
+        if not _finite_number(x):
+            raise ValueError(f"must be a {'finite ' if isinstance(x, float) else ''}number, got {x!r} "
+                             "(or a range [lo, hi])")
+        if x > limit or x < -limit:
+            raise ValueError(f"must be {'<=' if x > 0 else '>='} {math.copysign(limit, x):g}, got {x!r}")
+        return float(x)
+
+    def check(v):
+        if not isinstance(v, list):
+            return bounded(v)
+        if len(v) != 2:
+            raise ValueError(f"a range is [lo, hi], two numbers; got {len(v)} values")
+        lo, hi = (bounded(x) for x in v)
+        if lo > hi:
+            raise ValueError(f"range [{lo:g}, {hi:g}]: lo > hi")
+        if hi - lo > span:
+            raise ValueError(f"range [{lo:g}, {hi:g}] spans {hi - lo:g} {unit}; at most {span:g} {unit} "
+                             "(the planner samples a bounded number of candidates in it)")
+        return (lo, hi)
+
+    return Annotated[float | tuple, PlainValidator(check)]
+
+
+class _Base(_File):  # a number fixes the coordinate, [lo, hi] lets the planner choose within it
+    x: _coordinate(MAX_PLACEMENT, MAX_REGION, "m") | None = None  # type: ignore[valid-type]
+    y: _coordinate(MAX_PLACEMENT, MAX_REGION, "m") | None = None  # type: ignore[valid-type]
+    yaw: _coordinate(2 * math.pi, 2 * math.pi, "rad") | None = None  # type: ignore[valid-type]
 
 
 class _Robot(_File):
@@ -404,7 +441,8 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = DATA_ROOT, loc
                       None if o.on_floor is None else tuple(o.on_floor), tuple(sorted(o.hold.items())),
                       None if o.may_touch is None else tuple(tuple(p) for p in o.may_touch),
                       tuple(sorted(o.fold_step.items())), o.grasp_generation)
-    scene = Scene(spec, robot_pose(f.robot, at, base, loc))
+    pose, region = robot_pose(f.robot, at, base, loc)
+    scene = Scene(spec, pose)
     try:
         obj = scene.articulated
     except ObjectError as exc:
@@ -430,13 +468,15 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = DATA_ROOT, loc
         raise ConfigError(str(exc)) from None
     if start_is_goal(start, goal):
         raise ConfigError(f"{at}: start equals goal ({obj.as_dict(start)}): there is nothing to plan")
-    task = Task(f.name or Path(at).stem, scene, start, goal, f.planner, at)
+    task = Task(f.name or Path(at).stem, scene, start, goal, f.planner, at, base_region=region)
     task.check_lattice()
     return task
 
 
-def robot_pose(r: _Robot, at: str, base: Path, loc: tuple = ()) -> RobotPose:
-    """The task's robot: its file loaded and checked, the placement, every locked joint's value."""
+def robot_pose(r: _Robot, at: str, base: Path, loc: tuple = ()) -> tuple[RobotPose, BaseRegion | None]:
+    """The task's robot: its file loaded and checked, the placement, every locked joint's value;
+    and the region the planner chooses the base in, when the file gives no base or ranges (None:
+    the file places it, a missing coordinate at the robot file's `placement`)."""
     field = f"{field_path(loc)}.robot" if loc else "robot"
     if r.file is None:
         file = DEFAULT_ROBOT
@@ -455,10 +495,20 @@ def robot_pose(r: _Robot, at: str, base: Path, loc: tuple = ()) -> RobotPose:
         if model.torso_joint is None:
             raise ConfigError(f"{at}: {field}.torso: {model.file} names no torso joint; set robot.joints instead")
         joints[model.torso_joint] = model.check_joint_value(model.torso_joint, r.torso, f"{field}.torso", at)
-    x, y, yaw = model.placement
+    placement = model.placement
     b = r.base
-    return RobotPose(x if b.x is None else b.x, y if b.y is None else b.y, yaw if b.yaw is None else b.yaw,
-                     tuple(sorted(joints.items())), model.file)
+    given = (b.x, b.y, b.yaw)
+    region = None
+    if "base" not in r.model_fields_set:
+        region = BaseRegion()
+    elif any(isinstance(v, tuple) for v in given):
+        region = BaseRegion(*(None if v is None else v if isinstance(v, tuple) else (v, v) for v in given))
+    if region is None:
+        xyz = [p if v is None else v for p, v in zip(placement, given)]
+    else:  # where the robot stands until the planner chooses
+        xyz = [p if rg is None else min(max(p, rg[0]), rg[1])
+               for p, rg in zip(placement, (region.x, region.y, region.yaw))]
+    return RobotPose(*xyz, tuple(sorted(joints.items())), model.file), region
 
 
 def load_task(path: str | Path = DEFAULT_TASK) -> Task:

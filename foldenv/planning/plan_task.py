@@ -9,6 +9,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from foldenv.core.stance import WorldState
+from foldenv.graph.base_placement import PlacementChoice, choose_base
 from foldenv.graph.reachability import Reachability, ReachSettings
 from foldenv.graph.stance_graph import StanceGraph
 from foldenv.learning.hand_heuristic import HandHeuristic
@@ -33,6 +34,7 @@ class PlanResult:
     search: SearchResult
     work: dict = field(default_factory=dict)  # IK solves, collision checks, motion plans, ...
     wall_s: float = 0.0
+    base: PlacementChoice | None = None  # the placement the planner chose (a task without a base pose)
 
     @property
     def solved(self) -> bool:
@@ -44,7 +46,7 @@ class PlanResult:
 
     def stats(self) -> dict:
         s = self.search.stats.as_dict()
-        return {
+        out = {
             "planner": self.planner,
             "status": self.search.status,
             "reason": self.search.reason,
@@ -62,6 +64,9 @@ class PlanResult:
             "work": {k: int(v) for k, v in sorted(self.work.items())},
             "top_failure_reasons": dict(list(s["failure_reasons"].items())[:10]),
         }
+        if self.base is not None:
+            out["base_choice"] = self.base.as_dict()
+        return out
 
 
 def make_frontier(planner: str, graph: StanceGraph, model: str | None = None,
@@ -98,8 +103,16 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
     start each grasp's first IK sample there; `max_cap` bounds the sampling cap relaxation may
     reach (a replan's checks then stay cheap: one at a high cap can sample for minutes).
     `on_check(edge, outcome)` hears each of the search's reachability checks (`planners.search.search`).
+
+    A task without a base pose (`task.base_region`) is placed first (`foldenv.graph.base_placement`,
+    within the time limit): the result's task is the placed one, what the plan embeds.
     """
     t0 = time.monotonic()
+    base = None
+    if task.base_region is not None:
+        if world is not None:
+            raise ValueError("plan_task: a task whose base the planner chooses builds its own world")
+        task, base = choose_base(task)
     own = world is None
     world = world or World(task.scene)
     try:
@@ -126,7 +139,7 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
         result.plan = [replace(step, path=graph.reach.shorten(step.path)) for step in result.plan]
         result.partial = [replace(step, path=graph.reach.shorten(step.path)) for step in result.partial]
         work["shortcuts_rejected"] = world.work["shortcuts_rejected"]  # failed their dense recheck
-        return PlanResult(task, planner, result, work, wall)
+        return PlanResult(task, planner, result, work, wall, base)
     finally:
         if own:
             world.close()

@@ -14,7 +14,7 @@ import numpy as np
 from foldenv.core.assets import suppress_stdout
 from foldenv.core.bullet import BulletClient, body_names
 from foldenv.core.bullet import pybullet as p
-from foldenv.core.transforms import bullet_pose
+from foldenv.core.transforms import bullet_pose, bullet_quaternion
 from foldenv.model.task import Scene
 from foldenv.sim import scene as scene_builder
 from foldenv.sim.scene import load_object, object_filters  # noqa: F401  (their old home)
@@ -166,6 +166,21 @@ class World(BulletClient):
             self.set_grasped(grasped)
             for arm, angle in fingers.items():
                 self.set_fingers(arm, angle)
+
+    @contextlib.contextmanager
+    def base_at(self, transform: np.ndarray):
+        """The robot's base moved to `transform` (4x4 in the world) for a check, then back to
+        the scene's placement (base-placement candidates share one world)."""
+        c = self.client
+        pos, orn = p.getBasePositionAndOrientation(self.robot, physicsClientId=c)
+        inertial = bullet_pose(pos, orn)  # pybullet moves the base link's inertial frame
+        moved = np.asarray(transform) @ np.linalg.inv(self.scene.robot.transform()) @ inertial
+        p.resetBasePositionAndOrientation(self.robot, moved[:3, 3].tolist(), bullet_quaternion(moved[:3, :3]),
+                                          physicsClientId=c)
+        try:
+            yield self
+        finally:
+            p.resetBasePositionAndOrientation(self.robot, pos, orn, physicsClientId=c)
 
     # Checks ------------------------------------------------------------------------
     def collision(self, margin: float = 0.0) -> str | None:

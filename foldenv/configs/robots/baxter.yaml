@@ -11,6 +11,7 @@ srdf: example-robot-data/robots/baxter_description/srdf/baxter_manipulation.srdf
 base_link: base
 base_height: 0.926                 # the base link above the floor: the pedestal stands on it
 placement: {x: -0.2, y: -0.95, yaw: 1.5708}
+mobile_base: false                 # it stands on its pedestal: placed once, never driven
 locked: {head_pan: 0.0}
 arms:
   right:

@@ -8,7 +8,8 @@ urdf: example-robot-data/robots/pr2_description/urdf/pr2.urdf
 srdf: example-robot-data/robots/pr2_description/srdf/pr2.srdf   # its disable_collisions pairs are applied
 base_link: base_footprint          # the URDF's root, placed at the task's robot.base
 base_height: 0.0                   # m above the floor (base_footprint is on it)
-placement: {x: -0.1, y: -0.72, yaw: 1.5708}   # default robot.base (the chair's right side)
+placement: {x: -0.1, y: -0.72, yaw: 1.5708}   # where the robot stands until the planner places it (a task without robot.base)
+mobile_base: true                  # an omnidirectional base
 # Joints held fixed while planning, at these values unless the task sets them (robot.joints).
 # Every other joint that is neither an arm's nor a finger's stays at zero.
 locked: {torso_lift_joint: 0.15}
