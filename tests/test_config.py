@@ -147,6 +147,14 @@ def test_bad_fields(tmp_path, extra, field, what):
     ("robot: {base: {x: left}}\n", "robot.base.x", "must be a number, got 'left'"),
     ("robot: {base: {y: 1.0e+308}}\n", "robot.base.y", "must be <= 10, got 1e+308"),
     ("robot: {arms: 2}\n", "robot.arms", "unknown field; known: base, file, joints, torso"),
+    # A region for the planner to place the base in: ranges [lo, hi], bounded.
+    ("robot: {base: {x: [0.5, 0.1]}}\n", "robot.base.x", "range [0.5, 0.1]: lo > hi"),
+    ("robot: {base: {y: [-1, left]}}\n", "robot.base.y", "must be a number, got 'left'"),
+    ("robot: {base: {x: [-9, 9]}}\n", "robot.base.x", "range [-9, 9] spans 18 m; at most 4 m"),
+    ("robot: {base: {x: [-1.0e+308, 0]}}\n", "robot.base.x", "must be >= -10, got -1e+308"),
+    ("robot: {base: {yaw: [0, 1, 2]}}\n", "robot.base.yaw", "a range is [lo, hi], two numbers; got 3 values"),
+    ("robot: {base: {yaw: [-7, 0]}}\n", "robot.base.yaw", "must be >= -6.28319, got -7"),
+    ("robot: {base: {yaw: [0, .nan]}}\n", "robot.base.yaw", "must be a finite number, got nan"),
 ])
 def test_bad_robot(tmp_path, robot, field, what):
     path = write(tmp_path, "object: {grasps: configs/grasps/folding_chair.yaml}\n" + robot)

@@ -1,16 +1,18 @@
 """Where to stand: the planner chooses the robot's base placement when the task gives none.
 
-Inverse reachability, as in the classical base-placement work: candidate base poses (x, y,
-yaw) are drawn in the task's region (by default around the grasps the plan may need), each
-scored by how many of those grasp poses, at the object's start and goal configurations, fall
-in a reached cell of an arm's reachability map (foldenv.model.reach_map) once moved into the
-candidate's base frame. The best are checked for a collision of the robot at home with the
-object (it must not stand inside it), the best collision-free few confirmed with the real IK,
-and the one whose arms reach the most grasp poses is the placement.
+Inverse reachability, as in the classical base-placement work. Candidate base poses (x, y,
+yaw) are drawn in the task's region (by default around the grasps the plan may need); each
+grasp pose the plan may need (`Needs`: a grasp on a link to hold, at a configuration the folds
+pass) is moved into the candidate's base frame and looked up in each arm's reachability map
+(foldenv.model.reach_map). A candidate scores by the fold segments its arms can hold from end to
+end (one gripper on each of the joint's links), then by the grasp poses reached. The best are
+checked for the robot at home against the object (no contact, CLEARANCE to spare: it must not
+stand inside the object, and its arms need room), and the best CONFIRM free ones are scored
+again with the real IK, each solution checked for collisions; the best of those is the placement.
 
-The work is bounded: at most MAX_CANDIDATES map scores (cheap array lookups), MAX_COLLISION_CHECKS
-collision checks and CONFIRM IK confirmations (2 x grasps x arms solves each). Every draw
-comes from the task's seed, so the choice is the same on every run and machine.
+The work is bounded: MAX_CANDIDATES map scores (array lookups), at most MAX_COLLISION_CHECKS
+home checks per stage and CONFIRM IK confirmations. Every draw comes from the task's seed and
+every order is stable, so the choice is the same on every run and machine.
 """
 
 from __future__ import annotations
@@ -35,7 +37,10 @@ __all__ = ["CONFIRM", "MAX_CANDIDATES", "PlacementChoice", "choose_base"]
 MAX_CANDIDATES = 2048  # map-scored candidates: half drawn over the region, half about the best of those
 SEEDS = 16  # collision-free candidates of the first half the second half is drawn about
 MAX_COLLISION_CHECKS = 256  # per stage: candidates checked for a collision at home, best first
-CONFIRM = 8  # collision-free candidates confirmed with the real IK
+CONFIRM = 16  # collision-free candidates confirmed with the real IK
+# m the robot at home keeps from the object: room to move its arms in. The hand placements of
+# the shipped tasks keep 12-29 cm; chosen ones 1-2 cm away made BFS fail or need 2x the checks.
+CLEARANCE = 0.10
 LOCAL = (0.1, 0.1, 0.25)  # m, m, rad: the spread of the second half's draws about a seed
 DIGITS = 4  # a chosen pose is rounded to 0.1 mm / 0.1 mrad: the same numbers on any machine
 SALT = 0x62617365  # "base": the chooser's stream of the task's seed
@@ -48,49 +53,102 @@ class PlacementChoice:
     x: float
     y: float
     yaw: float
-    reached: int  # grasp poses (grasp at the start or goal configuration) some arm's IK reaches there
-    needed: int  # the grasp poses the plan may need: grasps on links a fold needs held, at start and goal
+    reached: int  # grasp poses (a grasp at a fold's configuration) some arm's IK reaches there, clear of the object
+    needed: int  # the grasp poses the plan may need (`Needs`)
+    folds: int  # fold segments the arms hold from end to end there (IK)
+    fold_segments: int
     candidates: int  # map-scored
-    collision_checked: int
+    collision_checked: int  # candidates checked for a collision of the robot at home
     confirmed: int  # IK-confirmed
     wall_s: float
 
     def line(self) -> str:
         return (f"base: chose x={self.x:.3f} y={self.y:.3f} yaw={self.yaw:.3f} ({self.reached} of {self.needed} "
-                f"grasp poses reached; {self.candidates} candidates, {self.confirmed} confirmed by IK, "
-                f"{self.wall_s:.1f} s)")
+                f"grasp poses reached, {self.folds} of {self.fold_segments} fold segments held; {self.candidates} "
+                f"candidates, {self.confirmed} confirmed by IK, {self.wall_s:.1f} s)")
 
     def as_dict(self) -> dict:
         return dict(self.__dict__, wall_s=round(self.wall_s, 3))
 
 
-def needed_grasps(task: Task) -> list[str]:
-    """The grasps the plan may need: on a link some joint's rule needs held."""
-    grasps = task.scene.grasps
-    links = links_to_hold(task.scene.articulated.joints)
-    return [g for g in sorted(grasps) if grasps[g].link in links] or sorted(grasps)
+@dataclass(frozen=True)
+class Needs:
+    """What the plan may need the arms to reach, as far as known before the search.
+
+    `ids`: the grasps on a link some joint's hold rule needs held. `configs`: the object
+    configurations the folds pass: each joint's fold stops (every `fold_step`) from its start
+    to its goal value, the other joints at their start values, then at their goal values.
+    `folds`: per fold segment (two consecutive stops of one joint), the configurations at its
+    ends and, per grasp, whether it is on the joint's parent link and on its child link (a
+    `child`-rule joint: its child link only). `targets`: the grasps' world poses, configuration
+    by configuration (configs x ids)."""
+
+    ids: list[str]
+    configs: list[tuple[float, ...]]
+    folds: list[tuple[int, int, np.ndarray, np.ndarray, bool]]  # (config a, config b, on parent, on child, both links)
+    targets: np.ndarray
 
 
-def configurations(task: Task) -> list[tuple[float, ...]]:
-    """The object configurations the plan passes, as far as known before the search: the start,
-    the goal, and each joint at its fold stops between its start and goal values (every
-    `fold_step`) with the other joints at their start values, then at their goal values."""
-    start, goal = np.array(task.start), np.array(task.goal)
-    out = [tuple(start), tuple(goal)]
-    for j, step in enumerate(task.fold_steps()):
-        span = goal[j] - start[j]
-        for k in range(1, int(math.ceil(abs(span) / step - 1e-9))):
-            for rest in (start, goal):
-                q = rest.copy()
-                q[j] = start[j] + math.copysign(k * step, span)
-                out.append(tuple(q))
-    return list(dict.fromkeys(out))
-
-
-def grasp_poses(task: Task, ids: list[str], configs: list) -> np.ndarray:
-    """World poses (configs x grasps, 4, 4) of the grasps, configuration by configuration."""
+def needs_of(task: Task) -> Needs:
     obj, grasps = task.scene.articulated, task.scene.grasps
-    return np.array([obj.link_pose(q, grasps[g].link) @ grasps[g].pose() for q in configs for g in ids])
+    links = links_to_hold(obj.joints)
+    ids = [g for g in sorted(grasps) if grasps[g].link in links] or sorted(grasps)
+    start, goal = np.array(task.start), np.array(task.goal)
+    index: dict[tuple, int] = {}
+
+    def at(q) -> int:
+        return index.setdefault(tuple(float(v) for v in q), len(index))
+
+    at(start), at(goal)
+    folds = []
+    for j, (joint, step) in enumerate(zip(obj.joints, task.fold_steps())):
+        span = goal[j] - start[j]
+        stops = [start[j] + math.copysign(k * step, span) for k in range(int(math.ceil(abs(span) / step - 1e-9)))]
+        stops.append(goal[j])
+        link = np.array([grasps[g].link for g in ids])
+        both = joint.hold != "child"
+        on_parent, on_child = link == joint.parent, link == joint.child
+        for rest in (start, goal):
+            path = []
+            for v in stops:
+                q = rest.copy()
+                q[j] = v
+                path.append(at(q))
+            folds += [(a, b, on_parent, on_child, both) for a, b in zip(path, path[1:]) if a != b]
+    configs = list(index)
+    targets = np.array([obj.link_pose(q, grasps[g].link) @ grasps[g].pose() for q in configs for g in ids])
+    return Needs(ids, configs, folds, targets)
+
+
+def _scores(hits: np.ndarray, needs: Needs) -> np.ndarray:
+    """Per candidate (hits: bool (candidates, arms, targets), which arm reaches which target),
+    three counts, best first in this order: fold segments some grasps let the arms hold from end
+    to end (one gripper on each link, different arms; a `child` joint: one on its child), grasp
+    poses some arm reaches, (arm, grasp pose) pairs reached."""
+    c, a, _ = hits.shape
+    h = hits.reshape(c, a, len(needs.configs), len(needs.ids))
+    folds = np.zeros(c, np.int64)
+    for i, j, on_parent, on_child, both in needs.folds:
+        held = h[:, :, i] & h[:, :, j]  # (candidates, arms, grasps): the same grasp at both ends
+        child = (held & on_child).any(axis=2)
+        if not both:
+            folds += child.any(axis=1)
+            continue
+        parent = (held & on_parent).any(axis=2)
+        pair = np.zeros(c, bool)
+        for x in range(a):
+            for y in range(a):
+                if x != y:
+                    pair |= parent[:, x] & child[:, y]
+        folds += pair
+    return np.stack([folds, hits.any(axis=1).sum(axis=1), hits.sum(axis=(1, 2))], axis=1)
+
+
+def _rank(hits: np.ndarray, needs: Needs) -> np.ndarray:
+    """Candidates best first by `_scores`, then the earlier drawn (a stable order: the same
+    ranking on any machine)."""
+    s = _scores(hits, needs)
+    return np.lexsort((np.arange(len(hits)), -s[:, 2], -s[:, 1], -s[:, 0]))
 
 
 def _bounds(region: BaseRegion, targets: np.ndarray, reach: float) -> np.ndarray:
@@ -108,7 +166,7 @@ def _draw(rng: np.random.Generator, lo: np.ndarray, hi: np.ndarray, n: int) -> n
     return np.round(rng.uniform(lo, hi, size=(n, 3)), DIGITS)
 
 
-def _map_scores(maps: dict, pose: RobotPose, candidates: np.ndarray, targets: np.ndarray) -> np.ndarray:
+def _map_hits(maps: dict, pose: RobotPose, candidates: np.ndarray, targets: np.ndarray) -> np.ndarray:
     """Per candidate and arm, which targets its map reaches: bool (candidates, arms, targets)."""
     base = np.array([base_transform(x, y, yaw) for x, y, yaw in candidates])
     base[:, 2, 3] = pose.model.base_height
@@ -116,105 +174,104 @@ def _map_scores(maps: dict, pose: RobotPose, candidates: np.ndarray, targets: np
     return np.stack([m.reached(local) for m in maps.values()], axis=1)
 
 
-def _rank(hits: np.ndarray) -> np.ndarray:
-    """Candidates best first: most targets some arm reaches, then most (arm, target) pairs,
-    then the earlier drawn (a stable order: the same ranking on any machine)."""
-    any_arm, pairs = hits.any(axis=1).sum(axis=1), hits.sum(axis=(1, 2))
-    return np.lexsort((np.arange(len(hits)), -pairs, -any_arm))
-
-
-def _confirm(world: World, pose: RobotPose, c, targets: np.ndarray, ids: list[str], configs: list,
-             rng) -> tuple[int, int]:
-    """The real check of candidate c: per target, an arm whose IK reaches it with the robot clear
-    of the object (the gripper holding that grasp, the other arm at home). Returns the targets
-    some arm reaches and the (arm, target) pairs."""
+def _confirm(world: World, pose: RobotPose, c, needs: Needs, hits: np.ndarray, rng) -> np.ndarray:
+    """The real check of candidate c, scored as `_scores`: per target and arm, IK reaches it with
+    the robot clear of the object (the gripper holding that grasp, the other arms at home).
+    Only the (arm, target) pairs the map reaches (`hits`, (arms, targets)) are tried: IK's
+    failures are its costly calls, and the map's misses are few."""
     model = pose.model
     p = replace(pose, x=float(c[0]), y=float(c[1]), yaw=float(c[2]))
-    T = p.transform()
-    n = len(ids)
-    ok = np.zeros((len(model.arm_names), len(targets)), bool)
-    with world.base_at(T), world.saved():
+    n = len(needs.ids)
+    ok = np.zeros((len(model.arm_names), len(needs.targets)), bool)
+    with world.base_at(p.transform()), world.saved():
         for a, arm in enumerate(model.arm_names):
             kin = arm_kinematics(model, arm, p)
-            for j, target in enumerate(targets):
-                q = solve_ik(kin, target, None, rng, IKSettings())
+            for j in np.flatnonzero(hits[a]):
+                q = solve_ik(kin, needs.targets[j], None, rng, IKSettings())
                 if q is None:
                     continue
                 world.set_robot(model.home_q())
-                world.set_object(configs[j // n])
+                world.set_object(needs.configs[j // n])
                 world.set_arm(arm, q)
-                world.set_grasped({arm: ids[j % n]})
+                world.set_grasped({arm: needs.ids[j % n]})
                 ok[a, j] = world.collision() is None
-    return int(ok.any(axis=0).sum()), int(ok.sum())
+    return _scores(ok[None], needs)[0]
 
 
 def choose_base(task: Task) -> tuple[Task, PlacementChoice]:
-    """The task with its base placed where the arms reach the most of the grasps the plan may
-    need (and its region dropped: downstream, the robot is placed), and the choice.
+    """The task with its base placed where the arms best reach what the plan may need (and its
+    region dropped: downstream, the robot is placed), and the choice.
 
-    ConfigError (naming the task and robot.base) when no candidate is free of the object."""
+    ConfigError (naming the task and robot.base) when no candidate stands clear of the object."""
     t0 = time.monotonic()
     region = task.base_region or BaseRegion()
     scene, pose, model = task.scene, task.scene.robot, task.scene.robot_model
     maps = {arm: reach_map(model, arm, pose.joints) for arm in model.arm_names}
-    ids, configs = needed_grasps(task), configurations(task)
-    targets = grasp_poses(task, ids, configs)
-    reach = max(m.horizontal_reach for m in maps.values())
-    bounds = _bounds(region, targets, reach)
+    needs = needs_of(task)
+    bounds = _bounds(region, needs.targets, max(m.horizontal_reach for m in maps.values()))
     lo, hi = bounds[:, 0], bounds[:, 1]
     rng = np.random.default_rng([task.budget.seed, SALT])
-    fixed = bool(np.all(hi - lo <= 0))
-    collision_checked = 0
+    checked = 0
 
     with World(scene) as world:
         def free(c) -> bool:
-            nonlocal collision_checked
-            collision_checked += 1
-            T = base_transform(*c)
-            T[2, 3] = model.base_height
-            with world.base_at(T), world.saved():
+            """The robot at home there touches nothing and stands CLEARANCE from the object at
+            every configuration of the folds."""
+            nonlocal checked
+            checked += 1
+            with world.base_at(replace(pose, x=float(c[0]), y=float(c[1]), yaw=float(c[2])).transform()), world.saved():
                 world.set_robot(model.home_q())
                 world.set_grasped({})
-                for q in configs:
+                for q in needs.configs:
                     world.set_object(q)
-                    if world.collision() is not None:
+                    if world.collision() is not None or world.clearance(CLEARANCE) < CLEARANCE:
                         return False
             return True
 
-        def best_free(cands, hits, k) -> list[int]:
+        def best_free(cands, k) -> list[int]:
             out = []
-            for i in _rank(hits)[:MAX_COLLISION_CHECKS]:
+            for i in _rank(_map_hits(maps, pose, cands, needs.targets), needs)[:MAX_COLLISION_CHECKS]:
                 if free(cands[i]):
                     out.append(int(i))
                     if len(out) == k:
                         break
             return out
 
-        if fixed:
+        if np.all(hi - lo <= 0):  # every coordinate fixed: one candidate
             cands = lo[None].copy()
         else:
             first = _draw(rng, lo, hi, MAX_CANDIDATES // 2)
-            seeds = best_free(first, _map_scores(maps, pose, first, targets), SEEDS) or list(range(SEEDS))
+            seeds = best_free(first, SEEDS) or list(range(SEEDS))
             spread = np.minimum(np.array(LOCAL), (hi - lo) / 2)
             per = (MAX_CANDIDATES - len(first)) // len(seeds)
             near = [np.clip(np.round(first[i] + rng.uniform(-spread, spread, size=(per, 3)), DIGITS), lo, hi)
                     for i in seeds]
             cands = np.concatenate([first, *near])
-        hits = _map_scores(maps, pose, cands, targets)
-        chosen = best_free(cands, hits, CONFIRM)
+        chosen = best_free(cands, CONFIRM)
         if not chosen:
-            what = "robot.base" if task.base_region is not None and task.base_region != BaseRegion() else \
-                "robot.base (left out)"
+            what = "robot.base" if task.base_region not in (None, BaseRegion()) else "robot.base (left out)"
             raise ConfigError(f"{task.source}: {what}: no placement of the {model.name} in the region "
                               f"x {bounds[0, 0]:.2f}..{bounds[0, 1]:.2f}, y {bounds[1, 0]:.2f}..{bounds[1, 1]:.2f}, "
                               f"yaw {bounds[2, 0]:.2f}..{bounds[2, 1]:.2f} stands clear of the object "
-                              f"({collision_checked} candidates checked)")
-        scores = {i: _confirm(world, pose, cands[i], targets, ids, configs,
-                              np.random.default_rng([task.budget.seed, SALT, i])) for i in chosen}
+                              f"({checked} candidates checked)")
+        hits = _map_hits(maps, pose, cands[chosen], needs.targets)
+        scores = {i: _confirm(world, pose, cands[i], needs, h, np.random.default_rng([task.budget.seed, SALT, i]))
+                  for i, h in zip(chosen, hits)}
     best = max(chosen, key=lambda i: (*scores[i], -chosen.index(i)))
     x, y, yaw = (float(v) for v in cands[best])
     placed = replace(pose, x=x, y=y, yaw=yaw)
-    # The grasps scored (a generated list stays the one generated for the task as loaded).
-    task = replace(task, scene=Scene(scene.object, placed).with_grasps(scene.grasps), base_region=None)
-    return task, PlacementChoice(x, y, yaw, scores[best][0], len(targets), len(cands), collision_checked, len(chosen),
-                                 time.monotonic() - t0)
+    score = scores[best]
+    if scene.object.auto_grasps:
+        # `grasps: auto` picks its list by the robot's side: generated again toward the chosen
+        # base, as for a task placed there by hand (its embedded task loads to the same list).
+        placed_task = replace(task, scene=Scene(scene.object, placed), base_region=None)
+        if placed_task.scene.grasps != scene.grasps:
+            needs = needs_of(placed_task)
+            with World(placed_task.scene) as world:
+                hits = _map_hits(maps, pose, cands[best:best + 1], needs.targets)[0]
+                score = _confirm(world, placed, cands[best], needs, hits,
+                                 np.random.default_rng([task.budget.seed, SALT, best]))
+    else:  # the list as loaded
+        placed_task = replace(task, scene=Scene(scene.object, placed).with_grasps(scene.grasps), base_region=None)
+    return placed_task, PlacementChoice(x, y, yaw, int(score[1]), len(needs.targets), int(score[0]), len(needs.folds),
+                                        len(cands), checked, len(chosen), time.monotonic() - t0)

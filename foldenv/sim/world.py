@@ -227,6 +227,11 @@ class World(BulletClient):
                 hits.append(f"object {self.object_link_name[pt[3]]} hits {self._body_name(pt[2])}")
         return min(hits) if hits else None
 
+    def clearance(self, within: float) -> float:
+        """The robot's distance from the object (m) where the world stands, `within` if farther."""
+        pts = p.getClosestPoints(self.robot, self.object_body, within, physicsClientId=self.client)
+        return min((pt[8] for pt in pts), default=within)
+
     def _body_name(self, body: int) -> str:
         if body == self.floor:
             return "the floor"
