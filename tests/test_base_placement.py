@@ -46,6 +46,8 @@ def test_a_task_without_base_holds_a_region_and_round_trips(tmp_path):
     again = task_from_dict(ranged.to_dict(), "again")
     assert again.base_region == ranged.base_region
     assert load_task(CONFIG_DIR / "tasks" / "fold_chair.yaml").base_region is None  # a pose: placed by hand
+    # The robot files say whether the base drives; either way the planner places it once.
+    assert load_robot().mobile_base and not load_robot(CONFIG_DIR / "robots" / "baxter.yaml").mobile_base
 
 
 def test_the_reach_map_agrees_with_ik_and_is_cached_by_the_robot_file(tmp_path, monkeypatch):
@@ -72,6 +74,7 @@ def test_the_reach_map_agrees_with_ik_and_is_cached_by_the_robot_file(tmp_path, 
     assert not m.reached(far)
 
 
+@pytest.mark.slow  # two choices, the maps computed afresh for the second: 20-40 s
 def test_placement_is_deterministic(tmp_path, monkeypatch):
     """The same task and seed choose the same base, the map computed afresh or read from disk."""
     task = load_task(_default(tmp_path))

@@ -23,9 +23,9 @@ from foldenv.planning.plan_task import plan_task, repair_plan
 
 @pytest.fixture(scope="module")
 def short():
-    """Fold the seat part way: a grasp on each side and one fold."""
+    """Fold the seat part way: a grasp on each side and one fold, the PR2 at the chair's right."""
     task = task_from_dict({"name": "seat_part_way", "goal": {"seat_hinge": 0.5, "rear_leg_hinge": 0.0},
-                           "planner": {"time_limit": 60}})
+                           "robot": {"base": {"x": -0.1, "y": -0.72, "yaw": 1.5708}}, "planner": {"time_limit": 60}})
     result = plan_task(task)
     assert result.solved, result.search.reason
     return task, plan_document(result), result

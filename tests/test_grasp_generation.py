@@ -217,7 +217,9 @@ def test_settings_shape_the_candidates_and_survive_a_plan_file(tmp_path, task):
 
 
 def test_generated_grasps_plan_and_validate(tmp_path):
-    """With `grasps: auto` the planner folds the seat part way and the plan replays as valid."""
+    """With `grasps: auto` the planner folds the seat part way and the plan replays as valid
+    (the PR2 at the chair's right, as the robot file's placement put it before a task without
+    robot.base let the planner choose)."""
     import json
 
     from foldenv.planning.plan_io import plan_document
@@ -225,7 +227,8 @@ def test_generated_grasps_plan_and_validate(tmp_path):
     from foldenv.validate.replay import validate_plan
 
     path = tmp_path / "seat.yaml"
-    path.write_text("object: {grasps: auto}\ngoal: {seat_hinge: 1.0, rear_leg_hinge: 0.0}\n")
+    path.write_text("object: {grasps: auto}\nrobot: {base: {x: -0.1, y: -0.72, yaw: 1.5708}}\n"
+                    "goal: {seat_hinge: 1.0, rear_leg_hinge: 0.0}\n")
     result = plan_task(load_task(path), time_limit=60)
     assert result.solved, result.search.reason
     doc = json.loads(json.dumps(plan_document(result)))

@@ -22,6 +22,7 @@ from foldenv.execution.recovery import (
 )
 from foldenv.execution.settings import SIM_HZ, ExecSettings, Perturbation, StepOutcome, TrialResult
 from foldenv.execution.timing import Phase, _arm_limits, plan_duration, step_phases
+from foldenv.model.embedded_task import task_of_plan
 from foldenv.model.robot import base_transform
 from foldenv.model.task import Task, start_is_goal
 from foldenv.planning.plan_io import plan_document
@@ -66,8 +67,13 @@ def run_step(ex: PhysicsExecutor, step: dict, vlim, alim) -> tuple[StepOutcome, 
 
 def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, settings: ExecSettings = ExecSettings(),
               trial: int = 0, record: bool = False, log=None) -> TrialResult:
-    """Execute `doc` (planned for `task`) once in physics under perturbations drawn with `seed`."""
+    """Execute `doc` (planned for `task`) once in physics under perturbations drawn with `seed`.
 
+    A task whose base the planner chose (`task.base_region`) runs as the plan embeds it: placed
+    where the planner put the robot, with the grasp list it planned with."""
+
+    if task.base_region is not None:
+        task = task_of_plan(doc, "plan")
     wall0, cpu0 = time.monotonic(), time.process_time()
     rng = np.random.default_rng(seed)
     drawn = perturbation.draw(task, rng)

@@ -39,7 +39,7 @@ SEEDS = 16  # collision-free candidates of the first half the second half is dra
 MAX_COLLISION_CHECKS = 256  # per stage: candidates checked for a collision at home, best first
 CONFIRM = 16  # collision-free candidates confirmed with the real IK
 # m the robot at home keeps from the object: room to move its arms in. The hand placements of
-# the shipped tasks keep 12-29 cm; chosen ones 1-2 cm away made BFS fail or need 2x the checks.
+# the shipped tasks keep 12-29 cm; chosen ones 1-2 cm away left BFS without a plan in its time.
 CLEARANCE = 0.10
 LOCAL = (0.1, 0.1, 0.25)  # m, m, rad: the spread of the second half's draws about a seed
 DIGITS = 4  # a chosen pose is rounded to 0.1 mm / 0.1 mrad: the same numbers on any machine
