@@ -2,8 +2,8 @@
 
 A plan file (schema version PLAN_VERSION) is a JSON object:
 
-    version        2 (files written before versions existed, up to 7c15d1f, have none: version 1,
-                   the same fields; both load)
+    version        3 (2 has no base_waypoints and no drive steps; files written before versions
+                   existed, up to 7c15d1f, have none: version 1, the fields of 2; all load)
     task           the task as `Task.to_dict` writes it (foldenv.model.task)
     grasps         the grasp list it was planned with (absent in older files)
     source         where the task came from (absent in older files, and for a task not read from a
@@ -30,9 +30,11 @@ import math
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 
-STEP_KINDS = ("grasp", "release", "move", "fold")
-PLAN_VERSION = 2
-READS_VERSIONS = (1, 2)  # 1: no "version" field (written up to 7c15d1f), same fields as 2
+STEP_KINDS = ("grasp", "release", "move", "fold", "drive")
+PLAN_VERSION = 3
+# 1: no "version" field (written up to 7c15d1f), same fields as 2; 3 adds each step's
+# base_waypoints and drive steps (a plan without base_waypoints stands at its task's robot.base).
+READS_VERSIONS = (1, 2, 3)
 
 
 def text_sha256(text: str | bytes) -> str:
@@ -153,9 +155,9 @@ def check_plan(doc, where: str = "plan") -> None:
                                     f"got {first!r}", i)
             arms = list(first)
         arm = s.get("arm")
-        if s["kind"] == "fold" and arm is not None:
-            raise PlanFileError(f"{at}.arm must be null in a fold step (both arms take part), got {arm!r}", i)
-        if s["kind"] != "fold" and arm not in arms:
+        if s["kind"] in ("fold", "drive") and arm is not None:
+            raise PlanFileError(f"{at}.arm must be null in a {s['kind']} step (no one arm), got {arm!r}", i)
+        if s["kind"] not in ("fold", "drive") and arm not in arms:
             raise PlanFileError(f"{at}.arm must be one of {arms} in a {s['kind']} step, got {arm!r}", i)
         _vectors(s["robot_waypoints"], f"{at}.robot_waypoints", n_robot, i)
         _vectors(s["object_waypoints"], f"{at}.object_waypoints", n_obj, i)
@@ -167,6 +169,11 @@ def check_plan(doc, where: str = "plan") -> None:
         for k in ("gripper_before", "gripper_after"):
             if k in s:
                 _per_arm(s[k], f"{at}.{k}", i, lambda v: v in ("open", "closed"), "'open' or 'closed'", arms)
+        if "base_waypoints" in s:  # the base's (x, y, yaw): one for the step, or one per robot waypoint
+            _vectors(s["base_waypoints"], f"{at}.base_waypoints", 3, i)
+            if len(s["base_waypoints"]) not in (1, nr):
+                raise PlanFileError(f"{at}: {len(s['base_waypoints'])} base waypoints for {nr} robot waypoints "
+                                    f"(expected 1 or {nr})", i)
         if "finger_waypoints" in s:  # each gripper's finger value at each robot waypoint
             _vectors(s["finger_waypoints"], f"{at}.finger_waypoints", len(arms), i)
             if len(s["finger_waypoints"]) != nr:
@@ -203,11 +210,14 @@ def read_plan(path: str | Path) -> dict:
 
 @dataclass(frozen=True)
 class PlanStep:
-    """One step: a free-arm move, a grasp or release (approach or retreat), or a two-arm fold.
+    """One step: a free-arm move, a grasp or release (approach or retreat), a two-arm fold, or a
+    drive of the base (nothing held, the arms still).
 
     Stances and grippers map every arm (the robot file's names, in its order) to a grasp id or
     None, and to "open" or "closed"; waypoints are lists in object_joints / robot_joints order,
-    and each gripper's finger value (arm order) at each robot waypoint.
+    and each gripper's finger value (arm order) at each robot waypoint; the base's world
+    (x, y, yaw) for the step (one) or at each robot waypoint (a drive). A step without
+    base_waypoints (versions 1, 2) stands at its task's robot.base.
     """
 
     index: int
@@ -223,13 +233,15 @@ class PlanStep:
     gripper_before: dict | None = None
     gripper_after: dict | None = None
     finger_waypoints: list | None = None
+    base_waypoints: list | None = None
 
     def to_dict(self) -> dict:
         out = {"index": self.index, "transition": self.transition, "kind": self.kind, "label": self.label,
                "arm": self.arm, "stance_before": self.stance_before, "stance_after": self.stance_after,
                "gripper_action": self.gripper_action, "gripper_before": self.gripper_before,
                "gripper_after": self.gripper_after, "object_waypoints": self.object_waypoints,
-               "robot_waypoints": self.robot_waypoints, "finger_waypoints": self.finger_waypoints}
+               "robot_waypoints": self.robot_waypoints, "finger_waypoints": self.finger_waypoints,
+               "base_waypoints": self.base_waypoints}
         return {k: v for k, v in out.items() if v is not None or k in ("arm", "gripper_action")}
 
 
@@ -251,7 +263,7 @@ class Plan:
 
     @classmethod
     def from_dict(cls, doc, where: str = "plan") -> Plan:
-        """A plan document (version 1 or 2), shape-checked; PlanFileError names the field."""
+        """A plan document (version 1, 2 or 3), shape-checked; PlanFileError names the field."""
         check_plan(doc, where)
         steps = tuple(PlanStep(**{k: v for k, v in s.items() if k in _STEP_FIELDS}) for s in doc["steps"])
         return cls(task=doc["task"], object_joints=list(doc["object_joints"]), robot_joints=list(doc["robot_joints"]),

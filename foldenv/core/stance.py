@@ -90,14 +90,19 @@ class Stance:
 
 @dataclass(frozen=True, eq=False)
 class Configuration:
-    """A stance plus the object's joint values (in the object's joint order)."""
+    """A stance plus the object's joint values (in the object's joint order), and where the
+    robot's base stands: `base` indexes the placements the planner may drive between (0: the
+    task's own)."""
 
     stance: Stance
     object_q: tuple[float, ...]
     resolution: float = field(default=RESOLUTION, repr=False)
+    base: int = 0
 
     def key(self) -> tuple:
-        return (self.stance, _quantize(self.object_q, self.resolution))
+        # Placement 0 keys as before bases moved: seeds drawn from keys stay the same.
+        q = _quantize(self.object_q, self.resolution)
+        return (self.stance, q) if self.base == 0 else (self.stance, q, self.base)
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Configuration) and self.key() == other.key()

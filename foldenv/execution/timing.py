@@ -32,7 +32,10 @@ def _linear(t0_vals: np.ndarray, t1_vals: np.ndarray, duration: float):
 
 
 def step_phases(step: dict, vlim: np.ndarray, alim: np.ndarray, finger_speed: float) -> list[Phase]:
-    """A plan step cut into timed phases: robot motion (toppra within vlim, alim) and finger-only moves."""
+    """A plan step cut into timed phases: robot motion (toppra within vlim, alim) and finger-only moves.
+    A drive has none: the base moves, the arms and fingers hold (`PhysicsExecutor.drive_base`)."""
+    if step["kind"] == "drive":
+        return []
     robot = np.asarray(step["robot_waypoints"], float)
     n = len(robot)
     objq = np.asarray(step["object_waypoints"], float)

@@ -30,8 +30,10 @@ from foldenv.planning.plan_io import plan_document
 
 def run_step(ex: PhysicsExecutor, step: dict, vlim, alim) -> tuple[StepOutcome, float]:
     """One plan step in physics: grasps close (a constraint) at the end of a grasp, open at a release's start."""
-    phases = step_phases(step, vlim, alim, ex.settings.finger_speed)
     kind, arm = step["kind"], step.get("arm")
+    if kind == "drive":
+        return drive_step(ex, step), np.zeros(len(ex.obj.joints))
+    phases = step_phases(step, vlim, alim, ex.settings.finger_speed)
     objq = np.asarray(step["object_waypoints"])
     moving = np.flatnonzero(np.abs(objq[-1] - objq[0]) > 1e-6)
 
@@ -63,6 +65,16 @@ def run_step(ex: PhysicsExecutor, step: dict, vlim, alim) -> tuple[StepOutcome, 
         if (why := retreat_from_failed_grasp(ex, step, vlim, alim)) is not None:
             out = StepOutcome(f"{out.failure}; {why}", duration=out.duration)
     return out, worst
+
+
+def drive_step(ex: PhysicsExecutor, step: dict) -> StepOutcome:
+    """A drive step in physics: the base along the plan's waypoints, each moved by where the base
+    really stands against where the plan has it at the step's start (the execution may have driven
+    it to re-meet a moved object), the arms holding their joints."""
+    bases = step["base_waypoints"]
+    offset = ex.robot_T @ np.linalg.inv(base_transform(*bases[0]))
+    t = sum(ex.drive_base(offset @ base_transform(*b)) for b in bases[1:])
+    return StepOutcome(duration=t)
 
 
 def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, settings: ExecSettings = ExecSettings(),

@@ -9,6 +9,9 @@ end (one gripper on each of the joint's links), then by the grasp poses reached.
 checked for the robot at home against the object (no contact, CLEARANCE to spare: it must not
 stand inside the object, and its arms need room), and the best CONFIRM free ones are scored
 again with the real IK, each solution checked for collisions; the best of those is the placement.
+A mobile base (its robot file's `mobile_base`) whose placement leaves fold segments unheld gets
+up to MAX_EXTRA further placements, chosen the same way for the segments still open: the
+stance graph may drive between them when nothing is held (foldenv.graph.base_moves).
 
 The work is bounded: MAX_CANDIDATES map scores (array lookups), at most MAX_COLLISION_CHECKS
 home checks per stage and CONFIRM IK confirmations. Every draw comes from the task's seed and
@@ -38,6 +41,10 @@ MAX_CANDIDATES = 2048  # map-scored candidates: half drawn over the region, half
 SEEDS = 16  # collision-free candidates of the first half the second half is drawn about
 MAX_COLLISION_CHECKS = 256  # per stage: candidates checked for a collision at home, best first
 CONFIRM = 16  # collision-free candidates confirmed with the real IK
+# A mobile base's further placements, for the fold segments the first does not hold: at most
+# MAX_EXTRA, each the best of EXTRA_CONFIRM candidates confirmed with IK.
+MAX_EXTRA = 2
+EXTRA_CONFIRM = 8
 # m the robot at home keeps from the object: room to move its arms in. The hand placements of
 # the shipped tasks keep 12-29 cm; chosen ones 1-2 cm away left BFS without a plan in its time.
 CLEARANCE = 0.10
@@ -61,14 +68,17 @@ class PlacementChoice:
     collision_checked: int  # candidates checked for a collision of the robot at home
     confirmed: int  # IK-confirmed
     wall_s: float
+    # Placements besides this one a mobile base may drive to (x, y, yaw): they hold fold segments this one does not.
+    extra: tuple[RobotPose, ...] = ()
 
     def line(self) -> str:
         return (f"base: chose x={self.x:.3f} y={self.y:.3f} yaw={self.yaw:.3f} ({self.reached} of {self.needed} "
                 f"grasp poses reached, {self.folds} of {self.fold_segments} fold segments held; {self.candidates} "
-                f"candidates, {self.confirmed} confirmed by IK, {self.wall_s:.1f} s)")
+                f"candidates, {self.confirmed} confirmed by IK, {self.wall_s:.1f} s)"
+                + "".join(f"; may drive to x={p.x:.3f} y={p.y:.3f} yaw={p.yaw:.3f}" for p in self.extra))
 
     def as_dict(self) -> dict:
-        return dict(self.__dict__, wall_s=round(self.wall_s, 3))
+        return dict(self.__dict__, wall_s=round(self.wall_s, 3), extra=[[p.x, p.y, p.yaw] for p in self.extra])
 
 
 @dataclass(frozen=True)
@@ -120,28 +130,31 @@ def needs_of(task: Task) -> Needs:
     return Needs(ids, configs, folds, targets)
 
 
-def _scores(hits: np.ndarray, needs: Needs) -> np.ndarray:
-    """Per candidate (hits: bool (candidates, arms, targets), which arm reaches which target),
-    three counts, best first in this order: fold segments some grasps let the arms hold from end
-    to end (one gripper on each link, different arms; a `child` joint: one on its child), grasp
-    poses some arm reaches, (arm, grasp pose) pairs reached."""
+def _segments(hits: np.ndarray, needs: Needs) -> np.ndarray:
+    """Per candidate (hits: bool (candidates, arms, targets), which arm reaches which target) and
+    fold segment, whether some grasps let the arms hold it from end to end (one gripper on each
+    link, different arms; a `child` joint: one on its child): bool (candidates, segments)."""
     c, a, _ = hits.shape
     h = hits.reshape(c, a, len(needs.configs), len(needs.ids))
-    folds = np.zeros(c, np.int64)
-    for i, j, on_parent, on_child, both in needs.folds:
+    out = np.zeros((c, len(needs.folds)), bool)
+    for k, (i, j, on_parent, on_child, both) in enumerate(needs.folds):
         held = h[:, :, i] & h[:, :, j]  # (candidates, arms, grasps): the same grasp at both ends
         child = (held & on_child).any(axis=2)
         if not both:
-            folds += child.any(axis=1)
+            out[:, k] = child.any(axis=1)
             continue
         parent = (held & on_parent).any(axis=2)
-        pair = np.zeros(c, bool)
         for x in range(a):
             for y in range(a):
                 if x != y:
-                    pair |= parent[:, x] & child[:, y]
-        folds += pair
-    return np.stack([folds, hits.any(axis=1).sum(axis=1), hits.sum(axis=(1, 2))], axis=1)
+                    out[:, k] |= parent[:, x] & child[:, y]
+    return out
+
+
+def _scores(hits: np.ndarray, needs: Needs) -> np.ndarray:
+    """Per candidate three counts, best first in this order: fold segments held (`_segments`),
+    grasp poses some arm reaches, (arm, grasp pose) pairs reached."""
+    return np.stack([_segments(hits, needs).sum(axis=1), hits.any(axis=1).sum(axis=1), hits.sum(axis=(1, 2))], axis=1)
 
 
 def _rank(hits: np.ndarray, needs: Needs) -> np.ndarray:
@@ -175,7 +188,7 @@ def _map_hits(maps: dict, pose: RobotPose, candidates: np.ndarray, targets: np.n
 
 
 def _confirm(world: World, pose: RobotPose, c, needs: Needs, hits: np.ndarray, rng) -> np.ndarray:
-    """The real check of candidate c, scored as `_scores`: per target and arm, IK reaches it with
+    """The real check of candidate c: per arm and target, IK reaches it with
     the robot clear of the object (the gripper holding that grasp, the other arms at home).
     Only the (arm, target) pairs the map reaches (`hits`, (arms, targets)) are tried: IK's
     failures are its costly calls, and the map's misses are few."""
@@ -195,7 +208,7 @@ def _confirm(world: World, pose: RobotPose, c, needs: Needs, hits: np.ndarray, r
                 world.set_arm(arm, q)
                 world.set_grasped({arm: needs.ids[j % n]})
                 ok[a, j] = world.collision() is None
-    return _scores(ok[None], needs)[0]
+    return ok
 
 
 def choose_base(task: Task) -> tuple[Task, PlacementChoice]:
@@ -228,9 +241,11 @@ def choose_base(task: Task) -> tuple[Task, PlacementChoice]:
                         return False
             return True
 
-        def best_free(cands, k) -> list[int]:
+        def best_free(cands, k, needs=needs, skip=()) -> list[int]:
             out = []
             for i in _rank(_map_hits(maps, pose, cands, needs.targets), needs)[:MAX_COLLISION_CHECKS]:
+                if i in skip:
+                    continue
                 if free(cands[i]):
                     out.append(int(i))
                     if len(out) == k:
@@ -255,9 +270,12 @@ def choose_base(task: Task) -> tuple[Task, PlacementChoice]:
                               f"yaw {bounds[2, 0]:.2f}..{bounds[2, 1]:.2f} stands clear of the object "
                               f"({checked} candidates checked)")
         hits = _map_hits(maps, pose, cands[chosen], needs.targets)
-        scores = {i: _confirm(world, pose, cands[i], needs, h, np.random.default_rng([task.budget.seed, SALT, i]))
-                  for i, h in zip(chosen, hits)}
-    best = max(chosen, key=lambda i: (*scores[i], -chosen.index(i)))
+        ok = {i: _confirm(world, pose, cands[i], needs, h, np.random.default_rng([task.budget.seed, SALT, i]))
+              for i, h in zip(chosen, hits)}
+        scores = {i: _scores(o[None], needs)[0] for i, o in ok.items()}
+        best = max(chosen, key=lambda i: (*scores[i], -chosen.index(i)))
+        extra = _extra_placements(task, world, maps, pose, cands, needs, ok[best], best_free) \
+            if model.mobile_base else []
     x, y, yaw = (float(v) for v in cands[best])
     placed = replace(pose, x=x, y=y, yaw=yaw)
     score = scores[best]
@@ -269,9 +287,37 @@ def choose_base(task: Task) -> tuple[Task, PlacementChoice]:
             needs = needs_of(placed_task)
             with World(placed_task.scene) as world:
                 hits = _map_hits(maps, pose, cands[best:best + 1], needs.targets)[0]
-                score = _confirm(world, placed, cands[best], needs, hits,
-                                 np.random.default_rng([task.budget.seed, SALT, best]))
+                score = _scores(_confirm(world, placed, cands[best], needs, hits,
+                                         np.random.default_rng([task.budget.seed, SALT, best]))[None], needs)[0]
     else:  # the list as loaded
         placed_task = replace(task, scene=Scene(scene.object, placed).with_grasps(scene.grasps), base_region=None)
+    extra = tuple(replace(pose, x=float(c[0]), y=float(c[1]), yaw=float(c[2])) for c in extra)
     return placed_task, PlacementChoice(x, y, yaw, int(score[1]), len(needs.targets), int(score[0]), len(needs.folds),
-                                        len(cands), checked, len(chosen), time.monotonic() - t0)
+                                        len(cands), checked, len(chosen), time.monotonic() - t0, extra)
+
+
+def _extra_placements(task: Task, world: World, maps: dict, pose: RobotPose, cands: np.ndarray, needs: Needs,
+                      ok: np.ndarray, best_free) -> list[np.ndarray]:
+    """Placements a mobile base may drive to for the fold segments the chosen one does not hold:
+    greedily, each the IK-confirmed best (of EXTRA_CONFIRM ranked by the map on the segments still
+    open) at holding segments no earlier placement holds, while one holds some (at most MAX_EXTRA)."""
+    held = _segments(ok[None], needs)[0]
+    out: list[np.ndarray] = []
+    taken: set[int] = set()
+    while not held.all() and len(out) < MAX_EXTRA:
+        open_ = replace(needs, folds=[f for f, h in zip(needs.folds, held) if not h])
+        chosen = best_free(cands, EXTRA_CONFIRM, open_, taken)
+        if not chosen:
+            break
+        hits = _map_hits(maps, pose, cands[chosen], needs.targets)
+        gain = {}
+        for i, h in zip(chosen, hits):
+            o = _confirm(world, pose, cands[i], needs, h, np.random.default_rng([task.budget.seed, SALT, 1, i]))
+            gain[i] = _segments(o[None], needs)[0]
+        i = max(chosen, key=lambda i: (int((gain[i] & ~held).sum()), -chosen.index(i)))
+        if not (gain[i] & ~held).any():
+            break
+        out.append(cands[i])
+        taken.add(i)
+        held |= gain[i]
+    return out

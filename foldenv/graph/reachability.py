@@ -61,6 +61,8 @@ class Segment:
     grasped_after: dict[str, str] = field(default_factory=dict)
     # Finger values per arm in arm order (rad or m): one tuple per robot waypoint, or one for the segment.
     fingers: list[tuple[float, ...]] = field(default_factory=list)
+    # A drive's base poses (x, y, yaw), one per robot waypoint; empty: the base stands where its state's placement is.
+    base: list[tuple[float, float, float]] = field(default_factory=list)
 
     def finger_waypoints(self) -> list[tuple[float, ...]]:
         return list(self.fingers) if len(self.fingers) == len(self.robot) else [self.fingers[0]] * len(self.robot)
@@ -68,7 +70,7 @@ class Segment:
 
 @dataclass(frozen=True)
 class Transition:
-    kind: str  # grasp | release | fold
+    kind: str  # grasp | release | fold | drive
     start: WorldState
     end: WorldState
     segments: list[Segment]
@@ -168,8 +170,8 @@ class Reachability:
 
     def _seed_key(self, state: WorldState):
         """state.key() with its stance spelled for every arm, as seeds were drawn before robots were files."""
-        (stance, obj), robot = state.key()
-        return ((_Spelled(stance.spelled(self.robot.arm_names)), obj), robot)
+        (stance, obj, *base), robot = state.key()  # base: a placement other than the task's
+        return ((_Spelled(stance.spelled(self.robot.arm_names)), obj, *base), robot)
 
     def place(self, state: WorldState) -> None:
         """Put the world in `state` (robot, object, held grasps)."""
@@ -482,7 +484,7 @@ class Reachability:
             # Stopped short: the transition ends at the last stop passed, as a shorter fold.
             cut = path.stop_index[path.reached] + 1
             objects, robots = path.objects[:cut], path.robots[:cut]
-            b = WorldState(Configuration(a.stance, tuple(float(v) for v in objects[-1])), None)
+            b = WorldState(replace(a.config, object_q=tuple(float(v) for v in objects[-1])), None)
         else:
             objects, robots = path.objects, path.robots
         end = WorldState(b.config, tuple(float(v) for v in robots[-1]))

@@ -16,6 +16,9 @@ transition logic.
   far as its samples went: it comes back as a capped Failure, and `relax()` doubles the
   cap when the search runs out of other edges (`planners.search`). A grasp point beyond
   the arm's reach is refused outright: no number of samples helps there.
+- Base moves (a mobile robot with several placements, `foldenv.graph.base_moves`): when no
+  gripper holds the object the base may drive to another placement; a state's
+  `Configuration.base` says where it stands, and its transitions are checked there.
 - A plan being repaired (an executor replanning in a world a little off the plan's) gives the
   arm joints where it took each grasp (`grasp_seeds`): a grasp's first IK sample starts there,
   so it lands on the plan's arm solution (one it knows is collision-free) rather than on the
@@ -32,6 +35,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from foldenv.core.stance import Configuration, Stance, WorldState
+from foldenv.graph.base_moves import BaseMoves
 from foldenv.graph.reachability import Reachability, Transition
 from foldenv.model.rules import links_to_hold, may_move
 from foldenv.model.task import Task
@@ -42,13 +46,16 @@ from planners.search import Failure, SearchStats, Success, summarize_failures
 class Action:
     """A transition of the stance graph. Fold actions carry a target value of their joint."""
 
-    kind: str  # grasp | release | fold
+    kind: str  # grasp | release | fold | drive
     arm: str | None = None
     grasp: str | None = None
     joint: str | None = None
     target: float | None = None
+    base: int | None = None  # a drive's placement
 
     def label(self) -> str:
+        if self.kind == "drive":
+            return f"drive the base to placement {self.base}"
         if self.kind == "grasp":
             return f"{self.arm} gripper: grasp {self.grasp}"
         if self.kind == "release":
@@ -112,8 +119,11 @@ class StanceGraph:
     """The stance graph of a task, with reachability checks by `Reachability`."""
 
     def __init__(self, task: Task, reach: Reachability, start: WorldState | None = None,
-                 grasp_seeds: list[GraspSeed] | None = None, max_cap: int | None = None):
+                 grasp_seeds: list[GraspSeed] | None = None, max_cap: int | None = None,
+                 moves: BaseMoves | None = None):
         self.task = task
+        # The placements the base may drive between (None or one: it stays where the task has it).
+        self.moves = moves if moves is not None and len(moves) > 1 else None
         # Where the search starts: the task's start (robot at HOME, nothing held) unless given,
         # e.g. an executor replanning from the stance and joints the robot is in.
         self._start = start
@@ -153,6 +163,10 @@ class StanceGraph:
 
     def key(self, state: WorldState):
         return state.config.key()
+
+    def reach_at(self, state: WorldState) -> Reachability:
+        """The checks of transitions from `state`: at its placement."""
+        return self.reach if self.moves is None else self.moves.reach(state)
 
     def candidates(self, state: WorldState) -> Iterator[tuple[Action, WorldState]]:
         for action in self.actions(state):
@@ -197,6 +211,8 @@ class StanceGraph:
                 v = state.object_q[j]
                 for target in self.fold_targets(j, v):
                     out.append(Action("fold", joint=joint.name, target=target))
+        if self.moves is not None and not stance.held():
+            out += [Action("drive", base=k) for k in range(len(self.moves)) if k != state.config.base]
         return out
 
     def may_move(self, stance: Stance, j: int) -> bool:
@@ -234,22 +250,27 @@ class StanceGraph:
 
     def target(self, state: WorldState, action: Action) -> WorldState | None:
         """The configuration an action heads for (robot joints left open), or None if it is illegal."""
-        stance, q = state.stance, state.object_q
+        stance, q, config = state.stance, state.object_q, state.config
         if action.arm is not None and action.arm not in self.robot.arms:
             return None
         if action.kind == "release":
             if stance.grasp(action.arm) is None:
                 return None
-            return WorldState(Configuration(stance.with_grasp(action.arm, None), q))
+            return WorldState(replace(config, stance=stance.with_grasp(action.arm, None)))
         if action.kind == "grasp":
             if stance.grasp(action.arm) is not None or stance.holds(action.grasp) or action.grasp not in self.reach.grasps:
                 return None
-            return WorldState(Configuration(stance.with_grasp(action.arm, action.grasp), q))
+            return WorldState(replace(config, stance=stance.with_grasp(action.arm, action.grasp)))
         if action.kind == "fold":
             j = self.obj.joint_names.index(action.joint)
             new_q = list(q)
             new_q[j] = action.target
-            return WorldState(Configuration(stance, tuple(new_q)))
+            return WorldState(replace(config, object_q=tuple(new_q)))
+        if action.kind == "drive":
+            if self.moves is None or stance.held() or action.base is None or action.base == config.base \
+                    or not 0 <= action.base < len(self.moves):
+                return None
+            return WorldState(replace(config, base=action.base))
         return None
 
     # Transitions ---------------------------------------------------------------------
@@ -258,15 +279,18 @@ class StanceGraph:
             return self._grasp(state, action, target)
         if action.kind == "fold":
             return self._fold(state, action, target)
-        return self.reach.reachable(state, target)
+        if action.kind == "drive":
+            return self.moves.drive(state, action.base)
+        return self.reach_at(state).reachable(state, target)
 
     def _grasp(self, state: WorldState, action: Action, target: WorldState) -> Transition | Failure:
         """Try the intersection's sampled grasp solutions, sampling more up to the index's limit."""
         arm = action.arm
         slot = self.robot.slot(arm)
-        key = (arm, action.grasp, target.config.key()[1])
-        kin = self.reach.arms[arm]
-        gap = np.linalg.norm(self.reach.grasp_target(action.grasp, target.object_q)[:3, 3] - kin.shoulder)
+        reach = self.reach_at(state)
+        key = (arm, action.grasp, target.config.key()[1]) + ((state.config.base,) if state.config.base else ())
+        kin = reach.arms[arm]
+        gap = np.linalg.norm(reach.grasp_target(action.grasp, target.object_q)[:3, 3] - kin.shoulder)
         if gap > kin.reach:  # IK rejects it too: sampling more would never help
             return Failure(f"out of reach: grasp {action.grasp} is {gap:.2f} m from the {arm} shoulder "
                            f"(reach {kin.reach:.2f} m)", "ik")
@@ -278,7 +302,7 @@ class StanceGraph:
                 robot = list(state.robot_q)
                 robot[slot] = samples[tried]
                 tried += 1
-                out = self.reach.reachable(state, WorldState(target.config, tuple(robot)))
+                out = reach.reachable(state, WorldState(target.config, tuple(robot)))
                 if not isinstance(out, Failure):
                     return out
                 last = out
@@ -286,12 +310,12 @@ class StanceGraph:
             if self.index.full(key) or (self.deadline is not None and time.monotonic() >= self.deadline):
                 break
             n = self.index.tries(key)
-            rng = np.random.default_rng([self.reach.seed, _seed(key, n) % (2**63)])
+            rng = np.random.default_rng([reach.seed, _seed(key, n) % (2**63)])
             # The first sample starts IK from where a plan being repaired took this grasp, else from
             # the arm's current joints; later ones from random ones.
             seed_q = self._first_seed(arm, action.grasp, target.object_q, state) if n == 0 \
-                else self.reach.arms[arm].sample(rng)
-            self.index.add(key, self.reach.grasp_ik(arm, action.grasp, target.object_q, seed_q, rng))
+                else reach.arms[arm].sample(rng)
+            self.index.add(key, reach.grasp_ik(arm, action.grasp, target.object_q, seed_q, rng))
         self._tried[memo] = (tried, last)
         self._capped = True
         out = last or self.index.last_failure.get(key) or Failure(f"no grasp sampled for {action.label()}", "ik")
@@ -316,7 +340,7 @@ class StanceGraph:
             q[j] = x
             stops.append(q)
             x = self.step_value(j, x, direction)
-        return self.reach.reachable(state, target, stops=stops)
+        return self.reach_at(state).reachable(state, target, stops=stops)
 
     # For the environment -------------------------------------------------------------
     def step(self, state: WorldState, action: Action) -> Transition | Failure:

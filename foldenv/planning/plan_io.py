@@ -20,8 +20,11 @@ def plan_steps(result: PlanResult) -> list[dict]:
 
     Stances and grippers are mappings keyed by every arm of the robot (its file's names, in
     its order); robot waypoints are the arms' joints in that order, finger waypoints one value
-    per arm."""
+    per arm; base waypoints the base's world (x, y, yaw), one per robot waypoint in a drive, else
+    one: the placement the step's transition starts at."""
     arms = result.task.scene.robot_model.arm_names
+    r = result.task.scene.robot
+    placements = result.placements or [(r.x, r.y, r.yaw)]
 
     def _stance(held: dict[str, str]) -> dict:
         return Stance(held).to_dict(arms)
@@ -40,11 +43,14 @@ def plan_steps(result: PlanResult) -> list[dict]:
                 action = "open"
             else:
                 action = None
+            label = plan_step.action.label()
+            if seg.kind == "move":
+                label = f"{seg.arm} gripper: move " + ("home to drive" if transition.kind == "drive" else "to pre-grasp")
             steps.append({
                 "index": len(steps),
                 "transition": t,
                 "kind": seg.kind,
-                "label": plan_step.action.label() if seg.kind != "move" else f"{seg.arm} gripper: move to pre-grasp",
+                "label": label,
                 "arm": seg.arm,
                 "stance_before": before,
                 "stance_after": after,
@@ -58,6 +64,7 @@ def plan_steps(result: PlanResult) -> list[dict]:
                 # fingers move with the robot between waypoints, open to clear a part before an
                 # approach or retreat and close on its surface.
                 "finger_waypoints": [list(f) for f in seg.finger_waypoints()],
+                "base_waypoints": [list(b) for b in seg.base] or [list(placements[transition.start.config.base])],
             })
     return steps
 

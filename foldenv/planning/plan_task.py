@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -9,11 +10,13 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from foldenv.core.stance import WorldState
+from foldenv.graph.base_moves import BaseMoves, placement_tuple
 from foldenv.graph.base_placement import PlacementChoice, choose_base
 from foldenv.graph.reachability import Reachability, ReachSettings
 from foldenv.graph.stance_graph import StanceGraph
 from foldenv.learning.hand_heuristic import HandHeuristic
 from foldenv.learning.heuristic import heuristic_for
+from foldenv.model.robot import RobotPose
 from foldenv.model.task import Task
 from foldenv.sim.world import World
 from planners.arm_motion import ArmMotionSettings
@@ -35,6 +38,8 @@ class PlanResult:
     work: dict = field(default_factory=dict)  # IK solves, collision checks, motion plans, ...
     wall_s: float = 0.0
     base: PlacementChoice | None = None  # the placement the planner chose (a task without a base pose)
+    # (x, y, yaw) of each placement the base may stand at (`Configuration.base` indexes it); [0] is the task's.
+    placements: list = field(default_factory=list)
 
     @property
     def solved(self) -> bool:
@@ -66,6 +71,12 @@ class PlanResult:
         }
         if self.base is not None:
             out["base_choice"] = self.base.as_dict()
+        drives = [step.path for step in self.search.plan if step.path.kind == "drive"]
+        out["base_moves"] = len(drives)
+        out["base_drive_m"] = round(sum(math.hypot(b[0] - a[0], b[1] - a[1]) for t in drives for seg in t.segments
+                                        for a, b in zip(seg.base, seg.base[1:])), 3)
+        if len(self.placements) > 1:
+            out["placements"] = [list(p) for p in self.placements]
         return out
 
 
@@ -90,7 +101,8 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
               max_checks: int | None = None, start: WorldState | None = None,
               frontier: Frontier | None = None, actions: list | None = None,
               hand_weights: tuple[float, float] = HAND_WEIGHTS, grasp_seeds: list | None = None,
-              max_cap: int | None = None, on_check: Callable | None = None) -> PlanResult:
+              max_cap: int | None = None, on_check: Callable | None = None,
+              bases: list[RobotPose] | None = None) -> PlanResult:
     """Search the task's stance graph; the world is built here unless one is given.
 
     `max_checks` bounds the search by reachability checks (work, not time), as training does.
@@ -103,18 +115,26 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
     start each grasp's first IK sample there; `max_cap` bounds the sampling cap relaxation may
     reach (a replan's checks then stay cheap: one at a high cap can sample for minutes).
     `on_check(edge, outcome)` hears each of the search's reachability checks (`planners.search.search`).
+    `bases`: placements besides the task's that a mobile base may drive to when nothing is held
+    (`foldenv.graph.base_moves`); a task the planner places gets those `choose_base` picks.
 
     A task without a base pose (`task.base_region`) is placed first (`foldenv.graph.base_placement`,
     within the time limit): the result's task is the placed one, what the plan embeds.
     """
     t0 = time.monotonic()
     base = None
+    if bases and not task.scene.robot_model.mobile_base:
+        r = task.scene.robot_model
+        raise ValueError(f"plan_task: the {r.name}'s base does not drive ({r.file}: mobile_base: false), "
+                         "so it has one placement")
     if task.base_region is not None:
         if world is not None:
             raise ValueError("plan_task: a task whose base the planner chooses builds its own world")
         task, base = choose_base(task)
+        bases = list(base.extra) if bases is None else bases
     own = world is None
     world = world or World(task.scene)
+    moves = None
     try:
         limit = time_limit if time_limit is not None else task.budget.time_limit
         # One deadline, from the start of this call, for the search, grasp sampling and arm
@@ -124,8 +144,9 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
         arm = ArmMotionSettings.for_time_limit(task.budget.arm_time_limit, deadline=deadline)
         if start is not None and np.abs(np.subtract(start.object_q, task.start)).max() > 1e-9:
             raise ValueError("plan_task: the start state's object joints must be the task's start")
-        graph = StanceGraph(task, Reachability(world, seed=task.budget.seed, settings=ReachSettings(arm=arm)), start,
-                            grasp_seeds=grasp_seeds, max_cap=max_cap)
+        reach = Reachability(world, seed=task.budget.seed, settings=ReachSettings(arm=arm))
+        moves = BaseMoves(task, reach, list(bases)) if bases else None
+        graph = StanceGraph(task, reach, start, grasp_seeds=grasp_seeds, max_cap=max_cap, moves=moves)
         graph.deadline = deadline
         if actions is not None:
             planner = "replay"
@@ -136,11 +157,15 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
                             time_limit=limit, started=t0, on_progress=on_progress, on_check=on_check)
         wall = time.monotonic() - t0  # the search's time; shortening the found plan is not search work
         work = dict(world.work)
-        result.plan = [replace(step, path=graph.reach.shorten(step.path)) for step in result.plan]
-        result.partial = [replace(step, path=graph.reach.shorten(step.path)) for step in result.partial]
+        result.plan = [replace(step, path=graph.reach_at(step.path.start).shorten(step.path)) for step in result.plan]
+        result.partial = [replace(step, path=graph.reach_at(step.path.start).shorten(step.path))
+                          for step in result.partial]
         work["shortcuts_rejected"] = world.work["shortcuts_rejected"]  # failed their dense recheck
-        return PlanResult(task, planner, result, work, wall, base)
+        placements = [placement_tuple(p) for p in (moves.poses if moves else [task.scene.robot])]
+        return PlanResult(task, planner, result, work, wall, base, placements)
     finally:
+        if moves is not None:
+            moves.close()
         if own:
             world.close()
 

@@ -19,6 +19,12 @@ The first broken rule is reported as a `Violation(step, what)`:
 - a grasp step's approach is replayed with that gripper open and not yet holding (contact
   with the link is allowed only at its last, closing state); a release step, opening at its
   first state, is replayed with the gripper open and no longer holding;
+- the base (each step's `base_waypoints`; a plan without them stands at its task's
+  robot.base) starts at the task's robot.base and never jumps: each step starts where the
+  previous one left it, and only a drive step moves it. A drive needs a robot whose file says
+  `mobile_base: true`, holds nothing, keeps the arms, fingers and object still, and is replayed
+  every BASE_STEP m and BASE_YAW_STEP rad of the base's path free of collision; every other
+  step is replayed with the base where it stands;
 - the plan ends at the task's goal.
 
 The task is the plan's embedded one unless another is given (`foldenv validate --task`); the
@@ -28,7 +34,7 @@ grasps are the plan's embedded list (`grasps`, the list it was planned with) whe
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -50,6 +56,8 @@ DENSE_STEP = 0.005  # rad
 DENSE_STEP_PRISMATIC = 0.001  # m: as fine as 0.005 rad is on the PR2's fingers (about 1 mm of pad gap)
 CONTINUITY_TOL = 1e-6
 GOAL_TOL = RESOLUTION / 2  # as the search's goal test
+BASE_STEP = 0.01  # m of the base's path between replayed states of a drive
+BASE_YAW_STEP = 0.01  # rad
 
 
 @dataclass(frozen=True)
@@ -168,9 +176,11 @@ def _gripper_rule(s: dict, before: dict, after: dict, fingers: np.ndarray, prev_
 
 
 def _stance_rule(kind: str, arm: str | None, before: dict, after: dict, arms) -> str | None:
-    """Grasps change only through grasp and release steps, one arm at a time."""
+    """Grasps change only through grasp and release steps, one arm at a time; a drive holds nothing."""
     changed = [a for a in arms if before.get(a) != after.get(a)]
     change = f"{_label(before, arms)} -> {_label(after, arms)}"
+    if kind == "drive":
+        return f"the base drives while a gripper holds the object ({change})" if before or after else None
     if kind in ("move", "fold"):
         if changed:
             return f"the stance changes in a {kind} step ({change}): grasps change only in grasp and release steps"
@@ -209,7 +219,7 @@ def validate_plan(doc, world: World | None = None, task: Task | None = None,
         for key in ("stance_before", "stance_after", "gripper_before", "gripper_after"):
             if key in s and set(s[key]) != set(robot.arm_names):
                 return [Violation(i, f"{key} names arms {sorted(s[key])}, {robot.name}'s are {list(robot.arm_names)}")]
-        if s["kind"] != "fold" and s.get("arm") not in robot.arms:
+        if s["kind"] not in ("fold", "drive") and s.get("arm") not in robot.arms:
             return [Violation(i, f"arm {s.get('arm')!r} is not one of {robot.name}'s arms {list(robot.arm_names)}")]
         if "finger_waypoints" in s and any(len(f) != len(robot.arm_names) for f in s["finger_waypoints"]):
             return [Violation(i, f"finger_waypoints need one value per arm ({len(robot.arm_names)})")]
@@ -240,6 +250,8 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
     prev_robot, prev_obj, prev_stance = np.array(robot_model.home_q()), np.array(task.start), {}
     prev_fingers = np.array([world.holding_angle(a, None) for a in names])  # the start: every gripper free and open
     dense_step = dense_steps(robot_model, obj)
+    placed = task.scene.robot
+    prev_base = np.array([placed.x, placed.y, placed.yaw])
     for i, s in enumerate(steps):
         def fail(what: str):
             raise _Broken(i, what)  # noqa: B023  (called in this iteration)
@@ -264,6 +276,17 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
             fail(f"the robot does not start {start}: {_jump(robot[0], prev_robot, robot_joints)}")
         if np.abs(objq[0] - prev_obj).max() > CONTINUITY_TOL:
             fail(f"the object does not start {where}: {_jump(objq[0], prev_obj, obj.joint_names)}")
+        bases = [np.array(b, float) for b in s.get("base_waypoints") or [[placed.x, placed.y, placed.yaw]]]
+        if _base_gap(bases[0], prev_base) > CONTINUITY_TOL:
+            start = "at the task's robot.base" if i == 0 else "where the previous step left it: the base jumps"
+            fail(f"the base does not start {start} ({_base_text(bases[0])} vs {_base_text(prev_base)})")
+        if kind != "drive" and any(_base_gap(b, bases[0]) > CONTINUITY_TOL for b in bases):
+            fail(f"the base moves in a {kind} step: only a drive step moves it")
+        if kind == "drive":
+            if not robot_model.mobile_base:
+                fail(f"a drive step, but {robot_model.name}'s base does not move ({robot_model.file}: mobile_base: false)")
+            if any(np.abs(q - robot[0]).max() > CONTINUITY_TOL for q in robot):
+                fail("the arms move during a drive step: they keep their joints while the base drives")
 
         # What the step may change.
         fingers = finger_waypoints(s, world, before, after)
@@ -305,6 +328,20 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
                 if not g.lower - 1e-6 <= v <= g.upper + 1e-6:
                     fail(f"{a} finger value {v:.4f} outside {g.joint}'s limits [{g.lower:g}, {g.upper:g}]")
 
+        if kind == "drive":
+            # The arms, fingers and object still (checked above): the base along its path.
+            world.set_grasped({})
+            for a, angle in zip(names, fingers[0]):
+                world.set_fingers(a, float(angle))
+            world.set_robot(robot[0])
+            world.set_object(objq[0])
+            for b in _dense_base(bases):
+                with world.base_at(replace(placed, x=float(b[0]), y=float(b[1]), yaw=float(b[2])).transform()):
+                    if reason := world.collision():
+                        fail(f"collision while the base drives, at {_base_text(b)}: {reason}")
+            prev_robot, prev_obj, prev_stance, prev_fingers, prev_base = robot[-1], objq[-1], after, fingers[-1], bases[-1]
+            continue
+
         # Dense replay, the fingers moving with the robot, in phases of one stance each.
         nf, nr = len(names), robot_model.dof
         states = _dense([np.concatenate([r, f, o]) for (r, o), f in
@@ -316,31 +353,62 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
             phases = [(states, after)]
         else:
             phases = [(states, before)]
-        for phase_states, held in phases:
-            world.set_grasped({a: grasps[g].link for a, g in held.items()})  # only these pads may touch
-            for x in phase_states:
-                r, o = x[:nr], x[nr + nf:]
-                for a, angle in zip(names, x[nr:nr + nf]):
-                    world.set_fingers(a, float(angle))
-                world.set_robot(r)
-                world.set_object(o)
-                if reason := world.collision():
-                    fail(f"collision: {reason}")
-                for a, g in held.items():
-                    target = obj.link_pose(o, grasps[g].link) @ grasps[g].pose()
-                    tool = world.tool_pose(a)
-                    dp = np.linalg.norm(tool[:3, 3] - target[:3, 3])
-                    dr = _rot_err(tool, target)
-                    if dp > POS_TOL or dr > ROT_TOL:
-                        how = "closes away from" if kind == "grasp" and a == arm else "slips off"
-                        fail(f"{a} gripper {how} {g}: {dp * 1000:.1f} mm, {math.degrees(dr):.1f} deg")
-        prev_robot, prev_obj, prev_stance, prev_fingers = robot[-1], objq[-1], after, fingers[-1]
+        at = replace(placed, x=float(bases[0][0]), y=float(bases[0][1]), yaw=float(bases[0][2]))
+        with world.base_at(at.transform()):
+            _replay_phases(phases, world, task, kind, arm, nr, nf, fail)
+        prev_robot, prev_obj, prev_stance, prev_fingers, prev_base = robot[-1], objq[-1], after, fingers[-1], bases[-1]
 
     goal = np.array(task.goal)
     if np.abs(prev_obj - goal).max() > GOAL_TOL:
         raise _Broken(len(steps) - 1 if steps else None,
                       f"the plan ends at {dict(zip(obj.joint_names, prev_obj.round(4).tolist()))}, "
                       f"not the goal {dict(zip(obj.joint_names, goal.round(4).tolist()))}")
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def _base_gap(a: np.ndarray, b: np.ndarray) -> float:
+    """How far two base poses differ: m of x, y or rad of yaw (the yaw modulo a turn)."""
+    return max(abs(a[0] - b[0]), abs(a[1] - b[1]), abs(_wrap(a[2] - b[2])))
+
+
+def _base_text(b: np.ndarray) -> str:
+    return f"x={b[0]:.4f} y={b[1]:.4f} yaw={b[2]:.4f}"
+
+
+def _dense_base(bases: list[np.ndarray]) -> list[np.ndarray]:
+    """A drive's base poses every BASE_STEP m and BASE_YAW_STEP rad, the yaw turning the shorter way."""
+    out = [bases[0]]
+    for a, b in zip(bases, bases[1:]):
+        d = np.array([b[0] - a[0], b[1] - a[1], _wrap(b[2] - a[2])])
+        n = max(1, int(np.ceil(max(math.hypot(d[0], d[1]) / BASE_STEP, abs(d[2]) / BASE_YAW_STEP))))
+        out += [a + d * (k / n) for k in range(1, n + 1)]
+    return out
+
+
+def _replay_phases(phases, world: World, task: Task, kind: str, arm, nr: int, nf: int, fail) -> None:
+    """Replay a step's dense states, phase by phase (one stance each), where the base stands."""
+    obj, grasps, names = task.scene.articulated, task.scene.grasps, task.scene.robot_model.arm_names
+    for phase_states, held in phases:
+        world.set_grasped({a: grasps[g].link for a, g in held.items()})  # only these pads may touch
+        for x in phase_states:
+            r, o = x[:nr], x[nr + nf:]
+            for a, angle in zip(names, x[nr:nr + nf]):
+                world.set_fingers(a, float(angle))
+            world.set_robot(r)
+            world.set_object(o)
+            if reason := world.collision():
+                fail(f"collision: {reason}")
+            for a, g in held.items():
+                target = obj.link_pose(o, grasps[g].link) @ grasps[g].pose()
+                tool = world.tool_pose(a)
+                dp = np.linalg.norm(tool[:3, 3] - target[:3, 3])
+                dr = _rot_err(tool, target)
+                if dp > POS_TOL or dr > ROT_TOL:
+                    how = "closes away from" if kind == "grasp" and a == arm else "slips off"
+                    fail(f"{a} gripper {how} {g}: {dp * 1000:.1f} mm, {math.degrees(dr):.1f} deg")
 
 
 # A measure, not a rule: how deep the robot's links go into the object's in a plan.

@@ -1,0 +1,125 @@
+"""Base moves: the robot drives between placements, a transition of the stance graph.
+
+A mobile robot (its file's `mobile_base: true`) may have several placements: the task's base
+(placement 0) and those the planner chose beside it (foldenv.graph.base_placement). Each has its
+own World and Reachability, so every other transition is checked as before, at its state's
+placement. A drive is allowed only when no gripper holds the object: the free arms first
+move to their home pose (OMPL, as any free-arm move), then the base drives to the other
+placement (planners.base_motion: the straight line, else a detour round the object), the robot
+at home checked against the object and the floor every 2 cm and 0.05 rad of the way.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from foldenv.core.stance import WorldState
+from foldenv.graph.reachability import Reachability, Segment, Transition, _stable_seed
+from foldenv.model.robot import RobotPose
+from foldenv.model.task import Scene, Task
+from foldenv.sim.world import PLAN_MARGIN, World
+from planners.base_motion import BaseMotionSettings, plan_base_path
+from planners.search import Failure
+
+__all__ = ["BaseMoves", "placement_tuple"]
+
+
+def placement_tuple(pose: RobotPose) -> tuple[float, float, float]:
+    return (float(pose.x), float(pose.y), float(pose.yaw))
+
+
+class BaseMoves:
+    """The placements of one task and the drives between them.
+
+    `reaches[k]` checks the transitions of states at placement k (`Configuration.base`); the
+    first is the search's own (its world is the caller's), the others' worlds are built here
+    and share its work counter, so the plan's figures count every check."""
+
+    def __init__(self, task: Task, reach: Reachability, extra: list[RobotPose],
+                 settings: BaseMotionSettings | None = None):
+        if extra and not task.scene.robot_model.mobile_base:
+            raise ValueError(f"{task.scene.robot_model.name}: its robot file says mobile_base: false: one placement")
+        self.task = task
+        self.poses = [task.scene.robot, *extra]
+        self.reaches = [reach]
+        self._own: list[World] = []
+        for pose in extra:
+            world = World(Scene(task.scene.object, pose).with_grasps(task.scene.grasps))
+            world.work = reach.world.work
+            self._own.append(world)
+            self.reaches.append(Reachability(world, seed=reach.seed, settings=reach.settings))
+            self.reaches[-1].work = world.work
+        self.settings = settings or BaseMotionSettings()
+        # The detours go round the object's links' origins (their mean, at the task's start).
+        poses = task.scene.articulated.link_poses(task.start)
+        self.centre = np.mean([T[:2, 3] for T in poses.values()], axis=0)
+
+    def __len__(self) -> int:
+        return len(self.poses)
+
+    def close(self) -> None:
+        for w in self._own:
+            w.close()
+        self._own = []
+
+    def reach(self, state: WorldState) -> Reachability:
+        return self.reaches[state.config.base]
+
+    def drive(self, state: WorldState, to: int) -> Transition | Failure:
+        """Free arms home, then the base from its placement to placement `to`, or why not."""
+        i = state.config.base
+        if state.stance.held():
+            return Failure("illegal: the base drives only when no gripper holds the object", "illegal")
+        if to == i or not 0 <= to < len(self.poses):
+            return Failure(f"illegal: no drive from placement {i} to placement {to}", "illegal")
+        reach = self.reaches[i]
+        robot, world = reach.robot, reach.world
+        work = reach.work
+        work["base_drives_checked"] += 1
+        home = np.array(robot.home_q())
+        q = np.array(state.robot_q, float)
+        obj_q = state.object_q
+        rng = np.random.default_rng([reach.seed, _stable_seed(reach._seed_key(state), to)])
+        fingers = tuple(world.calibration[a].open for a in robot.arm_names)
+        segments = []
+        with world.saved():
+            for arm in robot.arm_names:
+                slot = robot.slot(arm)
+                if np.abs(q[slot] - home[slot]).max() <= 1e-9:
+                    continue
+                planner = reach.arm_planner(arm, tuple(q), obj_q, {})
+                work["motion_plans"] += 1
+                path, why = planner.plan(q[slot], home[slot], rng.integers(1, 2**31 - 1))
+                if path is None:
+                    work["motion_plan_failures"] += 1
+                    return Failure(f"no arm path home for the {arm} arm before the drive: {why}", "motion")
+                segments.append(Segment("move", arm, [robot.joined(tuple(q), arm, p) for p in path], [obj_q], {}, {},
+                                        [fingers]))
+                q[slot] = home[slot]
+            world.set_robot(tuple(home))
+            world.set_object(obj_q)
+            world.set_grasped({})
+            for arm, v in zip(robot.arm_names, fingers):
+                world.set_fingers(arm, v)
+            here, there = self.poses[i], self.poses[to]
+
+            def valid(pose) -> bool:
+                with world.base_at(replace(here, x=float(pose[0]), y=float(pose[1]), yaw=float(pose[2])).transform()):
+                    return world.collision(PLAN_MARGIN) is None
+
+            path, why = plan_base_path(placement_tuple(here), placement_tuple(there), valid, self.centre,
+                                       self.settings, work)
+        if path is None:
+            return Failure(f"drive to placement {to}: {why}", "collision")
+        base = [tuple(float(v) for v in p) for p in path]
+        home_t = tuple(float(v) for v in home)
+        segments.append(Segment("drive", None, [home_t] * len(base), [obj_q], {}, {}, [fingers], base))
+        end = WorldState(replace(state.config, base=to), home_t)
+        return Transition("drive", state, end, segments)
+
+    def length(self, t: Transition) -> float:
+        """The drive's length (m of x, y) in a transition, 0 for others."""
+        return sum(math.hypot(b[0] - a[0], b[1] - a[1]) for s in t.segments for a, b in zip(s.base, s.base[1:]))

@@ -1,0 +1,91 @@
+"""The base's path between two placements: planar (x, y, yaw), around an obstacle.
+
+The simulator is plugged in from outside (`valid(pose) -> bool` for a base pose), as for the
+arm planners. The path is the straight line when it is free, else a detour round a centre
+(the object's): out along the radius, an arc either way round, back in, at growing radii. The
+yaw turns evenly along the path's length, the shorter way. Every pose between two checked
+ones is within `step` (m, rad) of one, so a check at that density sees the whole path.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["BaseMotionSettings", "densify_base", "plan_base_path", "wrap"]
+
+
+class BaseMotionSettings:
+    def __init__(self, step_xy: float = 0.02, step_yaw: float = 0.05, arc_deg: float = 10.0,
+                 widen: tuple[float, ...] = (0.0, 0.2, 0.4, 0.6)):
+        self.step_xy = step_xy  # m between checked poses
+        self.step_yaw = step_yaw  # rad between checked poses
+        self.arc_deg = arc_deg  # deg between an arc's waypoints
+        self.widen = widen  # m beyond the farther end's radius: the arcs tried
+
+
+def wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def densify_base(path: list[np.ndarray], step_xy: float, step_yaw: float) -> list[np.ndarray]:
+    """The path with poses between its waypoints, none further than step_xy / step_yaw from the next."""
+    out = [np.asarray(path[0], float)]
+    for a, b in zip(path, path[1:]):
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        n = max(1, int(math.ceil(max(math.hypot(*(b[:2] - a[:2])) / step_xy, abs(b[2] - a[2]) / step_yaw))))
+        out += [a + (b - a) * (k / n) for k in range(1, n + 1)]
+    return out
+
+
+def _with_yaw(points: list[np.ndarray], yaw0: float, yaw1: float) -> list[np.ndarray]:
+    """(x, y) points with the yaw turning from yaw0 by the shorter way to yaw1, evenly over length
+    (yaw unwrapped along the path: consecutive waypoints differ by the turn, not by 2 pi)."""
+    d = np.concatenate([[0.0], np.cumsum([math.hypot(*(b - a)) for a, b in zip(points, points[1:])])])
+    total = d[-1] if d[-1] > 0 else 1.0
+    turn = wrap(yaw1 - yaw0)
+    return [np.array([p[0], p[1], yaw0 + turn * s / total]) for p, s in zip(points, d)]
+
+
+def _detour(start: np.ndarray, goal: np.ndarray, centre: np.ndarray, radius: float, sense: int,
+            arc_deg: float) -> list[np.ndarray]:
+    """(x, y) waypoints: start, out to `radius` about centre, round it (sense +1 counter-clockwise), in to goal."""
+    a0 = math.atan2(start[1] - centre[1], start[0] - centre[0])
+    a1 = math.atan2(goal[1] - centre[1], goal[0] - centre[0])
+    sweep = (a1 - a0) % (2 * math.pi) if sense > 0 else -((a0 - a1) % (2 * math.pi))
+    n = max(1, int(math.ceil(abs(math.degrees(sweep)) / arc_deg)))
+    arc = [centre + radius * np.array([math.cos(a0 + sweep * k / n), math.sin(a0 + sweep * k / n)])
+           for k in range(n + 1)]
+    return [start[:2], *arc, goal[:2]]
+
+
+def plan_base_path(start, goal, valid, centre, settings: BaseMotionSettings | None = None,
+                   work: dict | None = None) -> tuple[list[np.ndarray] | None, str]:
+    """Base waypoints (x, y, yaw) from start to goal whose densified poses are all `valid`, and
+    ""; or None and why not. The yaw of the goal is reached as `start[2] + wrap(goal - start)`."""
+    s = settings or BaseMotionSettings()
+    start, goal, centre = np.asarray(start, float), np.asarray(goal, float), np.asarray(centre, float)[:2]
+    candidates = [[start[:2], goal[:2]]]
+    r = max(math.hypot(*(start[:2] - centre)), math.hypot(*(goal[:2] - centre)))
+    for w in s.widen:
+        for sense in (1, -1):
+            candidates.append(_detour(start, goal, centre, r + w, sense, s.arc_deg))
+    # Shorter paths first: the straight line, then the detours by length (a stable order).
+    candidates.sort(key=lambda pts: sum(math.hypot(*(b - a)) for a, b in zip(pts, pts[1:])))
+    checked = 0
+    for points in candidates:
+        path = _with_yaw(points, float(start[2]), float(goal[2]))
+        ok = True
+        for pose in densify_base(path, s.step_xy, s.step_yaw):
+            checked += 1
+            if not valid(pose):
+                ok = False
+                break
+        if ok:
+            if work is not None:
+                work["base_path_checks"] = work.get("base_path_checks", 0) + checked
+            return path, ""
+    if work is not None:
+        work["base_path_checks"] = work.get("base_path_checks", 0) + checked
+    return None, f"no collision-free base path: the straight line and {len(candidates) - 1} detours collide"

@@ -1,0 +1,184 @@
+"""Base moves: the robot drives between placements when nothing is held (foldenv.graph.base_moves),
+the plan carries the base per step, the validator checks the drive, the executor drives it."""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from foldenv.core.assets import CONFIG_DIR
+from foldenv.core.bullet import pybullet as p
+from foldenv.core.plan import PLAN_VERSION, Plan
+from foldenv.core.stance import Configuration, Stance, WorldState
+from foldenv.core.transforms import bullet_pose
+from foldenv.execution import ExecSettings, Perturbation, run_trial
+from foldenv.execution.physics import PhysicsExecutor
+from foldenv.execution.trials import drive_step
+from foldenv.graph.base_moves import BaseMoves
+from foldenv.graph.reachability import Reachability
+from foldenv.graph.stance_graph import Action
+from foldenv.model.robot import base_transform
+from foldenv.model.task import load_task, task_from_dict
+from foldenv.planning.plan_io import plan_document
+from foldenv.planning.plan_task import plan_task
+from foldenv.sim.world import World
+from foldenv.validate.replay import validate_plan
+from planners.base_motion import densify_base, plan_base_path
+
+HERE = (-0.1, -0.72, 1.5708)  # the PR2 at the chair's right, by hand
+THERE = (-0.16, -0.78, 1.45)  # a second placement near it
+
+
+def test_the_base_path_is_straight_when_free_and_goes_round_an_obstacle():
+    free = lambda pose: True  # noqa: E731
+    path, why = plan_base_path((-1.0, 0.0, 0.0), (1.0, 0.0, 3.0), free, (0.0, 0.0))
+    assert why == "" and len(path) == 2 and path[-1][2] == pytest.approx(3.0)
+
+    def outside(pose):  # a disc of 0.5 m about the origin
+        return math.hypot(pose[0], pose[1]) > 0.5
+
+    path, why = plan_base_path((-1.0, 0.0, 0.0), (1.0, 0.0, 0.0), outside, (0.0, 0.0))
+    assert why == "" and len(path) > 2
+    dense = densify_base(path, 0.02, 0.05)
+    assert all(outside(p) for p in dense)
+    assert np.allclose(dense[0], (-1, 0, 0)) and np.allclose(dense[-1][:2], (1, 0))
+    steps = [math.hypot(*(b[:2] - a[:2])) for a, b in zip(dense, dense[1:])]
+    assert max(steps) <= 0.02 + 1e-9
+    # The yaw turns the shorter way: from 3 rad to -3 rad is 0.28 rad, not 6.
+    path, _ = plan_base_path((0.0, 0.0, 3.0), (1.0, 0.0, -3.0), free, (5.0, 5.0))
+    assert abs(path[-1][2] - path[0][2]) < 0.3
+    none, why = plan_base_path((-1.0, 0.0, 0.0), (1.0, 0.0, 0.0), lambda p: p[0] < 0, (0.0, 0.0))
+    assert none is None and "no collision-free base path" in why
+
+
+@pytest.fixture(scope="module")
+def driven():
+    """The seat folded part way after a drive from HERE to THERE: the plan's own actions, replayed
+    with a drive first (the robot at home, nothing held)."""
+    task = task_from_dict({"name": "seat_part_way", "goal": {"seat_hinge": 0.5, "rear_leg_hinge": 0.0},
+                           "robot": {"base": dict(zip(("x", "y", "yaw"), HERE))}, "planner": {"time_limit": 60}})
+    plain = plan_task(task)
+    assert plain.solved, plain.search.reason
+    there = replace(task.scene.robot, x=THERE[0], y=THERE[1], yaw=THERE[2])
+    actions = [Action("drive", base=1)] + [s.action for s in plain.plan]
+    result = plan_task(task, bases=[there], actions=actions, max_checks=200)
+    assert result.solved, result.search.reason
+    return task, json.loads(json.dumps(plan_document(result))), plain, result
+
+
+def test_a_drive_is_planned_carried_by_the_plan_and_validates(driven):
+    task, doc, plain, result = driven
+    assert doc["version"] == PLAN_VERSION == 3
+    kinds = [s["kind"] for s in doc["steps"]]
+    assert kinds[0] == "drive" and kinds.count("drive") == 1
+    drive = doc["steps"][0]
+    assert drive["arm"] is None and not any(drive["stance_before"].values())
+    assert drive["base_waypoints"][0] == list(HERE) and np.allclose(drive["base_waypoints"][-1], THERE)
+    assert len(drive["base_waypoints"]) == len(drive["robot_waypoints"])
+    assert all(s["base_waypoints"] == [list(THERE)] for s in doc["steps"][1:])
+    assert doc["stats"]["base_moves"] == 1 and doc["stats"]["base_drive_m"] == pytest.approx(math.hypot(0.06, 0.06), abs=1e-3)
+    assert doc["stats"]["placements"] == [list(HERE), list(THERE)]
+    assert validate_plan(doc) == []
+    # The placement-0 plan is what it was without base moves: the same steps, at HERE.
+    plain_doc = plan_document(plain)
+    assert plain_doc["stats"]["base_moves"] == 0 and "placements" not in plain_doc["stats"]
+    assert all(s["base_waypoints"] == [list(HERE)] for s in plain_doc["steps"])
+    assert Plan.from_dict(doc).steps[0].base_waypoints == drive["base_waypoints"]
+
+
+def test_an_old_plan_without_base_waypoints_still_validates(driven):
+    _, _, plain, _ = driven
+    old = json.loads(json.dumps(plan_document(plain)))
+    old["version"] = 2
+    for s in old["steps"]:
+        del s["base_waypoints"]
+    assert validate_plan(old) == []
+
+
+def test_the_validator_rejects_a_base_that_jumps(driven):
+    _, doc, _, _ = driven
+    jumped = copy.deepcopy(doc)
+    jumped["steps"][2]["base_waypoints"] = [[THERE[0] + 0.05, THERE[1], THERE[2]]]
+    [v] = validate_plan(jumped)
+    assert v.step == 2 and "the base jumps" in v.what
+    moved = copy.deepcopy(doc)
+    moved["steps"][3]["base_waypoints"] = [list(THERE)] * (len(moved["steps"][3]["robot_waypoints"]) - 1) + [[0, 0, 0]]
+    [v] = validate_plan(moved)
+    assert v.step == 3 and "only a drive step moves it" in v.what
+    # Without any drive, a plan at another base than its task's is refused at the first step.
+    away = copy.deepcopy(doc)
+    away["steps"] = away["steps"][1:]
+    [v] = validate_plan(away)
+    assert v.step == 0 and "does not start at the task's robot.base" in v.what
+
+
+def test_the_validator_rejects_a_drive_through_the_object_or_while_holding(driven):
+    _, doc, _, _ = driven
+    through = copy.deepcopy(doc)
+    drive = through["steps"][0]
+    # Through the chair's seat (at the origin), then on to THERE.
+    drive["base_waypoints"] = [list(HERE), [0.0, 0.0, 1.5708], list(THERE)]
+    drive["robot_waypoints"] = drive["robot_waypoints"][:1] * 3
+    drive["finger_waypoints"] = drive["finger_waypoints"][:1] * 3
+    [v] = validate_plan(through)
+    assert v.step == 0 and v.what.startswith("collision while the base drives")
+    held = copy.deepcopy(doc)
+    k = next(i for i, s in enumerate(held["steps"]) if s["kind"] == "grasp")
+    after = held["steps"][k]
+    step = {**copy.deepcopy(after), "kind": "drive", "arm": None, "gripper_action": None,
+            "stance_before": after["stance_after"], "gripper_before": after["gripper_after"],
+            "robot_waypoints": [after["robot_waypoints"][-1]] * 2, "object_waypoints": [after["object_waypoints"][-1]],
+            "finger_waypoints": [after["finger_waypoints"][-1]] * 2,
+            "base_waypoints": [list(THERE), [THERE[0] - 0.02, THERE[1], THERE[2]]]}
+    held["steps"].insert(k + 1, step)
+    [v] = validate_plan(held)
+    assert v.step == k + 1 and "the base drives while a gripper holds" in v.what
+
+
+def test_a_drive_first_takes_the_free_arms_home(driven):
+    """From a state with an arm away from home, the drive's transition moves it home (a move
+    segment), then the base; the state it reaches stands at the other placement."""
+    task, doc, _, _ = driven
+    there = replace(task.scene.robot, x=THERE[0], y=THERE[1], yaw=THERE[2])
+    pre = doc["steps"][1]  # the first move: the right arm to its pre-grasp pose, at THERE
+    with World(task.scene) as world:
+        moves = BaseMoves(task, Reachability(world), [there])
+        try:
+            away = WorldState(Configuration(Stance(), tuple(task.start), base=1), tuple(pre["robot_waypoints"][-1]))
+            t = moves.drive(away, 0)
+            assert t.kind == "drive", t
+            assert [s.kind for s in t.segments] == ["move", "drive"] and t.segments[0].arm == "right"
+            assert t.end.config.base == 0 and t.end.robot_q == task.scene.robot_model.home_q()
+            assert np.allclose(t.segments[-1].base[0], THERE) and np.allclose(t.segments[-1].base[-1], HERE)
+            held = WorldState(Configuration(Stance(right=pre["stance_after"]["right"] or "x"), tuple(task.start)),
+                              task.scene.robot_model.home_q())
+            assert "only when no gripper holds" in moves.drive(held, 1).reason
+        finally:
+            moves.close()
+
+
+def test_a_fixed_base_keeps_one_placement():
+    task = load_task(CONFIG_DIR / "tasks" / "baxter_bar_chair.yaml")
+    assert not task.scene.robot_model.mobile_base
+    with pytest.raises(ValueError, match="mobile_base: false"):
+        plan_task(task, bases=[replace(task.scene.robot, x=task.scene.robot.x + 0.1)])
+
+
+@pytest.mark.slow
+def test_the_executor_drives_the_base_in_physics(driven):
+    task, doc, _, _ = driven
+    with PhysicsExecutor(task, Perturbation().draw(task, np.random.default_rng(0)), ExecSettings()) as ex:
+        T0 = bullet_pose(*p.getBasePositionAndOrientation(ex.robot, physicsClientId=ex.client))
+        drive_step(ex, doc["steps"][0])
+        T1 = bullet_pose(*p.getBasePositionAndOrientation(ex.robot, physicsClientId=ex.client))
+        # pybullet's base moved as the plan's base did (its inertial frame rides on the base link).
+        expect = base_transform(*THERE) @ np.linalg.inv(base_transform(*HERE)) @ T0
+        assert np.abs(T1 - expect).max() < 1e-6
+    r = run_trial(task, doc, Perturbation(), seed=0)
+    assert r.success, r.reason
+    assert r.replans == 0 and r.final_error_deg < 1.0
