@@ -28,6 +28,7 @@ from foldenv.planning.plan_io import plan_document
 from foldenv.planning.plan_task import plan_task
 from foldenv.sim.world import World
 from foldenv.validate.replay import validate_plan
+from foldenv.view import open_viewer
 from planners.base_motion import densify_base, plan_base_path
 
 HERE = (-0.1, -0.72, 1.5708)  # the PR2 at the chair's right, by hand
@@ -169,6 +170,27 @@ def test_a_fixed_base_keeps_one_placement():
         plan_task(task, bases=[replace(task.scene.robot, x=task.scene.robot.x + 0.1)])
 
 
+def test_the_viewer_draws_the_base_where_the_plan_drives_it(driven, tmp_path):
+    _, doc, _, _ = driven
+    path = tmp_path / "plan.json"
+    path.write_text(json.dumps(doc))
+    v = open_viewer(path, port=0)
+    try:
+        drive = [k for k, f in enumerate(v.frames) if f.step == 0]
+        assert v.frames[drive[0]].base == HERE and np.allclose(v.frames[drive[-1]].base, THERE)
+        assert all(f.base == THERE for f in v.frames if f.step > 0)
+        links = v.drawing._robot_links[:1] + [-1]  # a moving link and the base's own node
+        v.show(drive[0])
+        before = {i: np.array(v.drawing.robot_nodes[i].position) for i in links}
+        v.show(drive[-1])
+        moved = base_transform(*THERE) @ np.linalg.inv(base_transform(*HERE))
+        for i in links:
+            expect = (moved @ np.append(before[i], 1.0))[:3]
+            assert np.allclose(v.drawing.robot_nodes[i].position, expect, atol=1e-6), i
+    finally:
+        v.close()
+
+
 @pytest.mark.slow
 def test_the_executor_drives_the_base_in_physics(driven):
     task, doc, _, _ = driven
@@ -182,3 +204,47 @@ def test_the_executor_drives_the_base_in_physics(driven):
     r = run_trial(task, doc, Perturbation(), seed=0)
     assert r.success, r.reason
     assert r.replans == 0 and r.final_error_deg < 1.0
+    assert r.sim_s >= r.plan_s  # the drive counts in the plan's duration too
+
+
+@pytest.mark.slow  # about 20 s to plan, 25 s to execute
+def test_the_long_table_plans_a_base_move_between_its_two_folds_and_executes():
+    """The shipped long table: no one placement holds both leaves' folds, so the planner picks a
+    second, and the plan folds one leaf, drives, folds the other; it validates and runs in physics."""
+    task = load_task(CONFIG_DIR / "tasks" / "long_table.yaml")
+    assert task.base_region is not None  # the file gives no base
+    result = plan_task(task)
+    assert result.solved, result.search.reason
+    choice = result.base
+    assert choice.folds < choice.fold_segments and len(choice.extra) >= 1
+    doc = json.loads(json.dumps(plan_document(result)))
+    kinds = [s["kind"] for s in doc["steps"]]
+    folds = [i for i, k in enumerate(kinds) if k == "fold"]
+    drives = [i for i, k in enumerate(kinds) if k == "drive"]
+    moved = {doc["object_joints"][j] for i in folds for j in range(len(doc["object_joints"]))
+             if doc["steps"][i]["object_waypoints"][0][j] != doc["steps"][i]["object_waypoints"][-1][j]}
+    assert moved == {"left_leaf_hinge", "right_leaf_hinge"}
+    assert drives and folds[0] < drives[0] < folds[-1], kinds
+    ends = doc["steps"][drives[0]]["base_waypoints"]
+    assert math.hypot(ends[-1][0] - ends[0][0], ends[-1][1] - ends[0][1]) > 1.0  # from one end to the other
+    assert doc["stats"]["base_moves"] >= 1
+    assert validate_plan(doc) == []
+    r = run_trial(task, doc, Perturbation(), seed=0)
+    assert r.success, r.reason
+    assert r.final_error_deg < 1.0
+
+
+@pytest.mark.slow  # 4-6 s each
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_chair_anywhere_is_reached_by_a_placed_robot(seed):
+    """The chair at a random pose (x, y within 1 m, any yaw), the base left out: the planner places
+    the robot by it, and the seat folds part way (docs/results.md has the rate over more poses)."""
+    rng = np.random.default_rng(seed)
+    x, y = rng.uniform(-1, 1, 2)
+    yaw = rng.uniform(-math.pi, math.pi)
+    task = task_from_dict({"name": "seat_anywhere", "object": {"pose": {"x": float(x), "y": float(y), "yaw": float(yaw)}},
+                           "goal": {"seat_hinge": 0.5, "rear_leg_hinge": 0.0}, "planner": {"time_limit": 120}})
+    result = plan_task(task)
+    assert result.solved, result.search.reason
+    assert math.hypot(result.base.x - x, result.base.y - y) < 1.2  # it went to the chair
+    assert validate_plan(json.loads(json.dumps(plan_document(result)))) == []

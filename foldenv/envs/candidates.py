@@ -209,6 +209,8 @@ class CandidateFeatures:
         for i, (action, nxt) in enumerate(cands):
             f = out[i]
             f[_AT["joints_done"]:] = glob
+            if action.kind == "drive":  # no columns of its own yet (a trained model's width is fixed): the globals only
+                continue
             f[("grasp", "release", "fold").index(action.kind)] = 1.0
             if action.kind == "fold":
                 j = self.obj.joint_names.index(action.joint)

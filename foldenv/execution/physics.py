@@ -20,7 +20,7 @@ from foldenv.execution.perception import (
     wrap_angle,
 )
 from foldenv.execution.settings import GRAVITY, SIM_HZ, Drawn, ExecSettings, Observation, StepOutcome
-from foldenv.execution.timing import Phase
+from foldenv.execution.timing import Phase, drive_duration
 from foldenv.model.robot import base_transform
 from foldenv.model.task import Task
 from foldenv.sim import scene as scene_builder
@@ -322,7 +322,7 @@ class PhysicsExecutor(BulletClient):
         x0, y0, yaw0 = _planar(self.robot_T)
         x1, y1, yaw1 = _planar(T_new)
         dyaw = wrap_angle(yaw1 - yaw0)
-        d = max(0.5, math.hypot(x1 - x0, y1 - y0) / s.base_speed, abs(dyaw) / s.base_turn_rate)
+        d = drive_duration((x0, y0, yaw0), (x1, y1, yaw1), s)
         pos, orn = p.getBasePositionAndOrientation(self.robot, physicsClientId=c)
         T_com, T0 = bullet_pose(pos, orn), self.robot_T
         q, f = self.robot_q(), [self.fingers[a] for a in self.arms]

@@ -3,6 +3,7 @@ acceleration limits (toppra), and a plan's duration."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -93,11 +94,24 @@ def _timed_path(robot, fingers, objq, vlim, alim) -> Phase:
                  lambda t: traj(min(t, d))[nr:nr + nf], lambda t: traj(min(t, d))[nr + nf:])
 
 
+def drive_duration(a, b, settings: ExecSettings) -> float:
+    """s to drive the base from pose a to pose b (x, y, yaw) at the settings' pace, as
+    `PhysicsExecutor.drive_base` does: at least 0.5 s, the yaw the shorter way."""
+    dyaw = (b[2] - a[2] + math.pi) % (2 * math.pi) - math.pi
+    return max(0.5, math.hypot(b[0] - a[0], b[1] - a[1]) / settings.base_speed, abs(dyaw) / settings.base_turn_rate)
+
+
 def plan_duration(doc: dict, settings: ExecSettings = ExecSettings()) -> float:
     """The plan's own duration (s) when time-parameterised as the executor runs it, settling included."""
     vlim, alim = _arm_limits(settings, load_robot((doc.get("task", {}).get("robot") or {}).get("file")))
-    return sum(sum(ph.duration for ph in step_phases(s, vlim, alim, settings.finger_speed)) + settings.settle_s
-               for s in doc["steps"])
+
+    def duration(s: dict) -> float:
+        if s["kind"] == "drive":
+            bases = s["base_waypoints"]
+            return sum(drive_duration(a, b, settings) for a, b in zip(bases, bases[1:]))
+        return sum(ph.duration for ph in step_phases(s, vlim, alim, settings.finger_speed)) + settings.settle_s
+
+    return sum(duration(s) for s in doc["steps"])
 
 
 def _arm_limits(settings: ExecSettings, model) -> tuple[np.ndarray, np.ndarray]:

@@ -45,6 +45,9 @@ CONFIRM = 16  # collision-free candidates confirmed with the real IK
 # MAX_EXTRA, each the best of EXTRA_CONFIRM candidates confirmed with IK.
 MAX_EXTRA = 2
 EXTRA_CONFIRM = 8
+# m: a further placement stands this far from the others at least. The map and the IK check are
+# approximate; a few cm away is not a place from which new segments are reached, only a drive.
+EXTRA_APART = 0.5
 # m the robot at home keeps from the object: room to move its arms in. The hand placements of
 # the shipped tasks keep 12-29 cm; chosen ones 1-2 cm away left BFS without a plan in its time.
 CLEARANCE = 0.10
@@ -241,10 +244,10 @@ def choose_base(task: Task) -> tuple[Task, PlacementChoice]:
                         return False
             return True
 
-        def best_free(cands, k, needs=needs, skip=()) -> list[int]:
+        def best_free(cands, k, needs=needs, keep=None) -> list[int]:
             out = []
             for i in _rank(_map_hits(maps, pose, cands, needs.targets), needs)[:MAX_COLLISION_CHECKS]:
-                if i in skip:
+                if keep is not None and not keep(cands[i]):
                     continue
                 if free(cands[i]):
                     out.append(int(i))
@@ -274,7 +277,7 @@ def choose_base(task: Task) -> tuple[Task, PlacementChoice]:
               for i, h in zip(chosen, hits)}
         scores = {i: _scores(o[None], needs)[0] for i, o in ok.items()}
         best = max(chosen, key=lambda i: (*scores[i], -chosen.index(i)))
-        extra = _extra_placements(task, world, maps, pose, cands, needs, ok[best], best_free) \
+        extra = _extra_placements(task, world, maps, pose, cands, needs, cands[best], ok[best], best_free) \
             if model.mobile_base else []
     x, y, yaw = (float(v) for v in cands[best])
     placed = replace(pose, x=x, y=y, yaw=yaw)
@@ -297,16 +300,21 @@ def choose_base(task: Task) -> tuple[Task, PlacementChoice]:
 
 
 def _extra_placements(task: Task, world: World, maps: dict, pose: RobotPose, cands: np.ndarray, needs: Needs,
-                      ok: np.ndarray, best_free) -> list[np.ndarray]:
+                      first: np.ndarray, ok: np.ndarray, best_free) -> list[np.ndarray]:
     """Placements a mobile base may drive to for the fold segments the chosen one does not hold:
     greedily, each the IK-confirmed best (of EXTRA_CONFIRM ranked by the map on the segments still
-    open) at holding segments no earlier placement holds, while one holds some (at most MAX_EXTRA)."""
+    open, EXTRA_APART from the others) at holding segments no earlier placement holds, while one
+    holds some (at most MAX_EXTRA)."""
     held = _segments(ok[None], needs)[0]
     out: list[np.ndarray] = []
-    taken: set[int] = set()
+    placed = [first]
+
+    def apart(c) -> bool:
+        return all(math.hypot(c[0] - p[0], c[1] - p[1]) >= EXTRA_APART for p in placed)
+
     while not held.all() and len(out) < MAX_EXTRA:
         open_ = replace(needs, folds=[f for f, h in zip(needs.folds, held) if not h])
-        chosen = best_free(cands, EXTRA_CONFIRM, open_, taken)
+        chosen = best_free(cands, EXTRA_CONFIRM, open_, apart)
         if not chosen:
             break
         hits = _map_hits(maps, pose, cands[chosen], needs.targets)
@@ -318,6 +326,6 @@ def _extra_placements(task: Task, world: World, maps: dict, pose: RobotPose, can
         if not (gain[i] & ~held).any():
             break
         out.append(cands[i])
-        taken.add(i)
+        placed.append(cands[i])
         held |= gain[i]
     return out

@@ -9,8 +9,10 @@ The server runs in its own threads until `Viewer.close()`.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import threading
+from dataclasses import replace
 from pathlib import Path
 
 from foldenv.core.plan import as_plan_dict, read_plan
@@ -164,14 +166,15 @@ class Viewer:
                 w.set_robot(f.robot)
                 w.set_object(f.object)
                 held = f.held
+                base = None if f.base is None else replace(w.scene.robot, x=f.base[0], y=f.base[1], yaw=f.base[2]).transform()
             else:
                 index = 0
                 w.set_grasped({})
                 w.set_robot(w.robot_model.home_q())
                 w.set_object(self.task.start)
-                held = {}
-            with self.server.atomic():
-                self.drawing.update()
+                held, base = {}, None
+            with self.server.atomic(), (w.base_at(base) if base is not None else contextlib.nullcontext()):
+                self.drawing.update(base)
                 self.grasp_frames.update(held)
                 self.joints_text.value = json.dumps([round(x, 6) for x in w.get_robot()])
                 if self.frames:

@@ -96,11 +96,13 @@ class SceneDrawing:
         self._robot_links = sorted(i for i in self.robot_nodes if i >= 0)
         self._base = bullet_pose(world.scene.robot_base_position(), world.scene.robot_base_orientation())
 
-    def update(self) -> None:
-        """Every drawn link where pybullet has it now."""
+    def update(self, base: np.ndarray | None = None) -> None:
+        """Every drawn link where pybullet has it now; `base`: the robot's base pose (4x4) when it
+        stands elsewhere than the scene's placement (a plan's drive)."""
         w = self.world
-        if -1 in self.robot_nodes:  # the robot's base: fixed where the scene placed its URDF frame
-            place(self.robot_nodes[-1], self._base)
+        if -1 in self.robot_nodes:  # the robot's base: where the scene placed its URDF frame, moved with the base
+            moved = self._base if base is None else base @ np.linalg.inv(w.scene.robot.transform()) @ self._base
+            place(self.robot_nodes[-1], moved)
         states = p.getLinkStates(w.robot, self._robot_links, computeForwardKinematics=True,
                                  physicsClientId=w.client) if self._robot_links else []
         for i, s in zip(self._robot_links, states):

@@ -104,8 +104,34 @@ def drop_leaf_table() -> str:
             + "</robot>\n")
 
 
+def long_table() -> str:
+    """A long table (top 2.00 x 0.60 at 0.72 m) with a 0.30 m leaf at each end, hinged along the
+    end's edge: each hangs down when folded and is raised level (revolute). The leaves are 2.6 m
+    apart raised: no one place of a robot beside it reaches both."""
+    L, W, H, leaf_l, top_t, leg = 2.00, 0.60, 0.72, 0.30, 0.022, 0.045
+    zt = H - top_t / 2
+    inset = 0.12  # the legs stand in from the ends, clear of a hanging leaf
+    legs = [board(f"leg_{i}", (leg, leg, H - top_t), (sx * (L / 2 - inset), sy * (W / 2 - 0.05), (H - top_t) / 2),
+                  OAK, OAK_RGBA)
+            for i, (sx, sy) in enumerate(((1, 1), (1, -1), (-1, 1), (-1, -1)))]
+    rails = [board(f"rail_{k}", (L - 2 * inset, 0.02, 0.08), (0, sy * (W / 2 - 0.05), H - top_t - 0.04), OAK, OAK_RGBA)
+             for k, sy in enumerate((1, -1))]
+    top = [board("top", (L, W, top_t), (0, 0, zt), OAK, OAK_RGBA)] + legs + rails
+    # Each leaf lies along its hinge's outward x when raised (joint value 0) and hangs at 1.5708.
+    right = [board("leaf", (leaf_l, W, top_t), (0.002 + leaf_l / 2, 0, 0), OAK, OAK_RGBA)]
+    left = [board("leaf", (leaf_l, W, top_t), (-0.002 - leaf_l / 2, 0, 0), OAK, OAK_RGBA)]
+    return ('<?xml version="1.0"?>\n<robot name="long_table">\n' + link_xml("table", top)
+            + link_xml("right_leaf", right) + link_xml("left_leaf", left)
+            + joint_xml("right_leaf_hinge", "revolute", "table", "right_leaf", (L / 2, 0, zt), (0, 1, 0), 0.0, 1.5708,
+                        effort=20, velocity=1.0)
+            + joint_xml("left_leaf_hinge", "revolute", "table", "left_leaf", (-L / 2, 0, zt), (0, -1, 0), 0.0, 1.5708,
+                        effort=20, velocity=1.0)
+            + "</robot>\n")
+
+
 def main() -> None:
-    for name, make in (("chest_of_drawers", chest_of_drawers), ("drop_leaf_table", drop_leaf_table)):
+    for name, make in (("chest_of_drawers", chest_of_drawers), ("drop_leaf_table", drop_leaf_table),
+                       ("long_table", long_table)):
         path = HERE / name / f"{name}.urdf"
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(make())
