@@ -2,9 +2,11 @@
 
 Per task, last line: one JSON object (task, wall_s, steps, expansions, reachability_checks,
 ik_solves, collision_checks, valid: the plan passes foldenv.validate.replay).
-Run: python benchmarks/plan.py [--task FILE ...] [--all] [--no-base] [--profile] (default: the
-default task; --all: every task file in configs/tasks/; --no-base: each task with its `robot.base`
-left out, so the planner chooses where the robot stands: the JSON line then carries `base`).
+Run: python benchmarks/plan.py [--task FILE ...] [--all] [--no-base] [--one-placement] [--time-limit S]
+[--profile] (default: the default task; --all: every task file in configs/tasks/; --no-base: each
+task with its `robot.base` left out, so the planner chooses where the robot stands: the JSON line
+then carries `base`; --one-placement: a task the planner places keeps the first placement only,
+no drives to others).
 """
 
 import argparse
@@ -15,6 +17,7 @@ from pathlib import Path
 
 from foldenv.core.assets import CONFIG_DIR
 from foldenv.core.loader import read_yaml
+from foldenv.graph.base_placement import choose_base
 from foldenv.model.task import DEFAULT_TASK, load_task, task_from_dict
 from foldenv.planning.plan_io import plan_document
 from foldenv.planning.plan_task import plan_task
@@ -27,9 +30,11 @@ def main() -> None:
     ap.add_argument("--task", nargs="+", default=[str(DEFAULT_TASK)], help="task files (default: the default task)")
     ap.add_argument("--all", action="store_true", help="every task file in configs/tasks/")
     ap.add_argument("--no-base", action="store_true", help="leave each task's robot.base out: the planner places the robot")
+    ap.add_argument("--one-placement", action="store_true", help="a placed task keeps its first placement: no drives")
+    ap.add_argument("--time-limit", type=float, default=None, help="s per search (default: the task file's)")
     args = ap.parse_args()
     for path in sorted((CONFIG_DIR / "tasks").glob("*.yaml")) if args.all else args.task:
-        run(str(path), args.profile, args.no_base)
+        run(str(path), args.profile, args.no_base, args.one_placement, args.time_limit)
 
 
 def without_base(path: str):
@@ -39,12 +44,16 @@ def without_base(path: str):
     return task_from_dict(data, f"{path} (robot.base left out)", Path(path).parent)
 
 
-def run(path: str, profile: bool, no_base: bool = False) -> None:
+def run(path: str, profile: bool, no_base: bool = False, one_placement: bool = False,
+        time_limit: float | None = None) -> None:
     prof = cProfile.Profile() if profile else None
     if prof:
         prof.enable()
     task = without_base(path) if no_base else load_task(path)
-    result = plan_task(task)
+    if one_placement and task.base_region is not None:
+        task, choice = choose_base(task)
+        print(f"{choice.line()}: planned from the first placement only")
+    result = plan_task(task, time_limit=time_limit, bases=[] if one_placement else None)
     if prof:
         prof.disable()
         pstats.Stats(prof).sort_stats("tottime").print_stats(12)
@@ -58,7 +67,7 @@ def run(path: str, profile: bool, no_base: bool = False) -> None:
     print(json.dumps({
         "task": task.name, "wall_s": s["wall_s"], "steps": len(doc["steps"]), "expansions": s["expansions"],
         "reachability_checks": s["reachability_checks"], "ik_solves": s["ik_solves"],
-        "collision_checks": s["collision_checks"], "valid": not violations,
+        "collision_checks": s["collision_checks"], "base_moves": s["base_moves"], "valid": not violations,
         **({"base": result.base.as_dict()} if result.base is not None else {}),
     }))
 

@@ -9,8 +9,8 @@ end (one gripper on each of the joint's links), then by the grasp poses reached.
 checked for the robot at home against the object (no contact, CLEARANCE to spare: it must not
 stand inside the object, and its arms need room), and the best CONFIRM free ones are scored
 again with the real IK, each solution checked for collisions; the best of those is the placement.
-A mobile base (its robot file's `mobile_base`) whose placement leaves fold segments unheld gets
-up to MAX_EXTRA further placements, chosen the same way for the segments still open: the
+A mobile base (its robot file's `mobile_base`) whose placement holds no fold segment of some
+joint gets up to MAX_EXTRA further placements, chosen the same way for those joints: the
 stance graph may drive between them when nothing is held (foldenv.graph.base_moves).
 
 The work is bounded: MAX_CANDIDATES map scores (array lookups), at most MAX_COLLISION_CHECKS
@@ -98,7 +98,8 @@ class Needs:
 
     ids: list[str]
     configs: list[tuple[float, ...]]
-    folds: list[tuple[int, int, np.ndarray, np.ndarray, bool]]  # (config a, config b, on parent, on child, both links)
+    # (config a, config b, on parent, on child, both links, the joint's index)
+    folds: list[tuple[int, int, np.ndarray, np.ndarray, bool, int]]
     targets: np.ndarray
 
 
@@ -127,7 +128,7 @@ def needs_of(task: Task) -> Needs:
                 q = rest.copy()
                 q[j] = v
                 path.append(at(q))
-            folds += [(a, b, on_parent, on_child, both) for a, b in zip(path, path[1:]) if a != b]
+            folds += [(a, b, on_parent, on_child, both, j) for a, b in zip(path, path[1:]) if a != b]
     configs = list(index)
     targets = np.array([obj.link_pose(q, grasps[g].link) @ grasps[g].pose() for q in configs for g in ids])
     return Needs(ids, configs, folds, targets)
@@ -140,7 +141,7 @@ def _segments(hits: np.ndarray, needs: Needs) -> np.ndarray:
     c, a, _ = hits.shape
     h = hits.reshape(c, a, len(needs.configs), len(needs.ids))
     out = np.zeros((c, len(needs.folds)), bool)
-    for k, (i, j, on_parent, on_child, both) in enumerate(needs.folds):
+    for k, (i, j, on_parent, on_child, both, _) in enumerate(needs.folds):
         held = h[:, :, i] & h[:, :, j]  # (candidates, arms, grasps): the same grasp at both ends
         child = (held & on_child).any(axis=2)
         if not both:
@@ -301,19 +302,25 @@ def choose_base(task: Task) -> tuple[Task, PlacementChoice]:
 
 def _extra_placements(task: Task, world: World, maps: dict, pose: RobotPose, cands: np.ndarray, needs: Needs,
                       first: np.ndarray, ok: np.ndarray, best_free) -> list[np.ndarray]:
-    """Placements a mobile base may drive to for the fold segments the chosen one does not hold:
-    greedily, each the IK-confirmed best (of EXTRA_CONFIRM ranked by the map on the segments still
-    open, EXTRA_APART from the others) at holding segments no earlier placement holds, while one
-    holds some (at most MAX_EXTRA)."""
+    """Placements a mobile base may drive to for the joints of which the placements so far hold no
+    fold segment: greedily, each the IK-confirmed best (of EXTRA_CONFIRM ranked by the map on those
+    joints' segments, EXTRA_APART from the others) at holding them, while one holds some (at most
+    MAX_EXTRA). A joint held in part is left to the search: the map and IK check are approximate
+    (fold_chair_auto holds 15 of 18 segments from one placement and plans there in 5809 checks; a
+    second placement only added drives to try, 10037 checks, none driven)."""
     held = _segments(ok[None], needs)[0]
+    joint = np.array([f[5] for f in needs.folds], int)
     out: list[np.ndarray] = []
     placed = [first]
 
     def apart(c) -> bool:
         return all(math.hypot(c[0] - p[0], c[1] - p[1]) >= EXTRA_APART for p in placed)
 
-    while not held.all() and len(out) < MAX_EXTRA:
-        open_ = replace(needs, folds=[f for f, h in zip(needs.folds, held) if not h])
+    def unheld() -> np.ndarray:  # the segments of joints no placement holds any segment of
+        return ~np.isin(joint, joint[held])
+
+    while unheld().any() and len(out) < MAX_EXTRA:
+        open_ = replace(needs, folds=[f for f, u in zip(needs.folds, unheld()) if u])
         chosen = best_free(cands, EXTRA_CONFIRM, open_, apart)
         if not chosen:
             break
@@ -322,8 +329,9 @@ def _extra_placements(task: Task, world: World, maps: dict, pose: RobotPose, can
         for i, h in zip(chosen, hits):
             o = _confirm(world, pose, cands[i], needs, h, np.random.default_rng([task.budget.seed, SALT, 1, i]))
             gain[i] = _segments(o[None], needs)[0]
-        i = max(chosen, key=lambda i: (int((gain[i] & ~held).sum()), -chosen.index(i)))
-        if not (gain[i] & ~held).any():
+        want = unheld()
+        i = max(chosen, key=lambda i: (int((gain[i] & want).sum()), -chosen.index(i)))
+        if not (gain[i] & want).any():
             break
         out.append(cands[i])
         placed.append(cands[i])
