@@ -207,17 +207,23 @@ def test_the_executor_drives_the_base_in_physics(driven):
     assert r.sim_s >= r.plan_s  # the drive counts in the plan's duration too
 
 
-@pytest.mark.slow  # about 20 s to plan, 25 s to execute
-def test_the_long_table_plans_a_base_move_between_its_two_folds_and_executes():
-    """The shipped long table: no one placement holds both leaves' folds, so the planner picks a
-    second, and the plan folds one leaf, drives, folds the other; it validates and runs in physics."""
+@pytest.fixture(scope="module")
+def long_table():
+    """The shipped long table, planned (about 20 s)."""
     task = load_task(CONFIG_DIR / "tasks" / "long_table.yaml")
     assert task.base_region is not None  # the file gives no base
     result = plan_task(task)
     assert result.solved, result.search.reason
+    return task, result, json.loads(json.dumps(plan_document(result)))
+
+
+@pytest.mark.slow  # about 20 s to plan, 25 s to execute
+def test_the_long_table_plans_a_base_move_between_its_two_folds_and_executes(long_table):
+    """The shipped long table: no one placement holds both leaves' folds, so the planner picks a
+    second, and the plan folds one leaf, drives, folds the other; it validates and runs in physics."""
+    task, result, doc = long_table
     choice = result.base
     assert choice.folds < choice.fold_segments and len(choice.extra) >= 1
-    doc = json.loads(json.dumps(plan_document(result)))
     kinds = [s["kind"] for s in doc["steps"]]
     folds = [i for i, k in enumerate(kinds) if k == "fold"]
     drives = [i for i, k in enumerate(kinds) if k == "drive"]
@@ -232,6 +238,16 @@ def test_the_long_table_plans_a_base_move_between_its_two_folds_and_executes():
     r = run_trial(task, doc, Perturbation(), seed=0)
     assert r.success, r.reason
     assert r.final_error_deg < 1.0
+
+
+@pytest.mark.slow  # about 40 s
+def test_a_replan_before_the_drive_keeps_the_drive(long_table):
+    """The leaves start 3 degrees off the plan: the executor replans at once, and the repaired
+    plan still drives to the plan's second placement (without it the far leaf is out of reach)."""
+    task, _, doc = long_table
+    r = run_trial(task, doc, Perturbation(joint_offset=3.0), seed=0)
+    assert r.success, r.reason
+    assert r.replans >= 1 and r.replan_log[0].startswith("after step 0")
 
 
 @pytest.mark.slow  # 4-6 s each

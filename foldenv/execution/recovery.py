@@ -115,16 +115,32 @@ def retreat_from_failed_grasp(ex: PhysicsExecutor, step: dict, vlim, alim) -> st
     return out.failure and f"retreating the {arm} gripper: {out.failure}"
 
 
+def plan_placements(steps: list[dict], first: int = 0) -> list[tuple[float, float, float]]:
+    """Where a plan's drives from transition `first` on end, in order, each once: the placements
+    besides the robot's own a replan may drive to (placement k + 1 of the replan is the k-th)."""
+    out = []
+    for st in steps:
+        if st["kind"] == "drive" and st["transition"] >= first:
+            end = tuple(float(v) for v in st["base_waypoints"][-1])
+            if end not in out:
+                out.append(end)
+    return out
+
+
 def plan_actions(steps: list[dict], joint_names: list[str], first: int = 0) -> list:
-    """The stance-graph actions of a plan's transitions from transition `first` on."""
+    """The stance-graph actions of a plan's transitions from transition `first` on (a drive's
+    placement numbered as `plan_placements(steps, first)` lists it, from 1)."""
 
     out, seen = [], set()
+    places = plan_placements(steps, first)
     for st in steps:
         t = st["transition"]
         if t < first or t in seen or st["kind"] == "move":
             continue
         seen.add(t)
-        if st["kind"] == "grasp":
+        if st["kind"] == "drive":
+            out.append(Action("drive", base=1 + places.index(tuple(float(v) for v in st["base_waypoints"][-1]))))
+        elif st["kind"] == "grasp":
             out.append(Action("grasp", st["arm"], st["stance_after"][st["arm"]]))
         elif st["kind"] == "release":
             out.append(Action("release", st["arm"]))
@@ -143,17 +159,21 @@ def plan_grasp_seeds(steps: list[dict], model) -> list:
             for st in steps if st["kind"] == "grasp"]
 
 
-def plan_from_here(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator, actions: list, seeds: list):
+def plan_from_here(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator, actions: list, seeds: list,
+                   placements: list | None = None):
     """Plan from where the robot is (its stance and joints, the object as estimated).
 
     `actions`: the plan's remaining actions (for the repair); `seeds`: where the plan held its
-    grasps (`plan_grasp_seeds`). Nothing is released unless the current state is not a valid
+    grasps (`plan_grasp_seeds`); `placements`: (x, y, yaw) the plan's later drives end at, in the
+    task's frame (`plan_placements`): the replan may drive there too. Nothing is released unless the current state is not a valid
     start in the estimated world; only then do the grippers open, retreat and go HOME
     (`recover`), and the plan starts there. Returns (PlanResult, None) or (None, why not).
     """
 
     s = ex.settings
     task_est = task_est.with_seed(int(rng.integers(0, 2**31 - 1)))
+    r = task_est.scene.robot
+    bases = [replace(r, x=x, y=y, yaw=yaw) for x, y, yaw in placements or ()] or None
     with World(task_est.scene) as world:
         start = current_state(ex, Reachability(world, seed=task_est.budget.seed), task_est, rng)
         if isinstance(start, str):
@@ -166,7 +186,7 @@ def plan_from_here(ex: PhysicsExecutor, task_est: Task, rng: np.random.Generator
             # A finer lattice is a search for another plan: the old plan's arm solutions would pull its
             # grasps back to the branch that failed (seeded, 4000 checks found nothing where 694 did).
             bounds = dict(time_limit=s.plan_time_limit, world=world, max_checks=checks, start=start,
-                          grasp_seeds=seeds if step == 1.0 else None, max_cap=cap)
+                          grasp_seeds=seeds if step == 1.0 else None, max_cap=cap, bases=bases)
             b = task_est.budget  # a joint's own fold step in the object's facts is kept
             task_p = task_est if step == 1.0 else replace(task_est, budget=replace(
                 b, fold_step=b.fold_step * step, prismatic_fold_step=b.prismatic_fold_step * step))

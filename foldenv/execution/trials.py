@@ -18,6 +18,7 @@ from foldenv.execution.recovery import (
     plan_actions,
     plan_from_here,
     plan_grasp_seeds,
+    plan_placements,
     retreat_from_failed_grasp,
 )
 from foldenv.execution.settings import SIM_HZ, ExecSettings, Perturbation, StepOutcome, TrialResult
@@ -136,7 +137,7 @@ def run_trial(task: Task, doc: dict, perturbation: Perturbation, seed: int, sett
                 if start_is_goal(task_est.start, task_est.goal):
                     break
                 result, fail = plan_from_here(ex, task_est, rng, plan_actions(steps, names, redo),
-                                              plan_grasp_seeds(steps, ex.model))
+                                              plan_grasp_seeds(steps, ex.model), plan_placements(steps, redo))
                 if ex.replan_notes:
                     replan_log[-1] += f" ({'; '.join(ex.replan_notes)})"
                     ex.replan_notes = []

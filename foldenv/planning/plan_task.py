@@ -172,7 +172,7 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
 
 def repair_plan(task: Task, actions: list, planner: str = "hand", *, max_checks: int, world: World | None = None,
                 start: WorldState | None = None, time_limit: float | None = None, grasp_seeds: list | None = None,
-                max_cap: int | None = None) -> PlanResult:
+                max_cap: int | None = None, bases: list[RobotPose] | None = None) -> PlanResult:
     """Plan repair: a plan's own actions checked again from `start` (`planners.search.replay`);
     where one no longer works, `planner` searches on from the last state the replay reached.
 
@@ -185,7 +185,7 @@ def repair_plan(task: Task, actions: list, planner: str = "hand", *, max_checks:
     limit = time_limit if time_limit is not None else task.budget.time_limit
     try:
         first = plan_task(task, world=world, start=start, actions=actions, max_checks=max_checks, time_limit=limit,
-                          grasp_seeds=grasp_seeds, max_cap=max_cap)
+                          grasp_seeds=grasp_seeds, max_cap=max_cap, bases=bases)
         done = first.search.partial
         if first.solved or not done:
             return first
@@ -193,7 +193,7 @@ def repair_plan(task: Task, actions: list, planner: str = "hand", *, max_checks:
         here = done[-1].state_after
         rest = plan_task(replace(task, start=here.object_q), planner, world=world, start=here,
                          max_checks=max(1, max_checks - used), time_limit=max(1.0, limit - (time.monotonic() - t0)),
-                         grasp_seeds=grasp_seeds, max_cap=max_cap)
+                         grasp_seeds=grasp_seeds, max_cap=max_cap, bases=bases)
         stats = rest.search.stats
         stats.reachability_checks += used
         for k, n in first.search.stats.checks_by_outcome.items():
@@ -201,7 +201,7 @@ def repair_plan(task: Task, actions: list, planner: str = "hand", *, max_checks:
         stats.failure_reasons.update(first.search.stats.failure_reasons)
         why = (f"{len(done)} steps replayed ({first.search.reason}), then {planner}: {rest.search.reason}")
         search_result = SearchResult(rest.search.status, why, done + rest.plan if rest.solved else [], stats)
-        return PlanResult(task, "repair", search_result, rest.work, time.monotonic() - t0)
+        return PlanResult(task, "repair", search_result, rest.work, time.monotonic() - t0, placements=first.placements)
     finally:
         if own:
             world.close()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +16,7 @@ def plan_frames(world: World, doc: dict, frames_per_step: int = 6, size=(400, 30
         world.set_grasped({a: g for a, g in s["stance_before"].items() if g})
         robot, objq = s["robot_waypoints"], s["object_waypoints"]
         fingers = s.get("finger_waypoints")
+        bases = s.get("base_waypoints")  # None (an older plan): the task's base
         n = len(robot)
         picks = sorted({round(k * (n - 1) / max(1, frames_per_step - 1)) for k in range(frames_per_step)})
         if fingers:  # every waypoint where the fingers move is shown
@@ -25,7 +27,12 @@ def plan_frames(world: World, doc: dict, frames_per_step: int = 6, size=(400, 30
             if fingers:
                 for arm, angle in zip(world.arms, fingers[k]):
                     world.set_fingers(arm, angle)
-            frames.append(world.render(*size))
+            if bases:  # the base where the step has it (a drive moves it)
+                x, y, yaw = bases[k] if len(bases) == n else bases[0]
+                with world.base_at(replace(world.scene.robot, x=x, y=y, yaw=yaw).transform()):
+                    frames.append(world.render(*size))
+            else:
+                frames.append(world.render(*size))
     return frames
 
 
