@@ -141,6 +141,18 @@ def test_the_validator_rejects_a_drive_through_the_object_or_while_holding(drive
     assert v.step == k + 1 and "the base drives while a gripper holds" in v.what
 
 
+def test_the_validator_refuses_a_drive_of_a_fixed_base(driven, tmp_path):
+    """The same plan, its robot file saying mobile_base: false: the drive is refused by name."""
+    _, doc, _, _ = driven
+    fixed = tmp_path / "pr2_fixed.yaml"
+    fixed.write_text((CONFIG_DIR / "robots" / "pr2.yaml").read_text().replace("mobile_base: true", "mobile_base: false"))
+    plan = copy.deepcopy(doc)
+    plan["task"]["robot"]["file"] = str(fixed)
+    plan.pop("source", None)  # judged as embedded
+    [v] = validate_plan(plan)
+    assert v.step == 0 and "base does not move" in v.what and "mobile_base: false" in v.what
+
+
 def test_a_drive_first_takes_the_free_arms_home(driven):
     """From a state with an arm away from home, the drive's transition moves it home (a move
     segment), then the base; the state it reaches stands at the other placement."""
