@@ -21,7 +21,8 @@ from foldenv.execution.physics import PhysicsExecutor
 from foldenv.execution.trials import drive_step
 from foldenv.graph.base_moves import BaseMoves
 from foldenv.graph.reachability import Reachability
-from foldenv.graph.stance_graph import Action
+from foldenv.graph.stance_graph import Action, StanceGraph
+from foldenv.learning.hand_heuristic import HandHeuristic
 from foldenv.model.robot import base_transform
 from foldenv.model.task import load_task, task_from_dict
 from foldenv.planning.plan_io import plan_document
@@ -250,6 +251,30 @@ def test_the_long_table_plans_a_base_move_between_its_two_folds_and_executes(lon
     r = run_trial(task, doc, Perturbation(), seed=0)
     assert r.success, r.reason
     assert r.final_error_deg < 1.0
+
+
+def test_the_hand_heuristic_counts_a_drive_still_needed(long_table):
+    """Where the base stands decides whether a drive is still to come: the chooser's first
+    placement holds one leaf's folds, the second the other's."""
+    _, result, _ = long_table
+    task, holds = result.task, result.base.holds
+    assert len(holds) == 2 and set(holds[0]).isdisjoint(holds[1]) and holds[0] and holds[1]
+    with World(task.scene) as world:
+        moves = BaseMoves(task, Reachability(world), list(result.base.extra), holds=holds)
+        try:
+            h = HandHeuristic(StanceGraph(task, moves.reaches[0], moves=moves))
+            home = task.scene.robot_model.home_q()
+            done_here = list(task.start)
+            done_here[holds[0][0]] = task.goal[holds[0][0]]  # the first placement's leaf raised
+
+            def at(q, base):
+                return h.remaining(WorldState(Configuration(Stance(), tuple(q), base=base), home))
+
+            assert at(task.start, 0).drives == 1 and at(task.start, 1).drives == 1  # each leaves one leaf
+            assert at(done_here, 0).drives == 1 and at(done_here, 1).drives == 0
+            assert at(task.goal, 0).total == 0
+        finally:
+            moves.close()
 
 
 @pytest.mark.slow  # about 40 s

@@ -39,11 +39,14 @@ class BaseMoves:
     and share its work counter, so the plan's figures count every check."""
 
     def __init__(self, task: Task, reach: Reachability, extra: list[RobotPose],
-                 settings: BaseMotionSettings | None = None):
+                 settings: BaseMotionSettings | None = None, holds: tuple | None = None):
         if extra and not task.scene.robot_model.mobile_base:
             raise ValueError(f"{task.scene.robot_model.name}: its robot file says mobile_base: false: one placement")
         self.task = task
         self.poses = [task.scene.robot, *extra]
+        # Per placement, the object joints it can hold a fold of (the placement chooser's IK
+        # check), or None when unknown (placements given by hand).
+        self.holds = [set(h) for h in holds] if holds is not None and len(holds) == len(self.poses) else None
         self.reaches = [reach]
         self._own: list[World] = []
         for pose in extra:

@@ -73,6 +73,9 @@ class PlacementChoice:
     wall_s: float
     # Placements besides this one a mobile base may drive to (x, y, yaw): they hold fold segments this one does not.
     extra: tuple[RobotPose, ...] = ()
+    # Per placement (this one, then `extra`), the object joints (indices) of which it holds some
+    # fold segment by the IK check: what the hand heuristic reads to count a drive still needed.
+    holds: tuple[tuple[int, ...], ...] = ()
 
     def line(self) -> str:
         return (f"base: chose x={self.x:.3f} y={self.y:.3f} yaw={self.yaw:.3f} ({self.reached} of {self.needed} "
@@ -278,8 +281,8 @@ def choose_base(task: Task) -> tuple[Task, PlacementChoice]:
               for i, h in zip(chosen, hits)}
         scores = {i: _scores(o[None], needs)[0] for i, o in ok.items()}
         best = max(chosen, key=lambda i: (*scores[i], -chosen.index(i)))
-        extra = _extra_placements(task, world, maps, pose, cands, needs, cands[best], ok[best], best_free) \
-            if model.mobile_base else []
+        extra, holds = _extra_placements(task, world, maps, pose, cands, needs, cands[best], ok[best], best_free,
+                                         MAX_EXTRA if model.mobile_base else 0)
     x, y, yaw = (float(v) for v in cands[best])
     placed = replace(pose, x=x, y=y, yaw=yaw)
     score = scores[best]
@@ -297,21 +300,24 @@ def choose_base(task: Task) -> tuple[Task, PlacementChoice]:
         placed_task = replace(task, scene=Scene(scene.object, placed).with_grasps(scene.grasps), base_region=None)
     extra = tuple(replace(pose, x=float(c[0]), y=float(c[1]), yaw=float(c[2])) for c in extra)
     return placed_task, PlacementChoice(x, y, yaw, int(score[1]), len(needs.targets), int(score[0]), len(needs.folds),
-                                        len(cands), checked, len(chosen), time.monotonic() - t0, extra)
+                                        len(cands), checked, len(chosen), time.monotonic() - t0, extra, holds)
 
 
 def _extra_placements(task: Task, world: World, maps: dict, pose: RobotPose, cands: np.ndarray, needs: Needs,
-                      first: np.ndarray, ok: np.ndarray, best_free) -> list[np.ndarray]:
+                      first: np.ndarray, ok: np.ndarray, best_free,
+                      most: int) -> tuple[list[np.ndarray], tuple[tuple[int, ...], ...]]:
     """Placements a mobile base may drive to for the joints of which the placements so far hold no
     fold segment: greedily, each the IK-confirmed best (of EXTRA_CONFIRM ranked by the map on those
     joints' segments, EXTRA_APART from the others) at holding them, while one holds some (at most
-    MAX_EXTRA). A joint held in part is left to the search: the map and IK check are approximate
+    `most`). A joint held in part is left to the search: the map and IK check are approximate
     (fold_chair_auto holds 15 of 18 segments from one placement and plans there in 5809 checks; a
-    second placement only added drives to try, 10037 checks, none driven)."""
+    second placement only added drives to try, 10037 checks, none driven).
+    Returns them and, per placement (the first, then these), the joints it holds segments of."""
     held = _segments(ok[None], needs)[0]
     joint = np.array([f[5] for f in needs.folds], int)
     out: list[np.ndarray] = []
     placed = [first]
+    holds = [tuple(sorted({int(j) for j in joint[held]}))]
 
     def apart(c) -> bool:
         return all(math.hypot(c[0] - p[0], c[1] - p[1]) >= EXTRA_APART for p in placed)
@@ -319,7 +325,7 @@ def _extra_placements(task: Task, world: World, maps: dict, pose: RobotPose, can
     def unheld() -> np.ndarray:  # the segments of joints no placement holds any segment of
         return ~np.isin(joint, joint[held])
 
-    while unheld().any() and len(out) < MAX_EXTRA:
+    while unheld().any() and len(out) < most:
         open_ = replace(needs, folds=[f for f, u in zip(needs.folds, unheld()) if u])
         chosen = best_free(cands, EXTRA_CONFIRM, open_, apart)
         if not chosen:
@@ -335,5 +341,6 @@ def _extra_placements(task: Task, world: World, maps: dict, pose: RobotPose, can
             break
         out.append(cands[i])
         placed.append(cands[i])
+        holds.append(tuple(sorted({int(j) for j in joint[gain[i]]})))
         held |= gain[i]
-    return out
+    return out, tuple(holds)

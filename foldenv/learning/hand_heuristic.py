@@ -4,13 +4,16 @@ A baseline for the learned frontier (issue 11): best-first search over the stanc
 
     h = sum over unfinished joints of (fold steps left + grasps its hold rule still needs)
         + releases (grasps that help no unfinished joint, or that keep an arm a joint needs)
+        + drives (1 when the base stands where some unfinished joint cannot be held)
 
 - fold steps left: |q - goal| over the joint's lattice step (a fold covers many in one
   action, so this counts distance, not actions; it never exceeds the lattice steps a plan folds);
 - grasps needed: the links the joint's hold rule needs (`foldenv.model.rules.links_to_hold`) that no
   gripper holds now;
 - releases: at least the grasps held on links no unfinished joint needs, and at least the
-  arms a joint must free to hold its missing links (with the robot's arms).
+  arms a joint must free to hold its missing links (with the robot's arms);
+- drives: with several placements (foldenv.graph.base_moves), 1 when an unfinished joint is not
+  among those the state's placement holds a fold of (the placement chooser's IK check), else 0.
 
 It knows the task (the stance graph's lattice, goal and grasps) and nothing of the simulator;
 `planners.best_first` turns it into a frontier order. At a goal state it is 0.
@@ -32,10 +35,11 @@ class Remaining:
     fold_steps: float
     grasps: int
     releases: int
+    drives: int = 0
 
     @property
     def total(self) -> float:
-        return self.fold_steps + self.grasps + self.releases
+        return self.fold_steps + self.grasps + self.releases + self.drives
 
 
 class HandHeuristic:
@@ -66,7 +70,10 @@ class HandHeuristic:
         useless = sum(link not in useful for link in held)
         # A joint missing m links needs m free arms: with `len(held)` arms busy, free the rest.
         crowded = max(max(0, len(held) + m - self.n_arms) for m in missing)
-        return Remaining(sum(steps), sum(missing), max(useless, crowded))
+        moves = self.graph.moves
+        here = moves.holds[state.config.base] if moves is not None and moves.holds is not None else None
+        drives = int(here is not None and any(j not in here for j in unfinished))
+        return Remaining(sum(steps), sum(missing), max(useless, crowded), drives)
 
     def __call__(self, state: WorldState) -> float:
         return self.remaining(state).total

@@ -122,7 +122,7 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
     within the time limit): the result's task is the placed one, what the plan embeds.
     """
     t0 = time.monotonic()
-    base = None
+    base, holds = None, None
     if bases and not task.scene.robot_model.mobile_base:
         r = task.scene.robot_model
         raise ValueError(f"plan_task: the {r.name}'s base does not drive ({r.file}: mobile_base: false), "
@@ -131,6 +131,7 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
         if world is not None:
             raise ValueError("plan_task: a task whose base the planner chooses builds its own world")
         task, base = choose_base(task)
+        holds = base.holds if bases is None else None
         bases = list(base.extra) if bases is None else bases
     own = world is None
     world = world or World(task.scene)
@@ -145,7 +146,7 @@ def plan_task(task: Task, planner: str = "bfs", model: str | None = None,
         if start is not None and np.abs(np.subtract(start.object_q, task.start)).max() > 1e-9:
             raise ValueError("plan_task: the start state's object joints must be the task's start")
         reach = Reachability(world, seed=task.budget.seed, settings=ReachSettings(arm=arm))
-        moves = BaseMoves(task, reach, list(bases)) if bases else None
+        moves = BaseMoves(task, reach, list(bases), holds=holds) if bases else None
         graph = StanceGraph(task, reach, start, grasp_seeds=grasp_seeds, max_cap=max_cap, moves=moves)
         graph.deadline = deadline
         if actions is not None:
