@@ -8,7 +8,8 @@ pass) is moved into the candidate's base frame and looked up in each arm's reach
 end (one gripper on each of the joint's links), then by the grasp poses reached. The best are
 checked for the robot at home against the object (no contact, CLEARANCE to spare: it must not
 stand inside the object, and its arms need room), and the best CONFIRM free ones are scored
-again with the real IK, each solution checked for collisions; the best of those is the placement.
+again with the real IK, each solution and its pre-grasp pose checked for collisions; the best of
+those is the placement.
 A mobile base (its robot file's `mobile_base`) whose placement holds no fold segment of some
 joint gets up to MAX_EXTRA further placements, chosen the same way for those joints: the
 stance graph may drive between them when nothing is held (foldenv.graph.base_moves).
@@ -51,6 +52,7 @@ EXTRA_APART = 0.5
 # m the robot at home keeps from the object: room to move its arms in. The hand placements of
 # the shipped tasks keep 12-29 cm; chosen ones 1-2 cm away left BFS without a plan in its time.
 CLEARANCE = 0.10
+APPROACH = 0.08  # m: the pre-grasp pose's distance back from the grasp (ReachSettings.approach)
 LOCAL = (0.1, 0.1, 0.25)  # m, m, rad: the spread of the second half's draws about a seed
 DIGITS = 4  # a chosen pose is rounded to 0.1 mm / 0.1 mrad: the same numbers on any machine
 SALT = 0x62617365  # "base": the chooser's stream of the task's seed
@@ -214,6 +216,17 @@ def _confirm(world: World, pose: RobotPose, c, needs: Needs, hits: np.ndarray, r
                 world.set_object(needs.configs[j // n])
                 world.set_arm(arm, q)
                 world.set_grasped({arm: needs.ids[j % n]})
+                if world.collision() is not None:
+                    continue
+                # The pre-grasp pose too, APPROACH back along the approach axis: a grasp whose
+                # approach runs the forearm into the base is one the planner cannot take.
+                back = np.eye(4)
+                back[model.arm(arm).gripper.approach_axis, 3] = -APPROACH
+                pre = solve_ik(kin, needs.targets[j] @ back, q, rng, IKSettings(restarts=0))
+                if pre is None:
+                    continue
+                world.set_arm(arm, pre)
+                world.set_grasped({})
                 ok[a, j] = world.collision() is None
     return ok
 
