@@ -31,6 +31,8 @@ from foldenv.sim.world import World
 from foldenv.validate.replay import validate_plan
 from foldenv.view import open_viewer
 from planners.base_motion import densify_base, plan_base_path
+from planners.best_first import heuristic_frontier
+from planners.search import Edge
 
 HERE = (-0.1, -0.72, 1.5708)  # the PR2 at the chair's right, by hand
 THERE = (-0.16, -0.78, 1.45)  # a second placement near it
@@ -56,6 +58,25 @@ def test_the_base_path_is_straight_when_free_and_goes_round_an_obstacle():
     assert abs(path[-1][2] - path[0][2]) < 0.3
     none, why = plan_base_path((-1.0, 0.0, 0.0), (1.0, 0.0, 0.0), lambda p: p[0] < 0, (0.0, 0.0))
     assert none is None and "no collision-free base path" in why
+
+
+def test_a_path_cost_frontier_sums_the_edges_costs():
+    """With edge costs (a drive's metres), g is the path's sum, not its depth: a cheap path two
+    edges deep is expanded before an expensive edge one deep."""
+    f = heuristic_frontier(lambda s: 0.0, cost=lambda parent, action: action, key=lambda s: s)
+    f.push(Edge("s", 3.0, "a", 1), 1)
+    f.push(Edge("s", 1.0, "b", 1), 1)
+    b = f.pop()
+    assert b.nxt == "b"
+    f.reached(b, "b")
+    f.push(Edge("b", 1.0, "c", 2), 2)  # g 2 < 3
+    c = f.pop()
+    assert c.nxt == "c"
+    f.reached(c, "c")
+    f.push(Edge("c", 5.0, "d", 3), 3)  # g 7 > 3
+    assert f.pop().nxt == "a" and f.pop().nxt == "d"
+    with pytest.raises(ValueError, match="cost and key together"):
+        heuristic_frontier(lambda s: 0.0, cost=lambda p, a: 1.0)
 
 
 @pytest.fixture(scope="module")
@@ -253,6 +274,10 @@ def test_the_long_table_plans_a_base_move_between_its_two_folds_and_executes(lon
     assert r.final_error_deg < 1.0
 
 
+def _xy(moves, k):
+    return (moves.poses[k].x, moves.poses[k].y)
+
+
 def test_the_hand_heuristic_counts_a_drive_still_needed(long_table):
     """Where the base stands decides whether a drive is still to come: the chooser's first
     placement holds one leaf's folds, the second the other's."""
@@ -270,8 +295,10 @@ def test_the_hand_heuristic_counts_a_drive_still_needed(long_table):
             def at(q, base):
                 return h.remaining(WorldState(Configuration(Stance(), tuple(q), base=base), home))
 
-            assert at(task.start, 0).drives == 1 and at(task.start, 1).drives == 1  # each leaves one leaf
-            assert at(done_here, 0).drives == 1 and at(done_here, 1).drives == 0
+            drive = moves.drive_cost(0, 1)  # 1 and the metres between the placements
+            assert drive == pytest.approx(1 + math.dist(_xy(moves, 0), _xy(moves, 1))) and drive > 4
+            assert at(task.start, 0).drives == drive and at(task.start, 1).drives == drive  # each leaves one leaf
+            assert at(done_here, 0).drives == drive and at(done_here, 1).drives == 0
             assert at(task.goal, 0).total == 0
         finally:
             moves.close()

@@ -24,7 +24,11 @@ from foldenv.sim.world import PLAN_MARGIN, World
 from planners.base_motion import BaseMotionSettings, plan_base_path
 from planners.search import Failure
 
-__all__ = ["BaseMoves", "placement_tuple"]
+__all__ = ["DRIVE_M_PER_ACTION", "BaseMoves", "placement_tuple"]
+
+# m of driving that cost one more action in the hand planner's path cost (`BaseMoves.action_cost`):
+# a drive across a 2 m table costs about as much as the regrasp that may avoid it.
+DRIVE_M_PER_ACTION = 1.0
 
 
 def placement_tuple(pose: RobotPose) -> tuple[float, float, float]:
@@ -123,6 +127,14 @@ class BaseMoves:
         end = WorldState(replace(state.config, base=to), home_t)
         return Transition("drive", state, end, segments)
 
-    def length(self, t: Transition) -> float:
-        """The drive's length (m of x, y) in a transition, 0 for others."""
-        return sum(math.hypot(b[0] - a[0], b[1] - a[1]) for s in t.segments for a, b in zip(s.base, s.base[1:]))
+    def action_cost(self, state: WorldState, action) -> float:
+        """An action's cost in a path: 1, and a drive's straight-line metres over DRIVE_M_PER_ACTION
+        on top (its path, known only once checked, is at least that long)."""
+        if getattr(action, "kind", None) != "drive":
+            return 1.0
+        return self.drive_cost(state.config.base, action.base)
+
+    def drive_cost(self, i: int, k: int) -> float:
+        """A drive's cost from placement i to k: 1 and its straight-line metres over DRIVE_M_PER_ACTION."""
+        a, b = self.poses[i], self.poses[k]
+        return 1.0 + math.hypot(b.x - a.x, b.y - a.y) / DRIVE_M_PER_ACTION

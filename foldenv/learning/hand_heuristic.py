@@ -4,7 +4,8 @@ A baseline for the learned frontier (issue 11): best-first search over the stanc
 
     h = sum over unfinished joints of (fold steps left + grasps its hold rule still needs)
         + releases (grasps that help no unfinished joint, or that keep an arm a joint needs)
-        + drives (1 when the base stands where some unfinished joint cannot be held)
+        + drives (when the base stands where some unfinished joint cannot be held: the
+          cheapest drive's cost to a placement that can hold one)
 
 - fold steps left: |q - goal| over the joint's lattice step (a fold covers many in one
   action, so this counts distance, not actions; it never exceeds the lattice steps a plan folds);
@@ -12,8 +13,10 @@ A baseline for the learned frontier (issue 11): best-first search over the stanc
   gripper holds now;
 - releases: at least the grasps held on links no unfinished joint needs, and at least the
   arms a joint must free to hold its missing links (with the robot's arms);
-- drives: with several placements (foldenv.graph.base_moves), 1 when an unfinished joint is not
-  among those the state's placement holds a fold of (the placement chooser's IK check), else 0.
+- drives: with several placements (foldenv.graph.base_moves), when an unfinished joint is not
+  among those the state's placement holds a fold of (the placement chooser's IK check), the
+  cheapest drive (`BaseMoves.drive_cost`: 1 and its metres) to a placement holding such a joint
+  (1 if none is known to); else 0.
 
 It knows the task (the stance graph's lattice, goal and grasps) and nothing of the simulator;
 `planners.best_first` turns it into a frontier order. At a goal state it is 0.
@@ -35,7 +38,7 @@ class Remaining:
     fold_steps: float
     grasps: int
     releases: int
-    drives: int = 0
+    drives: float = 0.0
 
     @property
     def total(self) -> float:
@@ -71,8 +74,13 @@ class HandHeuristic:
         # A joint missing m links needs m free arms: with `len(held)` arms busy, free the rest.
         crowded = max(max(0, len(held) + m - self.n_arms) for m in missing)
         moves = self.graph.moves
-        here = moves.holds[state.config.base] if moves is not None and moves.holds is not None else None
-        drives = int(here is not None and any(j not in here for j in unfinished))
+        drives = 0.0
+        if moves is not None and moves.holds is not None:
+            i = state.config.base
+            away = [j for j in unfinished if j not in moves.holds[i]]
+            if away:
+                costs = [moves.drive_cost(i, k) for k, h in enumerate(moves.holds) if k != i and h & set(away)]
+                drives = min(costs, default=1.0)
         return Remaining(sum(steps), sum(missing), max(useless, crowded), drives)
 
     def __call__(self, state: WorldState) -> float:

@@ -87,7 +87,11 @@ def make_frontier(planner: str, graph: StanceGraph, model: str | None = None,
     if planner == "hand":
 
         g_weight, h_weight = hand_weights
-        return heuristic_frontier(HandHeuristic(graph), h_weight=h_weight, g_weight=g_weight)
+        if graph.moves is None:
+            return heuristic_frontier(HandHeuristic(graph), h_weight=h_weight, g_weight=g_weight)
+        # With base moves a drive costs 1 plus its straight-line metres over DRIVE_M_PER_ACTION.
+        return heuristic_frontier(HandHeuristic(graph), h_weight=h_weight, g_weight=g_weight,
+                                  cost=graph.moves.action_cost, key=graph.key)
     if planner == "learned":
 
         heuristic = heuristic_for(graph, model)
