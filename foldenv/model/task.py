@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, Field, PlainValidator, Strict, create_model
+from pydantic import Field, PlainValidator, Strict, create_model
 
 from foldenv.core.assets import CONFIG_DIR, DATA_ROOT
 from foldenv.core.loader import (
@@ -39,7 +39,7 @@ from foldenv.model.geometry import check_object_meshes
 from foldenv.model.grasp_generation import GenerationSettings, NoGraspError
 from foldenv.model.grasps import GraspPoint, load_grasps
 from foldenv.model.robot import BaseRegion, RobotPose
-from foldenv.model.robots import DEFAULT_ROBOT, load_robot
+from foldenv.model.task_robot import JointMap, Placement, RobotSection, Section, joint_map, resolve, robot_pose
 
 __all__ = ["AUTO", "ConfigError", "DEFAULT_GRASPS", "DEFAULT_TASK", "MAX_LATTICE", "ObjectSpec", "PlannerBudget", "Scene", "Task",
            "chair_dims", "load_task", "load_tasks", "start_is_goal", "task_from_dict"]
@@ -273,95 +273,32 @@ def start_is_goal(start, goal) -> bool:
 
 
 # The task file's schema ----------------------------------------------------------------
-def _finite_number(v) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
-
-
-def _joint_map(v):
-    if not isinstance(v, dict):
-        raise ValueError(f"must be a map of joint name to value, got {v!r}")
-    for k, x in v.items():
-        if not isinstance(k, str) or not _finite_number(x):
-            raise ValueError(f"{k}: must be a finite number, got {x!r}")
-    return {k: float(x) for k, x in v.items()}
-
-
 def _joint_values(v):
     if isinstance(v, str):
         return v
     if not isinstance(v, dict):
         raise ValueError(f"must be a configuration name or a map of joint name to value, got {v!r}")
-    return _joint_map(v)
+    return joint_map(v)
 
 
-JointMap = Annotated[dict, PlainValidator(_joint_map)]
 JointValues = Annotated[str | dict, PlainValidator(_joint_values)]
 # Sane bounds: anything beyond them is a typo, and 1e308 would overflow the geometry.
 MAX_LENGTH = 3.0  # m, any chair dimension
-MAX_PLACEMENT = 10.0  # m, the robot's distance from the chair frame's origin along x or y
-# The widest x or y range of a base region: the planner samples a bounded number of candidate
-# placements in it (foldenv.graph.base_placement.MAX_CANDIDATES), and a wider one spreads them thin.
-MAX_REGION = 4.0  # m
 _ANGLES = {"back_tilt", "rear_fold"}
 _Dims = create_model("ChairDimsFile", __config__=FORBID, **{
     f.name: (Annotated[float, Strict(), Field(gt=0, le=math.pi if f.name in _ANGLES else MAX_LENGTH,
                                               allow_inf_nan=False)], f.default)
     for f in fields(ChairDims)})
-Placement = Annotated[float, Strict(), Field(ge=-MAX_PLACEMENT, le=MAX_PLACEMENT, allow_inf_nan=False)]
 
 
-class _File(BaseModel):
-    model_config = FORBID
-
-
-def _coordinate(limit: float, span: float, unit: str):
-    """A base coordinate: a number within +-limit, or a range [lo, hi] at most `span` wide."""
-    def bounded(x):
-        if not _finite_number(x):
-            raise ValueError(f"must be a {'finite ' if isinstance(x, float) else ''}number, got {x!r} "
-                             "(or a range [lo, hi])")
-        if x > limit or x < -limit:
-            raise ValueError(f"must be {'<=' if x > 0 else '>='} {math.copysign(limit, x):g}, got {x!r}")
-        return float(x)
-
-    def check(v):
-        if not isinstance(v, list):
-            return bounded(v)
-        if len(v) != 2:
-            raise ValueError(f"a range is [lo, hi], two numbers; got {len(v)} values")
-        lo, hi = (bounded(x) for x in v)
-        if lo > hi:
-            raise ValueError(f"range [{lo:g}, {hi:g}]: lo > hi")
-        if hi - lo > span:
-            raise ValueError(f"range [{lo:g}, {hi:g}] spans {hi - lo:g} {unit}; at most {span:g} {unit} "
-                             "(the planner samples a bounded number of candidates in it)")
-        return (lo, hi)
-
-    return Annotated[float | tuple, PlainValidator(check)]
-
-
-class _Base(_File):  # a number fixes the coordinate, [lo, hi] lets the planner choose within it
-    x: _coordinate(MAX_PLACEMENT, MAX_REGION, "m") | None = None  # type: ignore[valid-type]
-    y: _coordinate(MAX_PLACEMENT, MAX_REGION, "m") | None = None  # type: ignore[valid-type]
-    yaw: _coordinate(2 * math.pi, 2 * math.pi, "rad") | None = None  # type: ignore[valid-type]
-
-
-class _Robot(_File):
-    file: Str | None = None  # a robot file (configs/robots/*.yaml); default: the PR2
-    base: _Base = _Base()
-    joints: JointMap = {}  # locked joints' values (within their URDF limits)
-    # Today's schema: the locked joint the robot file names as its `torso`.
-    torso: Annotated[float, Strict(), Field(allow_inf_nan=False)] | None = None
-
-
-class _Pose(_File):
+class _Pose(Section):
     x: Placement = 0.0
     y: Placement = 0.0
     z: Placement = 0.0
     yaw: Annotated[float, Strict(), Field(ge=-2 * math.pi, le=2 * math.pi, allow_inf_nan=False)] = 0.0
 
 
-class _Object(_File):
+class _Object(Section):
     grasps: Str | None = None  # a grasp file, or "auto"
     urdf: Str | None = None
     dims: _Dims = _Dims()  # the generated chair's (when there is no urdf)
@@ -374,16 +311,16 @@ class _Object(_File):
     grasp_generation: GenerationSettings = GenerationSettings()
 
 
-class _TaskFile(_File):
+class _TaskFile(Section):
     name: Name | None = None
     object: _Object = _Object()
-    robot: _Robot = _Robot()
+    robot: RobotSection = RobotSection()
     start: JointValues = "unfolded"
     goal: JointValues = "folded"
     planner: PlannerBudget = PlannerBudget()
 
 
-class _Suite(_File):
+class _Suite(Section):
     tasks: Annotated[list, Field(min_length=1)]
 
 
@@ -394,16 +331,6 @@ def chair_dims(data: Any, where: str, loc: tuple = ()) -> ChairDims:
         return ChairDims(**dims.model_dump())
     except ValueError as exc:
         raise ConfigError(f"{where}: {field_path(loc) + ': ' if loc else ''}{exc}") from None
-
-
-def _resolve(path: str, base: Path) -> Path:
-    p = Path(path)
-    if p.is_absolute():
-        return p
-    for root in (base, DATA_ROOT):
-        if (root / p).exists():
-            return root / p
-    return DATA_ROOT / p
 
 
 def task_from_dict(data: Any, where: str = "<task>", base: Path = DATA_ROOT, loc: tuple = (),
@@ -418,7 +345,7 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = DATA_ROOT, loc
     o = f.object
     urdf = None
     if o.urdf:
-        urdf = _resolve(o.urdf, base)
+        urdf = resolve(o.urdf, base)
         if not urdf.is_file():
             raise ConfigError(f"{at}: object.urdf: file not found: {urdf}")
         try:
@@ -431,7 +358,7 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = DATA_ROOT, loc
             raise ConfigError(f"{at}: object.dims: only for the generated chair, not with object.urdf")
     grasps = None  # auto
     if o.grasps != AUTO:
-        grasps = _resolve(o.grasps or str(DEFAULT_GRASPS), base)
+        grasps = resolve(o.grasps or str(DEFAULT_GRASPS), base)
         if not grasps.is_file():
             raise ConfigError(f"{at}: object.grasps: file not found: {grasps} (or `auto` to generate them)")
     dims = chair_dims(o.dims.model_dump(), where, loc + ("object", "dims"))
@@ -471,44 +398,6 @@ def task_from_dict(data: Any, where: str = "<task>", base: Path = DATA_ROOT, loc
     task = Task(f.name or Path(at).stem, scene, start, goal, f.planner, at, base_region=region)
     task.check_lattice()
     return task
-
-
-def robot_pose(r: _Robot, at: str, base: Path, loc: tuple = ()) -> tuple[RobotPose, BaseRegion | None]:
-    """The task's robot: its file loaded and checked, the placement, every locked joint's value;
-    and the region the planner chooses the base in, when the file gives no base or ranges (None:
-    the file places it, a missing coordinate at the robot file's `placement`)."""
-    field = f"{field_path(loc)}.robot" if loc else "robot"
-    if r.file is None:
-        file = DEFAULT_ROBOT
-    else:
-        file = _resolve(r.file, base)
-        if not file.is_file():
-            raise ConfigError(f"{at}: {field}.file: file not found: {file}")
-    model = load_robot(file)
-    joints = dict(model.locked)
-    for name, value in r.joints.items():
-        if name not in model.locked:
-            raise ConfigError(f"{at}: {field}.joints.{name}: not a locked joint of {model.name} "
-                              f"(its locked joints: {sorted(model.locked)})")
-        joints[name] = model.check_joint_value(name, value, f"{field}.joints.{name}", at)
-    if r.torso is not None:
-        if model.torso_joint is None:
-            raise ConfigError(f"{at}: {field}.torso: {model.file} names no torso joint; set robot.joints instead")
-        joints[model.torso_joint] = model.check_joint_value(model.torso_joint, r.torso, f"{field}.torso", at)
-    placement = model.placement
-    b = r.base
-    given = (b.x, b.y, b.yaw)
-    region = None
-    if "base" not in r.model_fields_set:
-        region = BaseRegion()
-    elif any(isinstance(v, tuple) for v in given):
-        region = BaseRegion(*(None if v is None else v if isinstance(v, tuple) else (v, v) for v in given))
-    if region is None:
-        xyz = [p if v is None else v for p, v in zip(placement, given)]
-    else:  # where the robot stands until the planner chooses
-        xyz = [p if rg is None else min(max(p, rg[0]), rg[1])
-               for p, rg in zip(placement, (region.x, region.y, region.yaw))]
-    return RobotPose(*xyz, tuple(sorted(joints.items())), model.file), region
 
 
 def load_task(path: str | Path = DEFAULT_TASK) -> Task:
