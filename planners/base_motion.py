@@ -13,7 +13,9 @@ import math
 
 import numpy as np
 
-__all__ = ["BaseMotionSettings", "densify_base", "plan_base_path", "wrap"]
+from foldenv.core.transforms import wrap_turn
+
+__all__ = ["BaseMotionSettings", "densify_base", "plan_base_path"]
 
 
 class BaseMotionSettings:
@@ -23,10 +25,6 @@ class BaseMotionSettings:
         self.step_yaw = step_yaw  # rad between checked poses
         self.arc_deg = arc_deg  # deg between an arc's waypoints
         self.widen = widen  # m beyond the farther end's radius: the arcs tried
-
-
-def wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi
 
 
 def densify_base(path: list[np.ndarray], step_xy: float, step_yaw: float) -> list[np.ndarray]:
@@ -44,7 +42,7 @@ def _with_yaw(points: list[np.ndarray], yaw0: float, yaw1: float) -> list[np.nda
     (yaw unwrapped along the path: consecutive waypoints differ by the turn, not by 2 pi)."""
     d = np.concatenate([[0.0], np.cumsum([math.hypot(*(b - a)) for a, b in zip(points, points[1:])])])
     total = d[-1] if d[-1] > 0 else 1.0
-    turn = wrap(yaw1 - yaw0)
+    turn = wrap_turn(yaw1 - yaw0)
     return [np.array([p[0], p[1], yaw0 + turn * s / total]) for p, s in zip(points, d)]
 
 
@@ -63,7 +61,7 @@ def _detour(start: np.ndarray, goal: np.ndarray, centre: np.ndarray, radius: flo
 def plan_base_path(start, goal, valid, centre, settings: BaseMotionSettings | None = None,
                    work: dict | None = None) -> tuple[list[np.ndarray] | None, str]:
     """Base waypoints (x, y, yaw) from start to goal whose densified poses are all `valid`, and
-    ""; or None and why not. The yaw of the goal is reached as `start[2] + wrap(goal - start)`."""
+    ""; or None and why not. The yaw of the goal is reached as `start[2] + wrap_turn(goal - start)`."""
     s = settings or BaseMotionSettings()
     start, goal, centre = np.asarray(start, float), np.asarray(goal, float), np.asarray(centre, float)[:2]
     candidates = [[start[:2], goal[:2]]]

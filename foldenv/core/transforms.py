@@ -190,6 +190,11 @@ def wrap_angle(angle: float) -> float:
     return float(angle - 2 * math.pi * math.ceil((angle - math.pi) / (2 * math.pi)))
 
 
+def wrap_turn(angle: float) -> float:
+    """The same angle in [-pi, pi): the base's turn, as the base planner and the validator take it."""
+    return (angle + math.pi) % (2 * math.pi) - math.pi
+
+
 @dataclass(frozen=True)
 class AxisProjection:
     angle: float  # rad in (-pi, pi]: the rotation about the axis closest to the observation

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from foldenv.core.transforms import wrap_turn
 from foldenv.execution.settings import ExecSettings
 from foldenv.model.robots import load_robot
 
@@ -97,7 +98,7 @@ def _timed_path(robot, fingers, objq, vlim, alim) -> Phase:
 def drive_duration(a, b, settings: ExecSettings) -> float:
     """s to drive the base from pose a to pose b (x, y, yaw) at the settings' pace, as
     `PhysicsExecutor.drive_base` does: at least 0.5 s, the yaw the shorter way."""
-    dyaw = (b[2] - a[2] + math.pi) % (2 * math.pi) - math.pi
+    dyaw = wrap_turn(b[2] - a[2])
     return max(0.5, math.hypot(b[0] - a[0], b[1] - a[1]) / settings.base_speed, abs(dyaw) / settings.base_turn_rate)
 
 

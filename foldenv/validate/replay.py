@@ -41,6 +41,7 @@ import numpy as np
 from foldenv.core.bullet import pybullet as p
 from foldenv.core.plan import PlanFileError, check_plan
 from foldenv.core.stance import RESOLUTION, Stance
+from foldenv.core.transforms import wrap_turn
 from foldenv.model.embedded_task import task_of_plan
 from foldenv.model.kinematics import arm_kinematics
 from foldenv.model.robots import RobotModel
@@ -365,13 +366,9 @@ def _replay(steps: list[dict], task: Task, world: World) -> None:
                       f"not the goal {dict(zip(obj.joint_names, goal.round(4).tolist()))}")
 
 
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi
-
-
 def _base_gap(a: np.ndarray, b: np.ndarray) -> float:
     """How far two base poses differ: m of x, y or rad of yaw (the yaw modulo a turn)."""
-    return max(abs(a[0] - b[0]), abs(a[1] - b[1]), abs(_wrap(a[2] - b[2])))
+    return max(abs(a[0] - b[0]), abs(a[1] - b[1]), abs(wrap_turn(a[2] - b[2])))
 
 
 def _base_text(b: np.ndarray) -> str:
@@ -382,7 +379,7 @@ def _dense_base(bases: list[np.ndarray]) -> list[np.ndarray]:
     """A drive's base poses every BASE_STEP m and BASE_YAW_STEP rad, the yaw turning the shorter way."""
     out = [bases[0]]
     for a, b in zip(bases, bases[1:]):
-        d = np.array([b[0] - a[0], b[1] - a[1], _wrap(b[2] - a[2])])
+        d = np.array([b[0] - a[0], b[1] - a[1], wrap_turn(b[2] - a[2])])
         n = max(1, int(np.ceil(max(math.hypot(d[0], d[1]) / BASE_STEP, abs(d[2]) / BASE_YAW_STEP))))
         out += [a + d * (k / n) for k in range(1, n + 1)]
     return out
